@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(ema_controller VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Real-time controller firmware for an electromagnetic actuation system")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(EMA_WERROR "Treat warnings in the project's own code as errors" ON)
+option(EMA_BUILD_TESTS "Build the unit, closed-loop and host-in-the-loop tests" ON)
+option(EMA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(EMA_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(ProjectWarnings)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(Threads REQUIRED)
+
+if(EMA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(EMA_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+add_subdirectory(control)
+add_subdirectory(hal)
+add_subdirectory(drivers)
+add_subdirectory(sim_hal)
+add_subdirectory(firmware)
+if(EMA_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

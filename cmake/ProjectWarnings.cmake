@@ -1,0 +1,17 @@
+# Warning flags for the project's own targets. Third-party headers (Eigen, toml++) come in as SYSTEM
+# includes through their imported targets, so their warnings do not fail the build.
+add_library(ema_warnings INTERFACE)
+target_compile_options(ema_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual -Wcast-align
+  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough -Wmissing-declarations)
+if(EMA_WERROR)
+  target_compile_options(ema_warnings INTERFACE -Werror)
+endif()
+
+# ema_add_gtest(NAME SOURCES... LIBS...) builds one GoogleTest program and registers its tests.
+function(ema_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ema_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()

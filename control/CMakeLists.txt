@@ -1,0 +1,14 @@
+# control/: plant model, GLC, PI with bias, tuning, saturation, reference shaping, estimation, allocation.
+# Depends on Eigen and the standard library only: no OS headers, no I/O, no heap after initialisation.
+add_library(ema_control STATIC
+  allocation.cpp
+  tuning.cpp
+)
+target_include_directories(ema_control PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ema_control PUBLIC Eigen3::Eigen PRIVATE ema_warnings)
+
+add_subdirectory(estimation)
+
+if(EMA_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,90 @@
+// The microrobot plant of the seed paper (section 2), one model per axis.
+//
+//   dp/dt = v
+//   dv/dt = a1 w + a2 |w| w + a3 |w| w / (1 + a4 sqrt|w|) + a5 u,   w = v - v_f
+//
+// The paper prints w^2 and sqrt(w); the drag opposes the relative motion, so |w| w and sqrt|w| are the
+// sign-consistent forms (DESIGN.md section 3).
+#pragma once
+
+#include <cmath>
+
+namespace ema::control {
+
+/// Physical parameters of the robot and the blood (seed paper, Table 1).
+struct PhysicalParams {
+  double radius_m = 250e-6;            ///< [m] R, magnet radius
+  double fluid_density_kg_m3 = 1060.0; ///< [kg/m^3] rho_f, blood
+  double viscosity_pa_s = 16e-3;       ///< [Pa s] eta, blood
+  double robot_density_kg_m3 = 7500.0; ///< [kg/m^3] rho_r, magnet
+  double magnetization_a_m = 1.23e6;   ///< [A/m] M
+};
+
+/// Coefficients a1..a5 of the plant's velocity equation.
+struct PlantCoefficients {
+  double a1 = 0.0;  ///< [1/s] Stokes drag
+  double a2 = 0.0;  ///< [1/m] quadratic drag
+  double a3 = 0.0;  ///< [1/m] intermediate-Reynolds drag
+  double a4 = 0.0;  ///< [(s/m)^0.5]
+  double a5 = 0.0;  ///< [m/(s^2 T/m)] acceleration per unit gradient
+};
+
+/// a1..a5 from the physical parameters (seed paper, eq. 5).
+inline PlantCoefficients coefficients(const PhysicalParams& p) {
+  const double r = p.radius_m;
+  PlantCoefficients c;
+  c.a1 = -9.0 * p.viscosity_pa_s / (2.0 * r * r * p.robot_density_kg_m3);
+  c.a2 = -0.15 * p.fluid_density_kg_m3 / (r * p.robot_density_kg_m3);
+  c.a3 = -2.25 * p.fluid_density_kg_m3 / (r * p.robot_density_kg_m3);
+  c.a4 = std::sqrt(2.0 * r * p.fluid_density_kg_m3 / p.viscosity_pa_s);
+  c.a5 = p.magnetization_a_m / p.robot_density_kg_m3;
+  return c;
+}
+
+/// [m/s^2] Drag acceleration at relative velocity w [m/s]; odd in w, always opposing w.
+inline double drag_accel(const PlantCoefficients& c, double w_mps) {
+  const double aw = std::abs(w_mps);
+  return c.a1 * w_mps + c.a2 * aw * w_mps + c.a3 * aw * w_mps / (1.0 + c.a4 * std::sqrt(aw));
+}
+
+/// [1/s] d(drag_accel)/dw, used by the estimator's linearisation and by error bounds.
+inline double drag_accel_slope(const PlantCoefficients& c, double w_mps) {
+  const double aw = std::abs(w_mps);
+  const double s = std::sqrt(aw);
+  const double den = 1.0 + c.a4 * s;
+  // d/dw (|w| w) = 2|w|;  d/dw (|w| w / (1 + a4 sqrt|w|)) = 2|w|/den - a4 |w|^1.5 / (2 den^2)
+  return c.a1 + 2.0 * c.a2 * aw + c.a3 * (2.0 * aw / den - 0.5 * c.a4 * aw * s / (den * den));
+}
+
+/// [m/s^2] The plant's acceleration: drag at w = v - v_f plus the magnetic term a5 u.
+inline double plant_accel(const PlantCoefficients& c, double velocity_mps, double flow_mps,
+                          double gradient_t_per_m) {
+  return drag_accel(c, velocity_mps - flow_mps) + c.a5 * gradient_t_per_m;
+}
+
+/// Position and velocity of one axis.
+struct AxisState {
+  double position_m = 0.0;
+  double velocity_mps = 0.0;
+};
+
+/// One classical RK4 step of one axis over dt_s with the gradient held constant (zero-order hold) and
+/// the flow sampled at the start, middle and end of the step.
+inline AxisState rk4_step(const PlantCoefficients& c, const AxisState& s, double gradient_t_per_m,
+                          double flow_start_mps, double flow_mid_mps, double flow_end_mps,
+                          double dt_s) {
+  const double v1 = s.velocity_mps;
+  const double k1 = plant_accel(c, v1, flow_start_mps, gradient_t_per_m);
+  const double v2 = v1 + 0.5 * dt_s * k1;
+  const double k2 = plant_accel(c, v2, flow_mid_mps, gradient_t_per_m);
+  const double v3 = v1 + 0.5 * dt_s * k2;
+  const double k3 = plant_accel(c, v3, flow_mid_mps, gradient_t_per_m);
+  const double v4 = v1 + dt_s * k3;
+  const double k4 = plant_accel(c, v4, flow_end_mps, gradient_t_per_m);
+  AxisState out;
+  out.position_m = s.position_m + dt_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+  out.velocity_mps = v1 + dt_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  return out;
+}
+
+}  // namespace ema::control

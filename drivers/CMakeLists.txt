@@ -1,0 +1,1 @@
+# drivers/: Linux implementations of hal/ (SocketCAN, coil-driver protocol, UDP position source, evdev joystick).

@@ -1,0 +1,26 @@
+// The operator's joystick.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace ema::hal {
+
+/// Joystick state after calibration: deflections in [-1, 1], dead zone and inversion applied.
+struct JoystickState {
+  std::array<double, 3> deflection{};  ///< [1] per controlled axis, -1..1
+  bool deadman = false;     ///< enabling button held
+  bool reset = false;       ///< fault-reset button held
+  bool connected = false;   ///< device present and delivering events
+  std::int64_t timestamp_ns = 0;  ///< [ns] time of the newest event
+};
+
+/// A joystick device.
+class Joystick {
+ public:
+  virtual ~Joystick() = default;
+  /// The current state. Called every cycle from the real-time thread; must not block or allocate.
+  virtual JoystickState read() = 0;
+};
+
+}  // namespace ema::hal

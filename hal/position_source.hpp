@@ -1,0 +1,34 @@
+// Position estimates from the imaging/tracking computer.
+#pragma once
+
+#include "control/types.hpp"
+
+#include <cstdint>
+#include <optional>
+
+namespace ema::hal {
+
+/// Counters of a position source; rejected inputs are counted, never fatal to the loop.
+struct PositionSourceStats {
+  std::uint64_t received = 0;          ///< measurements handed to the loop
+  std::uint64_t rejected_malformed = 0;  ///< wrong size, version or field
+  std::uint64_t rejected_non_finite = 0; ///< NaN or infinite position
+  std::uint64_t rejected_duplicate = 0;  ///< sequence number already seen
+  std::uint64_t rejected_reordered = 0;  ///< older sequence number than one already handed over
+};
+
+/// A source of timestamped position measurements.
+class PositionSource {
+ public:
+  virtual ~PositionSource() = default;
+
+  /// The newest measurement that arrived since the previous call, if any; older ones that arrived in the
+  /// same interval are dropped (the estimator wants the newest). Called every cycle from the real-time
+  /// thread; must not block or allocate.
+  virtual std::optional<control::PositionMeasurement> poll() = 0;
+
+  /// Counters since start.
+  virtual PositionSourceStats stats() const { return {}; }
+};
+
+}  // namespace ema::hal
