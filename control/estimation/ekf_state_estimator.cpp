@@ -1,0 +1,243 @@
+#include "control/estimation/ekf_state_estimator.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace ema::control::estimation {
+namespace {
+
+// Longest gap a single propagate() integrates in fixed steps; beyond it the steps grow (RK4 on the
+// Stokes drag stays stable up to ~2.78 / 153.6 s = 18 ms per step, i.e. gaps of 18 s).
+constexpr std::int64_t kMaxSubsteps = 1000;
+
+}  // namespace
+
+EkfStateEstimator::EkfStateEstimator(const EstimatorConfig& cfg)
+    : cfg_(cfg),
+      model_(make_axis_model(cfg)),
+      r_m2_(cfg.measurement_sigma_m * cfg.measurement_sigma_m),
+      gate_nis_(cfg.effective_gate_nis()),
+      starvation_ns_(std::llround(cfg.starvation_periods / cfg.measurement_rate_hz * kNsPerS)),
+      capacity_(cfg.history_capacity) {
+  assert(!cfg.validate().has_value());
+}
+
+EkfStateEstimator::Slot& EkfStateEstimator::slot(int age) {
+  return ring_[static_cast<std::size_t>((head_ - age + capacity_) % capacity_)];
+}
+
+const EkfStateEstimator::Slot& EkfStateEstimator::slot(int age) const {
+  return ring_[static_cast<std::size_t>((head_ - age + capacity_) % capacity_)];
+}
+
+bool EkfStateEstimator::finite_on_axes(const AxisVector& v) const {
+  return v.head(cfg_.axes).allFinite();
+}
+
+void EkfStateEstimator::reset(const PositionMeasurement& first) {
+  if (!finite_on_axes(first.position_m)) {
+    ++rejected_other_;
+    return;
+  }
+  head_ = 0;
+  count_ = 1;
+  Slot& s = ring_[0];
+  s.t_ns = first.timestamp_ns;
+  s.u_tpm.setZero();
+  s.n_meas = 0;
+  for (int a = 0; a < kMaxAxes; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    if (a < cfg_.axes) {
+      initial_axis(cfg_, model_, first.position_m(a), s.x[i], s.p[i]);
+    } else {
+      s.x[i].setZero();
+      s.p[i].setZero();
+    }
+  }
+  x_now_ = s.x;
+  p_now_ = s.p;
+  last_accept_ns_ = first.timestamp_ns;
+  newest_meas_ns_ = first.timestamp_ns;
+  last_nis_ = 0.0;
+  consecutive_outliers_ = 0;
+}
+
+void EkfStateEstimator::predict_all(States& x, Covariances& p, const AxisVector& u,
+                                    std::int64_t from_ns, std::int64_t to_ns) const {
+  const std::int64_t span_ns = to_ns - from_ns;
+  if (span_ns <= 0) return;
+  const double span_s = to_seconds(span_ns);
+  const auto steps = std::clamp<std::int64_t>(
+      static_cast<std::int64_t>(std::ceil(span_s / model_.max_step_s - 1e-9)), 1, kMaxSubsteps);
+  const StepTrig trig = make_step_trig(model_, span_s / static_cast<double>(steps));
+  for (std::int64_t k = 0; k < steps; ++k) {
+    for (int a = 0; a < cfg_.axes; ++a) {
+      const auto i = static_cast<std::size_t>(a);
+      predict_axis(model_, trig, u(a), x[i], p[i]);
+    }
+  }
+}
+
+void EkfStateEstimator::update_all(States& x, Covariances& p, const AxisVector& z) const {
+  for (int a = 0; a < cfg_.axes; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    update_axis(model_, z(a), r_m2_, x[i], p[i]);
+  }
+}
+
+void EkfStateEstimator::run_slot(const Slot& s, std::int64_t until_ns, States& x,
+                                 Covariances& p) const {
+  x = s.x;
+  p = s.p;
+  std::int64_t t = s.t_ns;
+  for (int k = 0; k < s.n_meas; ++k) {
+    const StoredMeasurement& m = s.meas[static_cast<std::size_t>(k)];
+    if (m.timestamp_ns > until_ns) break;
+    predict_all(x, p, s.u_tpm, t, m.timestamp_ns);
+    update_all(x, p, m.position_m);
+    t = m.timestamp_ns;
+  }
+  predict_all(x, p, s.u_tpm, t, until_ns);
+}
+
+void EkfStateEstimator::replay_from(int age) {
+  for (int a = age; a > 0; --a) {
+    Slot& next = slot(a - 1);
+    run_slot(slot(a), next.t_ns, next.x, next.p);
+  }
+  const Slot& head = slot(0);
+  run_slot(head, head.t_ns, x_now_, p_now_);
+}
+
+void EkfStateEstimator::propagate(std::int64_t now_ns, const AxisVector& applied_u_tpm) {
+  if (count_ == 0) return;
+  Slot& head = slot(0);
+  if (now_ns <= head.t_ns) return;
+  AxisVector u = AxisVector::Zero();
+  for (int a = 0; a < cfg_.axes; ++a) {
+    u(a) = std::isfinite(applied_u_tpm(a)) ? applied_u_tpm(a) : 0.0;
+  }
+  head.u_tpm = u;
+  const int next_index = (head_ + 1) % capacity_;
+  Slot& next = ring_[static_cast<std::size_t>(next_index)];
+  run_slot(head, now_ns, next.x, next.p);
+  next.t_ns = now_ns;
+  next.u_tpm.setZero();
+  next.n_meas = 0;
+  head_ = next_index;
+  count_ = std::min(count_ + 1, capacity_);
+  x_now_ = next.x;
+  p_now_ = next.p;
+}
+
+MeasurementResult EkfStateEstimator::reject(MeasurementResult why) {
+  if (why == MeasurementResult::kRejectedTooOld) {
+    ++rejected_too_old_;
+  } else {
+    ++rejected_other_;
+  }
+  return why;
+}
+
+MeasurementResult EkfStateEstimator::add_measurement(const PositionMeasurement& m) {
+  if (!(m.quality > 0.0) || !finite_on_axes(m.position_m)) {
+    return reject(MeasurementResult::kRejectedNonFinite);
+  }
+  if (count_ == 0) {
+    reset(m);
+    ++accepted_;
+    return MeasurementResult::kAccepted;
+  }
+  if (m.timestamp_ns > slot(0).t_ns) return reject(MeasurementResult::kRejectedFromFuture);
+  if (m.timestamp_ns < slot(count_ - 1).t_ns) return reject(MeasurementResult::kRejectedTooOld);
+
+  int age = 0;
+  while (slot(age).t_ns > m.timestamp_ns) ++age;  // ends at count_ - 1 at the latest
+  Slot& s = slot(age);
+  for (int k = 0; k < s.n_meas; ++k) {
+    const StoredMeasurement& old = s.meas[static_cast<std::size_t>(k)];
+    if (old.timestamp_ns == m.timestamp_ns && old.sequence == m.sequence) {
+      return reject(MeasurementResult::kRejectedOutlier);
+    }
+  }
+  if (s.n_meas == kMeasPerSlot) return reject(MeasurementResult::kRejectedOutlier);
+
+  // Gate on the prior at the measurement's own time.
+  States x;
+  Covariances p;
+  run_slot(s, m.timestamp_ns, x, p);
+  double nis = 0.0;
+  for (int a = 0; a < cfg_.axes; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    const Innovation inn = innovation(x[i], p[i], m.position_m(a), r_m2_);
+    nis += inn.residual_m * inn.residual_m / inn.variance_m2;
+  }
+  if (!(nis <= gate_nis_)) {
+    ++consecutive_outliers_;
+    return reject(MeasurementResult::kRejectedOutlier);
+  }
+
+  // Insert in time order (after equal timestamps), then replay to the present.
+  int pos = s.n_meas;
+  while (pos > 0 && s.meas[static_cast<std::size_t>(pos - 1)].timestamp_ns > m.timestamp_ns) {
+    s.meas[static_cast<std::size_t>(pos)] = s.meas[static_cast<std::size_t>(pos - 1)];
+    --pos;
+  }
+  s.meas[static_cast<std::size_t>(pos)] = StoredMeasurement{m.timestamp_ns, m.position_m, m.sequence};
+  ++s.n_meas;
+  replay_from(age);
+
+  last_nis_ = nis;
+  consecutive_outliers_ = 0;
+  ++accepted_;
+  last_accept_ns_ = slot(0).t_ns;
+  newest_meas_ns_ = std::max(newest_meas_ns_, m.timestamp_ns);
+  return MeasurementResult::kAccepted;
+}
+
+StateEstimate EkfStateEstimator::estimate() const {
+  StateEstimate e;
+  if (count_ == 0) return e;
+  bool finite = true;
+  for (int a = 0; a < cfg_.axes; ++a) {
+    const AxisStateVector& x = x_now_[static_cast<std::size_t>(a)];
+    e.position_m(a) = x(kPos);
+    e.velocity_mps(a) = x(kVel);
+    e.flow_mps(a) = axis_flow(x);
+    finite = finite && x.allFinite();
+  }
+  e.valid = finite;
+  return e;
+}
+
+EstimatorHealth EkfStateEstimator::health() const {
+  EstimatorHealth h;
+  h.accepted = accepted_;
+  h.rejected_too_old = rejected_too_old_;
+  h.rejected_other = rejected_other_;
+  if (count_ == 0) {
+    h.starved = true;
+    return h;
+  }
+  const std::int64_t now_ns = slot(0).t_ns;
+  h.time_since_measurement_s = to_seconds(now_ns - newest_meas_ns_);
+  h.starved = now_ns - last_accept_ns_ > starvation_ns_;
+  h.nis = last_nis_;
+  bool finite = true;
+  for (int a = 0; a < cfg_.axes; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    const AxisCovariance& p = p_now_[i];
+    finite = finite && p.allFinite() && x_now_[i].allFinite();
+    h.position_sigma_m(a) = std::sqrt(std::max(0.0, p(kPos, kPos)));
+    h.velocity_sigma_mps(a) = std::sqrt(std::max(0.0, p(kVel, kVel)));
+    // flow = m + h1: var = P_mm + P_hh + 2 P_mh.
+    h.flow_sigma_mps(a) =
+        std::sqrt(std::max(0.0, p(kMean, kMean) + p(kH1, kH1) + 2.0 * p(kMean, kH1)));
+  }
+  h.diverged = !finite || (h.position_sigma_m.head(cfg_.axes).array() > cfg_.max_position_sigma_m).any() ||
+               consecutive_outliers_ >= cfg_.max_consecutive_outliers;
+  return h;
+}
+
+}  // namespace ema::control::estimation

@@ -1,0 +1,138 @@
+// A small plant simulator for the estimator tests: truth from rk4_step and a flow (a FlowProfile, or the
+// filter's own stochastic flow model), and noisy, delayed position measurements from a seeded
+// std::mt19937.
+#pragma once
+
+#include "control/estimation/axis_ekf.hpp"
+#include "control/flow.hpp"
+#include "control/plant.hpp"
+#include "control/state_estimator.hpp"
+#include "control/types.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <numbers>
+#include <optional>
+#include <random>
+
+namespace ema::control::estimation::testing {
+
+struct SimSettings {
+  int axes = 1;
+  std::int64_t loop_period_ns = 1'000'000;   // 1 kHz
+  std::int64_t meas_period_ns = 10'000'000;  // 100 Hz
+  std::int64_t latency_ns = 10'000'000;
+  double sigma_m = 10e-6;
+  FlowProfile flow{FlowKind::kPulsatile, 0.003, 1.15, 1.0, 12.0};
+  PlantCoefficients plant = coefficients(PhysicalParams{});
+  int substeps = 4;  // truth integration steps per loop cycle
+  // Stochastic truth (consistency tests): the flow is m + h1 of the filter's own model, driven by
+  // white noise of these densities, and a white acceleration disturbance is added.
+  bool stochastic = false;
+  double heart_rate_hz = 1.0;
+  double q_accel = 0.0, q_mean = 0.0, q_pulse = 0.0;
+};
+
+/// Truth of one axis: the plant state and, for stochastic flow, m, h1, h2.
+struct TruthAxis {
+  AxisState s;
+  double m = 0.0, h1 = 0.0, h2 = 0.0;
+};
+
+class PlantSim {
+ public:
+  PlantSim(const SimSettings& cfg, unsigned seed) : cfg_(cfg), rng_(seed) {}
+
+  std::array<TruthAxis, kMaxAxes>& truth() { return truth_; }
+  std::int64_t now_ns() const { return t_ns_; }
+  double flow_mps(int axis) const {
+    const auto& tr = truth_[static_cast<std::size_t>(axis)];
+    return cfg_.stochastic ? tr.m + tr.h1 : cfg_.flow.velocity_mps(to_seconds(t_ns_));
+  }
+  double normal() { return gauss_(rng_); }
+
+  /// A measurement of the truth now (noise added, stamped now); used for the first reset.
+  PositionMeasurement capture() {
+    PositionMeasurement m;
+    m.timestamp_ns = t_ns_;
+    m.sequence = seq_++;
+    for (int a = 0; a < cfg_.axes; ++a) {
+      m.position_m(a) = truth_[static_cast<std::size_t>(a)].s.position_m + cfg_.sigma_m * normal();
+    }
+    return m;
+  }
+
+  /// Advances the truth by one loop period with gradient u; captures frames on the tracker's clock.
+  void step(const AxisVector& u) {
+    const double h = to_seconds(cfg_.loop_period_ns) / cfg_.substeps;
+    const double w = 2.0 * std::numbers::pi * cfg_.heart_rate_hz;
+    for (int k = 0; k < cfg_.substeps; ++k) {
+      const double t0 = to_seconds(t_ns_) + k * h;
+      for (int a = 0; a < cfg_.axes; ++a) {
+        TruthAxis& tr = truth_[static_cast<std::size_t>(a)];
+        if (cfg_.stochastic) {
+          const double h1_mid = std::cos(0.5 * w * h) * tr.h1 + std::sin(0.5 * w * h) * tr.h2;
+          const double h1_end = std::cos(w * h) * tr.h1 + std::sin(w * h) * tr.h2;
+          const double h2_end = -std::sin(w * h) * tr.h1 + std::cos(w * h) * tr.h2;
+          tr.s = rk4_step(cfg_.plant, tr.s, u(a), tr.m + tr.h1, tr.m + h1_mid, tr.m + h1_end, h);
+          tr.h1 = h1_end + std::sqrt(cfg_.q_pulse * h) * normal();
+          tr.h2 = h2_end + std::sqrt(cfg_.q_pulse * h) * normal();
+          tr.m += std::sqrt(cfg_.q_mean * h) * normal();
+          tr.s.velocity_mps += std::sqrt(cfg_.q_accel * h) * normal();
+        } else {
+          tr.s = rk4_step(cfg_.plant, tr.s, u(a), cfg_.flow.velocity_mps(t0),
+                          cfg_.flow.velocity_mps(t0 + 0.5 * h), cfg_.flow.velocity_mps(t0 + h), h);
+        }
+      }
+    }
+    t_ns_ += cfg_.loop_period_ns;
+    if (t_ns_ % cfg_.meas_period_ns == 0 && tracking_) in_flight_.push_back(capture());
+  }
+
+  /// The newest frame whose latency has elapsed by now (older arrived ones are dropped, as the loop
+  /// only forwards the newest).
+  std::optional<PositionMeasurement> arrived() {
+    std::optional<PositionMeasurement> out;
+    while (!in_flight_.empty() && in_flight_.front().timestamp_ns + cfg_.latency_ns <= t_ns_) {
+      out = in_flight_.front();
+      in_flight_.pop_front();
+    }
+    return out;
+  }
+
+  /// Stops (or restarts) the tracker: no further frames are captured.
+  void set_tracking(bool on) { tracking_ = on; }
+
+ private:
+  SimSettings cfg_;
+  std::mt19937 rng_;
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+  std::array<TruthAxis, kMaxAxes> truth_{};
+  std::int64_t t_ns_ = 0;
+  std::uint32_t seq_ = 0;
+  bool tracking_ = true;
+  std::deque<PositionMeasurement> in_flight_;
+};
+
+/// A known, smooth test gradient [T/m]: 2 mT/m at 0.3 Hz, phase-shifted per axis. Its acceleration
+/// a5 u = 0.33 m/s^2 moves the robot ~2 mm/s relative to the blood (a5 u / |a1|), so velocity and flow
+/// differ and the drag nonlinearity is exercised.
+inline AxisVector test_gradient(double t_s) {
+  AxisVector u;
+  for (int a = 0; a < kMaxAxes; ++a) u(a) = 2e-3 * std::sin(2.0 * std::numbers::pi * 0.3 * t_s + a);
+  return u;
+}
+
+/// One loop cycle as the firmware runs it: the plant moves under u over [t_{k-1}, t_k), then
+/// propagate(t_k, u), then the newest arrived frame, if any. Returns the frame's result.
+template <class Estimator>
+std::optional<MeasurementResult> run_cycle(PlantSim& sim, Estimator& est, const AxisVector& u) {
+  sim.step(u);
+  est.propagate(sim.now_ns(), u);
+  if (auto m = sim.arrived()) return est.add_measurement(*m);
+  return std::nullopt;
+}
+
+}  // namespace ema::control::estimation::testing
