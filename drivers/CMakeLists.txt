@@ -1,1 +1,20 @@
 # drivers/: Linux implementations of hal/ (SocketCAN, coil-driver protocol, UDP position source, evdev joystick).
+
+# The coil-driver protocol: pure codec, E2E, bus load, link configuration and the receive-side supervision.
+# No OS headers: the controller, the driver emulator (sim_hal/), the tools and the fuzzers share it.
+add_library(ema_can_protocol STATIC
+  can/bus_load.cpp
+  can/can_link_config.cpp
+  can/e2e.cpp
+  can/protocol.cpp
+)
+target_include_directories(ema_can_protocol PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ema_can_protocol PUBLIC ema_hal Eigen3::Eigen PRIVATE ema_warnings)
+
+# Prints the worst-case bus-load table quoted in docs/can-protocol.md and the README.
+add_executable(ema-busload tools/busload_main.cpp)
+target_link_libraries(ema-busload PRIVATE ema_can_protocol ema_warnings)
+
+if(EMA_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
