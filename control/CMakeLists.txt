@@ -2,6 +2,8 @@
 # Depends on Eigen and the standard library only: no OS headers, no I/O, no heap after initialisation.
 add_library(ema_control STATIC
   allocation.cpp
+  authority.cpp
+  reference_shaper.cpp
   tuning.cpp
 )
 target_include_directories(ema_control PUBLIC ${PROJECT_SOURCE_DIR})

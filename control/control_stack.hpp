@@ -1,0 +1,80 @@
+// One cycle of the control path after estimation: GLC, gradient cap, allocation, anti-windup.
+#pragma once
+
+#include "control/allocation.hpp"
+#include "control/authority.hpp"
+#include "control/glc.hpp"
+#include "control/gradient_cap.hpp"
+
+namespace ema::control {
+
+struct ControlStackConfig {
+  PlantCoefficients plant;
+  GlcGains gains;
+  int axes = 1;
+  bool anti_windup = true;
+  double cap_tpm = kMaxGradientTPerM;  ///< [T/m] at most kMaxGradientTPerM
+  double dt_s = 1e-3;                  ///< [s] loop period
+  ActuationMatrix actuation;           ///< [T/m/A] axes x coils
+  CoilVector current_limit_a;          ///< [A] per coil
+};
+
+/// Everything one cycle decided.
+struct ControlCycle {
+  GlcStep glc;
+  CapResult cap;
+  AllocationResult alloc;
+  AxisVector applied_tpm = AxisVector::Zero();  ///< [T/m] what the coils will make
+  bool saturated = false;     ///< cap or current limits reduced the request
+  bool non_finite = false;    ///< the law produced a non-finite request; zero current goes out
+  bool authority_ok = true;   ///< holding the reference against the flow estimate fits within the cap
+};
+
+class ControlStack {
+ public:
+  /// cfg must have passed the configuration checks (stability, cap, allocation).
+  explicit ControlStack(const ControlStackConfig& cfg)
+      : cfg_(cfg),
+        glc_(cfg.plant, cfg.gains, cfg.axes, cfg.anti_windup),
+        cap_(cfg.cap_tpm),
+        alloc_(cfg.actuation, cfg.current_limit_a) {}
+
+  void reset() { glc_.reset(); }
+
+  /// Called every cycle from the real-time thread; must not block or allocate.
+  const ControlCycle& step(const Reference& ref, const StateEstimate& est) {
+    ControlCycle& c = cycle_;
+    c.glc = glc_.compute(ref, est);
+    c.cap = cap_.apply(c.glc.request_tpm);
+    c.non_finite = c.cap.non_finite;
+    c.alloc = alloc_.allocate(c.cap.applied_tpm);
+    c.applied_tpm = c.alloc.achieved_tpm;
+    c.saturated = c.cap.saturated || c.alloc.limited;
+    if (c.alloc.limited && !c.cap.saturated) {
+      // Current limits reduced the request: the integrator must not wind up against them either.
+      for (int k = 0; k < cfg_.axes; ++k)
+        c.cap.clipped_direction[k] = (c.glc.request_tpm[k] > 0.0) - (c.glc.request_tpm[k] < 0.0);
+    }
+    glc_.commit(c.glc, c.cap, cfg_.dt_s);
+    // Authority: the steady gradient that the reference itself needs against the estimated flow.
+    AxisVector ff = AxisVector::Zero();
+    for (int k = 0; k < cfg_.axes; ++k)
+      ff[k] = feedforward_gradient_tpm(cfg_.plant, ref.velocity_mps[k], ref.accel_mps2[k], est.flow_mps[k]);
+    c.authority_ok = ff.norm() <= cap_.cap_tpm();
+    return c;
+  }
+
+  const ControlCycle& step_result() const { return cycle_; }
+  const GlcController& glc() const { return glc_; }
+  const Allocator& allocator() const { return alloc_; }
+  const ControlStackConfig& config() const { return cfg_; }
+
+ private:
+  ControlStackConfig cfg_;
+  GlcController glc_;
+  GradientCap cap_;
+  Allocator alloc_;
+  ControlCycle cycle_;
+};
+
+}  // namespace ema::control

@@ -1,0 +1,80 @@
+// The globally linearizing control law (seed paper section 3) with its outer PI with bias.
+//
+// Inner loop (eq. 17): u makes tau2 y'' + tau1 y' + y = v exact,
+//   u = [v - y - tau1 x2^ - tau2 (a1 w^ + a2 |w^| w^ + a3 |w^| w^ / (1 + a4 sqrt|w^|))] / (tau2 a5),
+//   w^ = x2^ - v_f^.
+// Outer loop (eq. 22): v = tau2 y_d'' + tau1 y_d' + y_d + Kc e + Ki integral(e),  e = y_d - y.
+#pragma once
+
+#include "control/gradient_cap.hpp"
+#include "control/plant.hpp"
+#include "control/state_estimator.hpp"
+#include "control/tuning.hpp"
+#include "control/types.hpp"
+
+namespace ema::control {
+
+/// What the law computed in one cycle, before the cap.
+struct GlcStep {
+  AxisVector request_tpm = AxisVector::Zero();  ///< [T/m] u before the cap
+  AxisVector error_m = AxisVector::Zero();      ///< [m] e = y_d - y
+  AxisVector outer_v_m = AxisVector::Zero();    ///< [m] v of the outer loop
+};
+
+/// GLC with PI and bias, per axis, with anti-windup driven by the cap.
+class GlcController {
+ public:
+  GlcController(const PlantCoefficients& plant, const GlcGains& gains, int axes, bool anti_windup)
+      : plant_(plant), gains_(gains), axes_(axes), anti_windup_(anti_windup) {}
+
+  /// Forgets the integral (bumpless start from a fresh reference).
+  void reset() { integral_m_s_.setZero(); }
+
+  /// The request for this cycle. y_m is the position the law acts on (the estimator's, at this cycle's
+  /// time). Called every cycle from the real-time thread; must not block or allocate.
+  GlcStep compute(const Reference& ref, const StateEstimate& est) const {
+    GlcStep s;
+    const double tau1 = gains_.tau1_s;
+    const double tau2 = gains_.tau2_s2;
+    for (int k = 0; k < axes_; ++k) {
+      const double y = est.position_m[k];
+      const double x2 = est.velocity_mps[k];
+      const double e = ref.position_m[k] - y;
+      const double v = tau2 * ref.accel_mps2[k] + tau1 * ref.velocity_mps[k] + ref.position_m[k] +
+                       gains_.kc * e + gains_.ki_per_s * integral_m_s_[k];
+      const double w = x2 - est.flow_mps[k];
+      s.error_m[k] = e;
+      s.outer_v_m[k] = v;
+      s.request_tpm[k] = (v - y - tau1 * x2 - tau2 * drag_accel(plant_, w)) / (tau2 * plant_.a5);
+    }
+    return s;
+  }
+
+  /// Integrates this cycle's error over dt_s after the cap has acted. With anti-windup on, an axis that
+  /// the cap clipped does not integrate in the clipped direction; a non-finite error is discarded.
+  /// Called every cycle from the real-time thread; must not block or allocate.
+  void commit(const GlcStep& step, const CapResult& cap, double dt_s) {
+    for (int k = 0; k < axes_; ++k) {
+      const double e = step.error_m[k];
+      if (!std::isfinite(e)) continue;
+      // The integral enters u with a positive factor Ki / (tau2 a5), so error of the clipped sign
+      // would push u further past the cap.
+      const int dir = cap.clipped_direction[k];
+      if (anti_windup_ && ((dir > 0 && e > 0.0) || (dir < 0 && e < 0.0))) continue;
+      if (anti_windup_ && cap.non_finite) continue;
+      integral_m_s_[k] += e * dt_s;
+    }
+  }
+
+  const AxisVector& integral_m_s() const { return integral_m_s_; }
+  const GlcGains& gains() const { return gains_; }
+
+ private:
+  PlantCoefficients plant_;
+  GlcGains gains_;
+  int axes_;
+  bool anti_windup_;
+  AxisVector integral_m_s_ = AxisVector::Zero();  ///< [m s] integral of e
+};
+
+}  // namespace ema::control

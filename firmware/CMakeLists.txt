@@ -1,0 +1,15 @@
+# firmware/: the loop, configuration, wiring of HAL objects, the executables.
+add_library(ema_firmware STATIC
+  config.cpp
+  config_reader.cpp
+  controller_loop.cpp
+  csv_log.cpp
+  run_summary.cpp
+  sim_session.cpp
+)
+target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_sim_hal PkgConfig::TOMLPLUSPLUS
+                      PRIVATE ema_warnings)
+
+add_executable(ema-controller main.cpp)
+target_link_libraries(ema-controller PRIVATE ema_firmware ema_warnings)
+install(TARGETS ema-controller RUNTIME DESTINATION bin)

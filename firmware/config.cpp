@@ -1,0 +1,231 @@
+#include "firmware/config.hpp"
+
+#include "control/allocation.hpp"
+#include "control/authority.hpp"
+#include "control/gradient_cap.hpp"
+#include "firmware/config_reader.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace ema::firmware {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+void read_plant(Section s, ControllerConfig& c) {
+  auto& p = c.physical;
+  p.radius_m = s.number("radius_m", Range{1e-7, 1e-2, false, false});
+  p.fluid_density_kg_m3 = s.number("fluid_density_kg_m3", Range{100.0, 1e5, false, false});
+  p.viscosity_pa_s = s.number("viscosity_pa_s", Range{1e-5, 10.0, false, false});
+  p.robot_density_kg_m3 = s.number("robot_density_kg_m3", Range{100.0, 1e5, false, false});
+  p.magnetization_a_m = s.number("magnetization_a_m", Range{1.0, 1e8, false, false});
+  s.finish();
+  c.plant = control::coefficients(p);
+}
+
+void read_tuning(Section s, ControllerConfig& c, const ConfigOverrides& o) {
+  c.tuning.g1_s = s.number("g1_s", Range{0.0, 10.0, true, false});
+  c.tuning.g2_s = s.number("g2_s", Range{0.0, 10.0, true, false});
+  c.tuning.tau_s = s.number("tau_s", Range{0.0, 100.0, true, false});
+  const std::string rule = s.choice_or("integral_rule", "imc", {"imc", "paper"});
+  c.tuning.rule = rule == "imc" ? control::IntegralRule::kImc : control::IntegralRule::kPaperLiteral;
+  c.anti_windup = s.boolean_or("anti_windup", true);
+  const bool allow_unstable = s.boolean_or("allow_unstable", false) || o.allow_unstable;
+  c.gains = control::derive_gains(c.tuning);
+  c.stability = control::check_stability(c.gains);
+  if (!c.stability.stable && !allow_unstable)
+    s.fail("g1_s", "= " + num(c.tuning.g1_s) + ", tuning.g2_s = " + num(c.tuning.g2_s) + ", tuning.tau_s = " +
+                       num(c.tuning.tau_s) + ", integral_rule = \"" + rule + "\": " + c.stability.message +
+                       "; refused (set tuning.allow_unstable = true or pass --allow-unstable to run it anyway)");
+  s.finish();
+}
+
+void read_limits(Section s, ControllerConfig& c) {
+  c.cap_tpm = s.number("gradient_cap_tpm", Range{0.0, control::kMaxGradientTPerM, true, false});
+  c.max_relative_speed_mps = control::max_relative_speed_mps(c.plant, c.cap_tpm);
+  c.shaper.max_speed_mps = s.number("max_speed_mps", Range{0.0, c.max_relative_speed_mps, true, false});
+  // The reference may not ask for more acceleration than the cap gives with no drag at all (a5 * cap).
+  c.shaper.max_accel_mps2 = s.number("max_accel_mps2", Range{0.0, c.plant.a5 * c.cap_tpm, true, false});
+  s.finish();
+}
+
+void read_coils(Section s, ControllerConfig& c) {
+  const auto rows = s.rows("actuation_tpm_per_a", static_cast<std::size_t>(c.axes), static_cast<std::size_t>(c.axes));
+  const std::size_t coils = rows[0].size();
+  if (coils < 1 || coils > static_cast<std::size_t>(control::kMaxCoils))
+    s.fail("actuation_tpm_per_a", "has " + std::to_string(coils) + " columns (coils), allowed 1.." +
+                                      std::to_string(control::kMaxCoils));
+  c.actuation = control::ActuationMatrix::Zero(c.axes, static_cast<int>(coils));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].size() != coils)
+      s.fail("actuation_tpm_per_a", "row " + std::to_string(i) + " has " + std::to_string(rows[i].size()) +
+                                        " entries, row 0 has " + std::to_string(coils) + "; rows must match");
+    for (std::size_t j = 0; j < coils; ++j) c.actuation(static_cast<int>(i), static_cast<int>(j)) = rows[i][j];
+  }
+  const auto limits = s.numbers("current_limit_a", Range{0.0, 100.0, true, false}, coils, coils);
+  c.current_limit_a = control::CoilVector::Zero(static_cast<int>(coils));
+  for (std::size_t j = 0; j < coils; ++j) c.current_limit_a[static_cast<int>(j)] = limits[j];
+  c.max_condition = s.number_or("max_condition", 1e3, Range{1.0, 1e6, false, false});
+  if (auto err = control::Allocator::validate(c.actuation, c.current_limit_a, c.max_condition))
+    s.fail("actuation_tpm_per_a", ": " + *err);
+  s.finish();
+}
+
+void read_estimator(Section s, ControllerConfig& c) {
+  const std::string kind = s.choice("kind", {"observer", "truth"});
+  c.estimator = kind == "truth" ? EstimatorKind::kTruth : EstimatorKind::kObserver;
+  const std::string flow = s.choice_or("flow", "estimate", {"estimate", "zero", "known"});
+  c.flow_knowledge = flow == "estimate" ? FlowKnowledge::kEstimate
+                     : flow == "zero"   ? FlowKnowledge::kZero
+                                        : FlowKnowledge::kKnown;
+  if (c.flow_knowledge == FlowKnowledge::kKnown && c.estimator != EstimatorKind::kTruth)
+    s.fail("flow", "= \"known\": only the simulation's truth estimator can know the flow (estimator.kind = \"truth\")");
+  c.observer.plant = c.plant;
+  c.observer.axes = c.axes;
+  c.observer.position_gain = s.number_or("position_gain", 0.5, Range{0.0, 1.0, true, false});
+  c.observer.velocity_gain = s.number_or("velocity_gain", 0.1, Range{0.0, 2.0, true, true});
+  c.observer.starvation_s = s.number_or("starvation_s", 0.05, Range{0.0, 10.0, true, false});
+  c.observer.estimate_flow = c.flow_knowledge == FlowKnowledge::kEstimate;
+  s.finish();
+}
+
+void read_reference(Section s, ControllerConfig& c) {
+  const std::string mode = s.choice("mode", {"joystick", "waypoints"});
+  c.reference_mode = mode == "joystick" ? ReferenceMode::kJoystick : ReferenceMode::kWaypoints;
+  if (c.reference_mode == ReferenceMode::kWaypoints) {
+    const auto rows = s.rows("waypoints", 1, kMaxWaypoints);
+    double last_t = -1.0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& r = rows[i];
+      if (r.size() != static_cast<std::size_t>(1 + c.axes))
+        s.fail("waypoints", "[" + std::to_string(i) + "] has " + std::to_string(r.size()) + " entries; expected [t_s, " +
+                                std::to_string(c.axes) + " positions in m]");
+      if (r[0] <= last_t)
+        s.fail("waypoints", "[" + std::to_string(i) + "] t_s = " + num(r[0]) + ": times must increase");
+      last_t = r[0];
+      Waypoint w;
+      w.t_s = r[0];
+      for (int k = 0; k < c.axes; ++k) w.position_m[k] = r[static_cast<std::size_t>(1 + k)];
+      c.waypoints.push_back(w);
+    }
+  }
+  s.finish();
+}
+
+void read_sim(Section s, ControllerConfig& c) {
+  auto& m = c.sim;
+  m.duration_s = s.number("duration_s", Range{0.0, 3600.0, true, false});
+  m.substep_s = s.number_or("substep_s", 1e-4, Range{1e-7, c.period_s(), false, false});
+  m.coil_time_constant_s = s.number_or("coil_time_constant_s", 0.0, Range{0.0, 1.0, false, false});
+  m.actuation_error = s.number_or("actuation_error", 0.0, Range{-0.5, 0.5, false, false});
+  const auto p0 = s.numbers("initial_position_m", Range{-1.0, 1.0, false, false}, static_cast<std::size_t>(c.axes),
+                            static_cast<std::size_t>(c.axes));
+  for (int k = 0; k < c.axes; ++k) m.initial_position_m[k] = p0[static_cast<std::size_t>(k)];
+
+  Section f = s.table("flow");
+  const std::string profile = f.choice("profile", {"constant", "eq29", "eq30"});
+  m.flow.kind = profile == "constant" ? control::FlowKind::kConstant
+                : profile == "eq29"   ? control::FlowKind::kPulsatile
+                                      : control::FlowKind::kPulsatileHalved;
+  m.flow.mean_mps = f.number("mean_mps", Range{-1.0, 1.0, false, false});
+  m.flow.pulse_amplitude = f.number_or("pulse_amplitude", 1.15, Range{0.0, 10.0, false, false});
+  m.flow.pulse_frequency_hz = f.number_or("pulse_frequency_hz", 1.0, Range{0.0, 10.0, true, false});
+  m.flow.halve_after_s = f.number_or("halve_after_s", 12.0, Range{0.0, 3600.0, false, false});
+  m.flow_axis = f.integer_or("axis", 0, 0, c.axes - 1);
+  f.finish();
+
+  Section n = s.table("sensor");
+  m.sensor.axes = c.axes;
+  m.sensor.rate_hz = n.number("rate_hz", Range{1.0, 10000.0, false, false});
+  m.sensor.latency_s = n.number("latency_s", Range{0.0, 1.0, false, false});
+  m.sensor.noise_sigma_m = n.number("noise_sigma_m", Range{0.0, 1e-2, false, false});
+  m.sensor.seed = static_cast<std::uint64_t>(n.integer_or("seed", 1, 0, 1 << 30));
+  m.sensor.stop_after_s = n.number_or("stop_after_s", INFINITY, Range::at_least(0.0));
+  m.sensor.freeze_after_s = n.number_or("freeze_after_s", INFINITY, Range::at_least(0.0));
+  n.finish();
+
+  if (auto jt = s.optional_table("joystick")) {
+    const auto rows = jt->rows("script", 1, sim::ScriptedJoystick::kMaxKeyframes);
+    double last_t = -1.0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& r = rows[i];
+      const std::string at = "[" + std::to_string(i) + "]";
+      if (r.size() != static_cast<std::size_t>(2 + c.axes))
+        jt->fail("script", at + " has " + std::to_string(r.size()) + " entries; expected [t_s, deadman (0 or 1), " +
+                               std::to_string(c.axes) + " deflections in [-1, 1]]");
+      if (r[0] <= last_t) jt->fail("script", at + " t_s = " + num(r[0]) + ": times must increase");
+      if (r[1] != 0.0 && r[1] != 1.0) jt->fail("script", at + " deadman = " + num(r[1]) + ": allowed 0 or 1");
+      last_t = r[0];
+      sim::JoystickKeyframe kf;
+      kf.t_s = r[0];
+      kf.deadman = r[1] == 1.0;
+      for (int k = 0; k < c.axes; ++k) {
+        const double d = r[static_cast<std::size_t>(2 + k)];
+        if (d < -1.0 || d > 1.0)
+          jt->fail("script", at + " deflection " + std::to_string(k) + " = " + num(d) + ": out of range, allowed [-1, 1]");
+        kf.deflection[static_cast<unsigned>(k)] = d;
+      }
+      m.joystick.push_back(kf);
+    }
+    jt->finish();
+  }
+  if (c.reference_mode == ReferenceMode::kJoystick && m.joystick.empty())
+    s.fail("joystick", "missing: reference.mode = \"joystick\" in simulation needs [sim.joystick] script");
+
+  if (auto ft = s.optional_table("faults")) {
+    m.faults.heartbeat_stop_after_s = ft->number_or("heartbeat_stop_after_s", INFINITY, Range::at_least(0.0));
+    m.faults.emergency_after_s = ft->number_or("emergency_after_s", INFINITY, Range::at_least(0.0));
+    m.faults.bus_off_after_s = ft->number_or("bus_off_after_s", INFINITY, Range::at_least(0.0));
+    ft->finish();
+  }
+  s.finish();
+}
+
+}  // namespace
+
+ControllerConfig load_config(const std::string& path, const ConfigOverrides& overrides) {
+  const toml::table root_table = load_toml_with_includes(path);
+  Section root(root_table, "", path);
+  ControllerConfig c;
+  c.file = path;
+
+  if (auto sc = root.optional_table("scenario")) {
+    c.name = sc->string_or("name", "");
+    c.description = sc->string_or("description", "");
+    sc->finish();
+  }
+  {
+    Section s = root.table("loop");
+    c.rate_hz = s.number("rate_hz", Range{10.0, 20000.0, false, false});
+    s.finish();
+  }
+  {
+    Section s = root.table("axes");
+    c.axes = s.integer("count", 1, control::kMaxAxes);
+    s.finish();
+  }
+  read_plant(root.table("plant"), c);
+  read_tuning(root.table("tuning"), c, overrides);
+  read_limits(root.table("limits"), c);
+  read_coils(root.table("coils"), c);
+  read_estimator(root.table("estimator"), c);
+  read_reference(root.table("reference"), c);
+  {
+    Section s = root.table("hal");
+    s.choice("kind", {"sim"});
+    c.hal = HalKind::kSim;
+    s.finish();
+  }
+  if (c.estimator == EstimatorKind::kTruth && c.hal != HalKind::kSim)
+    root.fail("estimator", "kind = \"truth\" exists only in simulation (hal.kind = \"sim\")");
+  if (c.hal == HalKind::kSim) read_sim(root.table("sim"), c);
+  root.finish();
+  return c;
+}
+
+}  // namespace ema::firmware

@@ -1,0 +1,119 @@
+// ema-controller: the controller executable. On the simulated HAL (the default) it runs a scenario in
+// virtual time and prints its summary.
+#include "control/tuning.hpp"
+#include "firmware/config.hpp"
+#include "firmware/config_reader.hpp"
+#include "firmware/csv_log.hpp"
+#include "firmware/sim_session.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <optional>
+#include <string>
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitConfig = 3;
+
+void usage(std::FILE* out) {
+  std::fputs(
+      "usage: ema-controller --scenario FILE [--log FILE.csv] [--allow-unstable] [--quiet]\n"
+      "       ema-controller --check-config FILE [--allow-unstable]\n"
+      "\n"
+      "  --scenario FILE     run the configuration/scenario FILE (TOML) on the HAL it names\n"
+      "  --log FILE.csv      write one CSV row per cycle (columns: README.md, section Run log)\n"
+      "  --check-config FILE validate FILE completely and print the derived values; energizes nothing\n"
+      "  --allow-unstable    run a tuning that fails the Routh-Hurwitz check (reproduction only)\n"
+      "  --quiet             print only the summary\n"
+      "\n"
+      "exit status: 0 success, 1 run-time failure, 2 usage error, 3 configuration refused\n",
+      out);
+}
+
+void print_derived(const ema::firmware::ControllerConfig& c) {
+  const auto& p = c.plant;
+  std::printf("configuration           %s%s%s\n", c.file.c_str(), c.name.empty() ? "" : " - ", c.name.c_str());
+  std::printf("plant a1..a5            a1 = %.6g 1/s, a2 = %.6g 1/m, a3 = %.6g 1/m, a4 = %.6g (s/m)^0.5, "
+              "a5 = %.6g m/(s^2 T/m)\n", p.a1, p.a2, p.a3, p.a4, p.a5);
+  std::printf("gains                   tau1 = %.6g s, tau2 = %.6g s^2, Kc = %.6g, Ki = %.6g 1/s (%s rule)\n",
+              c.gains.tau1_s, c.gains.tau2_s2, c.gains.kc, c.gains.ki_per_s,
+              c.tuning.rule == ema::control::IntegralRule::kImc ? "IMC" : "paper literal");
+  const auto poles = ema::control::closed_loop_poles(c.gains);
+  std::printf("closed-loop poles       ");
+  for (int i = 0; i < 3; ++i) std::printf("%s%.5g%+.5gi 1/s", i ? ", " : "", poles.re[i], poles.im[i]);
+  std::printf("\nRouth-Hurwitz           tau1 (1 + Kc) = %.6g vs tau2 Ki = %.6g: %s\n", c.stability.lhs,
+              c.stability.rhs, c.stability.stable ? "stable" : "UNSTABLE");
+  std::printf("gradient cap            %.6g T/m (hard limit 1e-2 T/m)\n", c.cap_tpm);
+  std::printf("authority at the cap    %.6g m/s largest speed relative to the blood, %.6g m/s^2 largest "
+              "acceleration\n", c.max_relative_speed_mps, c.plant.a5 * c.cap_tpm);
+  std::printf("reference limits        %.6g m/s, %.6g m/s^2\n", c.shaper.max_speed_mps, c.shaper.max_accel_mps2);
+  std::printf("coils                   %d coils for %d axes\n", static_cast<int>(c.actuation.cols()), c.axes);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::optional<std::string> scenario, log_path, check;
+  ema::firmware::ConfigOverrides overrides;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "ema-controller: %s needs a value\n", name);
+        usage(stderr);
+        std::exit(kExitUsage);
+      }
+      return argv[++i];
+    };
+    if (a == "--scenario" || a == "--config") scenario = value("--scenario");
+    else if (a == "--log") log_path = value("--log");
+    else if (a == "--check-config") check = value("--check-config");
+    else if (a == "--allow-unstable") overrides.allow_unstable = true;
+    else if (a == "--quiet") quiet = true;
+    else if (a == "--help" || a == "-h") { usage(stdout); return kExitOk; }
+    else {
+      std::fprintf(stderr, "ema-controller: unknown argument '%s'\n", a.c_str());
+      usage(stderr);
+      return kExitUsage;
+    }
+  }
+  if (!scenario && !check) {
+    std::fprintf(stderr, "ema-controller: give --scenario FILE or --check-config FILE\n");
+    usage(stderr);
+    return kExitUsage;
+  }
+
+  ema::firmware::ControllerConfig cfg;
+  try {
+    cfg = ema::firmware::load_config(check ? *check : *scenario, overrides);
+  } catch (const ema::firmware::ConfigError& e) {
+    std::fprintf(stderr, "ema-controller: configuration refused: %s\n", e.what());
+    return kExitConfig;
+  }
+  if (check) {
+    print_derived(cfg);
+    std::printf("configuration valid\n");
+    return kExitOk;
+  }
+  if (!quiet) print_derived(cfg);
+
+  try {
+    std::optional<ema::firmware::CsvLog> log;
+    if (log_path) log.emplace(*log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
+    ema::firmware::SimCycleObserver observer;
+    if (log) observer = [&log](const ema::firmware::SimSample& s) { log->write(s); };
+    const ema::firmware::RunSummary summary = ema::firmware::run_simulation(cfg, observer);
+    if (log) log->close();
+    std::printf("%s", ema::firmware::format_summary(summary).c_str());
+    if (log_path) std::printf("log                     %s\n", log_path->c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ema-controller: %s\n", e.what());
+    return kExitRuntime;
+  }
+  return kExitOk;
+}

@@ -1,0 +1,52 @@
+// The operator in simulation: a script of time-stamped deflections and buttons.
+#pragma once
+
+#include "hal/clock.hpp"
+#include "hal/joystick.hpp"
+
+#include <array>
+#include <cstddef>
+
+namespace ema::sim {
+
+/// One line of a joystick script: from t_s on, the stick stands at deflection with these buttons.
+struct JoystickKeyframe {
+  double t_s = 0.0;
+  std::array<double, 3> deflection{};
+  bool deadman = false;
+  bool reset = false;
+};
+
+/// Piecewise-constant playback of a script; the script is fixed at start (at most kMaxKeyframes lines).
+class ScriptedJoystick final : public hal::Joystick {
+ public:
+  static constexpr std::size_t kMaxKeyframes = 256;
+
+  ScriptedJoystick(const hal::Clock& clock, const JoystickKeyframe* frames, std::size_t count)
+      : clock_(clock), count_(count < kMaxKeyframes ? count : kMaxKeyframes) {
+    for (std::size_t i = 0; i < count_; ++i) frames_[i] = frames[i];
+  }
+
+  /// Called every cycle from the real-time thread; must not block or allocate.
+  hal::JoystickState read() override {
+    const double t_s = static_cast<double>(clock_.now_ns()) * 1e-9;
+    while (next_ < count_ && frames_[next_].t_s <= t_s) ++next_;
+    hal::JoystickState s;
+    s.connected = true;
+    s.timestamp_ns = clock_.now_ns();
+    if (next_ == 0) return s;  // before the first line: centred, no buttons
+    const JoystickKeyframe& f = frames_[next_ - 1];
+    s.deflection = f.deflection;
+    s.deadman = f.deadman;
+    s.reset = f.reset;
+    return s;
+  }
+
+ private:
+  const hal::Clock& clock_;
+  std::array<JoystickKeyframe, kMaxKeyframes> frames_{};
+  std::size_t count_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace ema::sim

@@ -1,0 +1,60 @@
+// The coil driver amplifiers in simulation, in process: setpoints reach the simulated coils directly.
+// Faults can be injected: a node whose heartbeat stops, a node in emergency, bus-off.
+#pragma once
+
+#include "hal/coil_bus.hpp"
+#include "sim_hal/sim_plant.hpp"
+
+#include <limits>
+
+namespace ema::sim {
+
+struct SimDriverFaults {
+  double heartbeat_stop_after_s = std::numeric_limits<double>::infinity();  ///< node 0 goes silent
+  double emergency_after_s = std::numeric_limits<double>::infinity();       ///< node 0 over-temperature
+  double bus_off_after_s = std::numeric_limits<double>::infinity();
+};
+
+class SimCoilDrivers final : public hal::CoilOutput, public hal::DriverMonitor {
+ public:
+  SimCoilDrivers(SimPlant& plant, int nodes, const SimDriverFaults& faults)
+      : plant_(plant), faults_(faults) {
+    report_.node_count = nodes;
+    for (int i = 0; i < nodes; ++i) report_.nodes[static_cast<unsigned>(i)].node_id = static_cast<std::uint8_t>(i + 1);
+    zero_ = control::CoilVector::Zero(plant.config().actuation.cols());
+  }
+
+  int coil_count() const override { return static_cast<int>(zero_.size()); }
+
+  hal::WriteResult write_currents(const control::CoilVector& current_a) override {
+    if (report_.bus_off) return hal::WriteResult::kBusOff;
+    plant_.set_current_setpoints(current_a);
+    return hal::WriteResult::kOk;
+  }
+
+  hal::WriteResult write_safe_state() override {
+    plant_.set_current_setpoints(zero_);  // the drivers de-energize even when the bus is off
+    return report_.bus_off ? hal::WriteResult::kBusOff : hal::WriteResult::kOk;
+  }
+
+  const hal::DriverReport& poll(std::int64_t now_ns) override {
+    const double t_s = control::to_seconds(now_ns);
+    for (int i = 0; i < report_.node_count; ++i) {
+      auto& n = report_.nodes[static_cast<unsigned>(i)];
+      const bool silent = (i == 0 && t_s >= faults_.heartbeat_stop_after_s);
+      if (!silent) n.last_heartbeat_ns = now_ns;
+      n.heartbeat_ok = !silent;
+      if (i == 0 && t_s >= faults_.emergency_after_s) n.emergency = true;
+    }
+    report_.bus_off = t_s >= faults_.bus_off_after_s;
+    return report_;
+  }
+
+ private:
+  SimPlant& plant_;
+  SimDriverFaults faults_;
+  hal::DriverReport report_;
+  control::CoilVector zero_;
+};
+
+}  // namespace ema::sim

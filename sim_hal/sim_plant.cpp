@@ -1,0 +1,65 @@
+#include "sim_hal/sim_plant.hpp"
+
+#include <cmath>
+
+namespace ema::sim {
+
+SimPlant::SimPlant(const SimPlantConfig& c) : c_(c) {
+  for (int k = 0; k < c_.axes; ++k) state_[static_cast<unsigned>(k)].position_m = c_.initial_position_m[k];
+  setpoint_a_ = control::CoilVector::Zero(c_.actuation.cols());
+  current_a_ = setpoint_a_;
+}
+
+control::AxisVector SimPlant::flow_at(double t_s) const {
+  control::AxisVector f = control::AxisVector::Zero();
+  f[c_.flow_axis] = c_.flow.velocity_mps(t_s);
+  return f;
+}
+
+control::AxisVector SimPlant::position_m() const {
+  control::AxisVector p = control::AxisVector::Zero();
+  for (int k = 0; k < c_.axes; ++k) p[k] = state_[static_cast<unsigned>(k)].position_m;
+  return p;
+}
+
+control::AxisVector SimPlant::velocity_mps() const {
+  control::AxisVector v = control::AxisVector::Zero();
+  for (int k = 0; k < c_.axes; ++k) v[k] = state_[static_cast<unsigned>(k)].velocity_mps;
+  return v;
+}
+
+control::AxisVector SimPlant::gradient_tpm() const {
+  control::AxisVector g = control::AxisVector::Zero();
+  g.head(c_.actuation.rows()).noalias() = c_.actuation * current_a_;
+  return g;
+}
+
+void SimPlant::substep(double dt_s) {
+  // Coil currents: exact first-order step toward the setpoint (ideal coils follow at once).
+  if (c_.coil_time_constant_s > 0.0) {
+    const double k = 1.0 - std::exp(-dt_s / c_.coil_time_constant_s);
+    current_a_ += k * (setpoint_a_ - current_a_);
+  } else {
+    current_a_ = setpoint_a_;
+  }
+  const control::AxisVector u = gradient_tpm();
+  const double t0 = control::to_seconds(t_ns_);
+  const control::AxisVector f0 = flow_at(t0);
+  const control::AxisVector fm = flow_at(t0 + 0.5 * dt_s);
+  const control::AxisVector f1 = flow_at(t0 + dt_s);
+  for (int k = 0; k < c_.axes; ++k) {
+    auto& s = state_[static_cast<unsigned>(k)];
+    s = control::rk4_step(c_.plant, s, u[k], f0[k], fm[k], f1[k], dt_s);
+  }
+}
+
+void SimPlant::advance_to(std::int64_t t_ns) {
+  const auto step_ns = static_cast<std::int64_t>(std::llround(c_.substep_s * control::kNsPerS));
+  while (t_ns_ < t_ns) {
+    const std::int64_t dt_ns = std::min(step_ns, t_ns - t_ns_);
+    substep(control::to_seconds(dt_ns));
+    t_ns_ += dt_ns;
+  }
+}
+
+}  // namespace ema::sim
