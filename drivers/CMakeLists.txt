@@ -4,6 +4,7 @@
 # No OS headers: the controller, the driver emulator (sim_hal/), the tools and the fuzzers share it.
 add_library(ema_can_protocol STATIC
   can/bus_load.cpp
+  can/candump.cpp
   can/can_link_config.cpp
   can/e2e.cpp
   can/protocol.cpp
@@ -14,6 +15,10 @@ target_link_libraries(ema_can_protocol PUBLIC ema_hal Eigen3::Eigen PRIVATE ema_
 # Prints the worst-case bus-load table quoted in docs/can-protocol.md and the README.
 add_executable(ema-busload tools/busload_main.cpp)
 target_link_libraries(ema-busload PRIVATE ema_can_protocol ema_warnings)
+
+# The codec on the command line (candump log in, signals out and back), for the DBC cross-check.
+add_executable(ema-canframe tools/canframe_main.cpp)
+target_link_libraries(ema-canframe PRIVATE ema_can_protocol ema_warnings)
 
 if(EMA_BUILD_TESTS)
   add_subdirectory(tests)

@@ -1,0 +1,112 @@
+#!/usr/bin/python3
+"""Writes ema_coils.dbc, the DBC description of the coil-driver protocol (docs/can-protocol.md).
+
+Usage: gen_dbc.py [--nodes N] [--controller-id ID] [--scale A_PER_COUNT] > ema_coils.dbc
+The committed ema_coils.dbc is the output for the defaults (nodes 1..16, controller 0x7F, 0.01 A/count);
+a test checks that it is up to date.
+"""
+import argparse
+
+HEADER = """VERSION "ema_coils 1"
+
+NS_ :
+    BA_
+    BA_DEF_
+    BA_DEF_DEF_
+    VAL_
+
+BS_:
+
+BU_: Controller Driver
+"""
+
+
+def sig(name, start, length, signed, factor=1, offset=0, lo=None, hi=None, unit="", rx="Driver"):
+    if lo is None:
+        raw_lo, raw_hi = ((-(1 << (length - 1)), (1 << (length - 1)) - 1) if signed else (0, (1 << length) - 1))
+        lo, hi = raw_lo * factor + offset, raw_hi * factor + offset
+    return (f' SG_ {name} : {start}|{length}@1{"-" if signed else "+"} ({factor:g},{offset:g}) '
+            f'[{lo:g}|{hi:g}] "{unit}" {rx}')
+
+
+def e2e(start_byte, rx, high_nibble=None):
+    bit = 8 * start_byte
+    out = [sig("E2E_Counter", bit, 4, False, lo=0, hi=14, rx=rx)]
+    if high_nibble:
+        out.append(sig(high_nibble, bit + 4, 4, False, rx=rx))
+    out.append(sig("E2E_CRC", bit + 8, 8, False, rx=rx))
+    return out
+
+
+def message(can_id, name, dlc, sender, signals, comment):
+    return can_id, name, dlc, sender, signals, comment
+
+
+def build(nodes, controller_id, scale):
+    amp_lo, amp_hi = -2047 * scale, 2047 * scale
+    msgs = []
+    msgs.append(message(0x000, "NMT", 2, "Controller",
+                        [sig("NMT_Command", 0, 8, False), sig("NMT_NodeId", 8, 8, False, lo=0, hi=127)],
+                        "Network management (CiA 301): command specifier, node ID (0 = all nodes)."))
+    msgs.append(message(0x080, "SYNC", 1, "Controller", [sig("SYNC_Counter", 0, 8, False, lo=0, hi=14)],
+                        "Apply the setpoints whose E2E counter equals SYNC_Counter, all drivers at once."))
+    fd = [sig(f"Coil{k + 1}_Current", 12 * k, 12, True, scale, lo=amp_lo, hi=amp_hi, unit="A")
+          for k in range(16)]
+    msgs.append(message(0x200, "SETPOINT_FD", 32, "Controller", fd + e2e(30, "Driver"),
+                        "All coil current setpoints in one CAN FD frame; bytes 24..29 reserved (0)."))
+    for g in range(1, 5):
+        cur = [sig(f"Coil{4 * (g - 1) + j + 1}_Current", 12 * j, 12, True, scale, lo=amp_lo, hi=amp_hi,
+                   unit="A") for j in range(4)]
+        msgs.append(message(0x200 + g, f"SETPOINT_G{g}", 8, "Controller", cur + e2e(6, "Driver", "Reserved"),
+                            f"Current setpoints of coils {4 * g - 3}..{4 * g}."))
+    for n in nodes:
+        msgs.append(message(0x080 + n, f"EMCY_N{n}", 8, "Driver", [
+            sig("EMCY_ErrorCode", 0, 16, False, rx="Controller"),
+            sig("EMCY_ErrorRegister", 16, 8, False, rx="Controller"),
+            sig("EMCY_Channel", 24, 8, False, rx="Controller"),
+            sig("EMCY_Detail", 32, 16, False, rx="Controller")] + e2e(6, "Controller"),
+            f"Emergency of driver node {n} (CiA 301 layout in bytes 0..2)."))
+        msgs.append(message(0x280 + n, f"STATUS_N{n}", 8, "Driver", [
+            sig("Status_Current", 0, 16, True, scale, unit="A", rx="Controller"),
+            sig("Status_Temperature", 16, 8, True, unit="degC", rx="Controller"),
+            sig("Status_ErrorFlags", 24, 16, False, rx="Controller"),
+            sig("Status_Supply", 40, 8, False, 0.25, unit="V", rx="Controller")] +
+            e2e(6, "Controller", "Status_Channel"),
+            f"Status of one output channel of driver node {n}."))
+        msgs.append(message(0x700 + n, f"HEARTBEAT_N{n}", 5, "Driver", [
+            sig("HB_State", 0, 8, False, rx="Controller"),
+            sig("HB_ErrorFlags", 8, 16, False, rx="Controller")] + e2e(3, "Controller"),
+            f"Heartbeat of driver node {n}: NMT state, error flags."))
+    msgs.append(message(0x700 + controller_id, "HEARTBEAT_CONTROLLER", 5, "Controller", [
+        sig("HB_State", 0, 8, False), sig("HB_ErrorFlags", 8, 16, False)] + e2e(3, "Driver"),
+        "Heartbeat of the controller."))
+    return sorted(msgs)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--nodes", type=int, default=16)
+    ap.add_argument("--controller-id", type=lambda s: int(s, 0), default=0x7F)
+    ap.add_argument("--scale", type=float, default=0.01)
+    a = ap.parse_args()
+    msgs = build(range(1, a.nodes + 1), a.controller_id, a.scale)
+    out = [HEADER]
+    for can_id, name, dlc, sender, signals, _ in msgs:
+        out.append(f"BO_ {can_id} {name}: {dlc} {sender}")
+        out.extend(signals)
+        out.append("")
+    for can_id, _, _, _, _, comment in msgs:
+        out.append(f'CM_ BO_ {can_id} "{comment}";')
+    out.append('BA_DEF_ BO_ "VFrameFormat" ENUM "StandardCAN","ExtendedCAN","StandardCAN_FD","ExtendedCAN_FD";')
+    out.append('BA_DEF_DEF_ "VFrameFormat" "StandardCAN";')
+    out.append('BA_ "VFrameFormat" BO_ 512 2;')
+    out.append('VAL_ 0 NMT_Command 1 "Start" 2 "Stop" 128 "EnterPreOperational" 129 "ResetNode" '
+               '130 "ResetCommunication" ;')
+    for can_id, name, _, _, _, _ in msgs:
+        if name.startswith("HEARTBEAT"):
+            out.append(f'VAL_ {can_id} HB_State 0 "BootUp" 4 "Stopped" 5 "Operational" 127 "PreOperational" ;')
+    print("\n".join(out))
+
+
+if __name__ == "__main__":
+    main()
