@@ -1,1 +1,80 @@
-// placeholder
+// Statistical consistency: on the noise it is tuned for, the filter's covariance describes its errors.
+#include "control/estimation/ekf_state_estimator.hpp"
+#include "plant_sim.hpp"
+
+#include <Eigen/Cholesky>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace ema::control::estimation {
+namespace {
+
+// Quantile of chi-square(k) by the Wilson-Hilferty approximation (accurate to < 0.1 % for k > 100).
+double chi2_quantile(double k, double z) {
+  const double c = 2.0 / (9.0 * k);
+  const double b = 1.0 - c + z * std::sqrt(c);
+  return k * b * b * b;
+}
+
+// Monte Carlo NEES. Truth follows the filter's own model (plant_sim.hpp, stochastic mode: the flow is
+// m + h1 with the configured random walks, white acceleration noise of the configured density) from an
+// initial state drawn from the filter's prior, measured at 100 Hz with 10 ms latency and sigma 10 um.
+// If the filter is consistent, NEES = e' P^-1 e of each axis at the end of each run is chi-square with
+// 5 degrees of freedom; runs and axes are independent, so the sum of N = 30 runs x 3 axes = 90 samples
+// is chi-square(450), and the average NEES lies, with 95 % probability, within
+// [chi2_0.025(450), chi2_0.975(450)] / 90. Wilson-Hilferty with z = -/+1.96: 450 (1 - 2/4050 -/+ 1.96
+// sqrt(2/4050))^3 = 450 * 0.956^3 .. 450 * 1.043^3 = 393 .. 511, i.e. [4.37, 5.67] per sample.
+TEST(EstimatorConsistency, AverageNeesWithinChiSquareBounds) {
+  constexpr int kRuns = 30;
+  constexpr int kAxes = 3;
+  constexpr int kCycles = 1500;  // 1.5 s: the flow states have forgotten most of their prior
+  EstimatorConfig cfg;
+  testing::SimSettings s;
+  s.axes = kAxes;
+  s.stochastic = true;
+  s.heart_rate_hz = cfg.heart_rate_hz;
+  s.q_accel = cfg.accel_noise_psd;
+  s.q_mean = cfg.flow_mean_noise_psd;
+  s.q_pulse = cfg.flow_pulse_noise_psd;
+  s.sigma_m = cfg.measurement_sigma_m;
+
+  double nees_sum = 0.0;
+  for (int run = 0; run < kRuns; ++run) {
+    testing::PlantSim sim(s, 1000u + static_cast<unsigned>(run));
+    for (auto& tr : sim.truth()) {
+      tr.s.velocity_mps = cfg.velocity_prior_sigma_mps * sim.normal();
+      tr.m = cfg.flow_prior_mps + cfg.flow_prior_sigma_mps * sim.normal();
+      tr.h1 = cfg.pulse_prior_sigma_mps * sim.normal();
+      tr.h2 = cfg.pulse_prior_sigma_mps * sim.normal();
+    }
+    auto est = std::make_unique<EkfStateEstimator>(cfg);
+    est->reset(sim.capture());
+    AxisVector u = testing::test_gradient(0.0);
+    for (int k = 1; k <= kCycles; ++k) {
+      testing::run_cycle(sim, *est, u);
+      u = testing::test_gradient(to_seconds(sim.now_ns()));
+    }
+    for (int a = 0; a < kAxes; ++a) {
+      const auto& tr = sim.truth()[static_cast<std::size_t>(a)];
+      AxisStateVector truth;
+      truth << tr.s.position_m, tr.s.velocity_mps, tr.m, tr.h1, tr.h2;
+      const AxisStateVector e = est->axis_state(a) - truth;
+      nees_sum += e.dot(est->axis_covariance(a).ldlt().solve(e));
+    }
+  }
+  const double n = kRuns * kAxes;
+  const double dof = n * kAxisStates;
+  const double lo = chi2_quantile(dof, -1.96) / n;
+  const double hi = chi2_quantile(dof, 1.96) / n;
+  const double avg = nees_sum / n;
+  std::printf("average NEES %.3f over %d samples (95 %% bounds [%.3f, %.3f], expected %d)\n", avg,
+              static_cast<int>(n), lo, hi, kAxisStates);
+  EXPECT_GT(avg, lo);
+  EXPECT_LT(avg, hi);
+}
+
+}  // namespace
+}  // namespace ema::control::estimation
