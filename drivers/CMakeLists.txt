@@ -6,11 +6,20 @@ add_library(ema_can_protocol STATIC
   can/bus_load.cpp
   can/candump.cpp
   can/can_link_config.cpp
+  can/driver_supervisor.cpp
   can/e2e.cpp
   can/protocol.cpp
+  can/setpoint_packer.cpp
 )
 target_include_directories(ema_can_protocol PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ema_can_protocol PUBLIC ema_hal Eigen3::Eigen PRIVATE ema_warnings)
+
+# SocketCAN (Linux headers): the raw socket and the hal::CoilOutput / hal::DriverMonitor over it.
+add_library(ema_can_socket STATIC
+  can/can_coil_bus.cpp
+  can/socketcan.cpp
+)
+target_link_libraries(ema_can_socket PUBLIC ema_can_protocol PRIVATE ema_warnings)
 
 # Prints the worst-case bus-load table quoted in docs/can-protocol.md and the README.
 add_executable(ema-busload tools/busload_main.cpp)

@@ -68,7 +68,8 @@ const char* to_string(E2eStatus s);
 /// counter: the next consecutive frame is kOk again. Pure and allocation-free.
 class E2eReceiver {
  public:
-  explicit E2eReceiver(std::uint8_t max_delta_counter = 1) : max_delta_(max_delta_counter) {}
+  E2eReceiver() = default;
+  explicit E2eReceiver(std::uint8_t max_delta_counter) : max_delta_(max_delta_counter) {}
 
   /// Checks one received frame given its CRC verdict and its counter.
   E2eStatus check(bool crc_ok, std::uint8_t counter);
@@ -80,7 +81,7 @@ class E2eReceiver {
   std::uint64_t lost_frames() const { return lost_; }  ///< frames skipped inside accepted deltas
 
  private:
-  std::uint8_t max_delta_;
+  std::uint8_t max_delta_ = 1;
   std::uint8_t missed_cycles_ = 0;
   bool has_last_ = false;
   std::uint8_t last_counter_ = 0;

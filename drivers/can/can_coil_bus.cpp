@@ -1,0 +1,152 @@
+#include "drivers/can/can_coil_bus.hpp"
+
+#include <cmath>
+#include <utility>
+
+namespace ema::drivers::can {
+
+namespace {
+constexpr std::int64_t kLinkCheckPeriodNs = 100'000'000;  // interface flags are read every 100 ms
+constexpr int kMaxFramesPerPoll = 256;  // bounds poll() even on a flooded bus; the rest waits a cycle
+}  // namespace
+
+std::vector<IdFilter> receive_filters(const CanLinkConfig& config) {
+  std::vector<IdFilter> f;
+  for (const std::uint8_t n : config.node_ids) {
+    f.push_back({heartbeat_id(n), 0x7FF});
+    f.push_back({status_id(n), 0x7FF});
+    f.push_back({emcy_id(n), 0x7FF});
+  }
+  return f;
+}
+
+CanCoilBus::CreateResult CanCoilBus::create(const CanLinkConfig& config) {
+  CreateResult r;
+  if (auto e = config.validate()) {
+    r.error = *e;
+    return r;
+  }
+  CanSocketOptions o;
+  o.interface_name = config.interface_name;
+  o.fd = config.fd;
+  o.filters = receive_filters(config);
+  o.rx_buffer_bytes = config.rx_buffer_bytes;
+  auto opened = CanSocket::open(o);
+  if (!opened.socket) {
+    r.error = opened.error;
+    return r;
+  }
+  r.bus.reset(new CanCoilBus(config, std::move(*opened.socket)));
+  r.bus->start_nodes();
+  return r;
+}
+
+CanCoilBus::CanCoilBus(const CanLinkConfig& config, CanSocket socket)
+    : packer_(config),
+      supervisor_(config),
+      socket_(std::move(socket)),
+      controller_node_id_(config.controller_node_id),
+      controller_heartbeat_period_ns_(std::llround(config.controller_heartbeat_period_s * 1e9)) {
+  for (std::size_t i = 0; i < config.node_ids.size() && i < node_ids_.size(); ++i) node_ids_[i] = config.node_ids[i];
+}
+
+hal::WriteResult CanCoilBus::note(SendStatus s) {
+  switch (s) {
+    case SendStatus::kOk:
+      interface_down_ = false;
+      return hal::WriteResult::kOk;
+    case SendStatus::kQueueFull:
+      ++supervisor_.report().tx_queue_full;
+      return supervisor_.report().bus_off ? hal::WriteResult::kBusOff : hal::WriteResult::kQueueFull;
+    case SendStatus::kInterfaceDown:
+      interface_down_ = true;
+      return hal::WriteResult::kInterfaceDown;
+    case SendStatus::kError:
+      return hal::WriteResult::kError;
+  }
+  return hal::WriteResult::kError;
+}
+
+hal::WriteResult CanCoilBus::send_cycle(const CycleFrames& frames) {
+  hal::WriteResult worst = hal::WriteResult::kOk;
+  for (int i = 0; i < frames.count; ++i) {
+    const hal::WriteResult r = note(socket_.send(frames.frames[static_cast<std::size_t>(i)]));
+    if (r == hal::WriteResult::kInterfaceDown) return r;  // nothing else will get through this cycle
+    if (r != hal::WriteResult::kOk) worst = r;
+  }
+  return worst;
+}
+
+hal::WriteResult CanCoilBus::write_currents(const control::CoilVector& current_a) {
+  const std::uint64_t clamped_before = packer_.clamped();
+  if (!packer_.pack(current_a, cycle_)) {
+    ++tx_.rejected_inputs;
+    return hal::WriteResult::kError;
+  }
+  tx_.clamped_currents += packer_.clamped() - clamped_before;
+  ++tx_.cycles;
+  controller_state_ = NodeState::kOperational;
+  return send_cycle(cycle_);
+}
+
+hal::WriteResult CanCoilBus::write_safe_state() {
+  packer_.pack_zero(cycle_);
+  controller_state_ = NodeState::kStopped;
+  const hal::WriteResult zero = send_cycle(cycle_);
+  const hal::WriteResult stop = send_nmt(NmtCommand::kStop, kNmtAllNodes);
+  return zero != hal::WriteResult::kOk ? zero : stop;
+}
+
+hal::WriteResult CanCoilBus::send_nmt(NmtCommand command, std::uint8_t node_id) {
+  ++tx_.nmt_commands;
+  return note(socket_.send(encode(Nmt{command, node_id})));
+}
+
+hal::WriteResult CanCoilBus::start_nodes() { return send_nmt(NmtCommand::kStart, kNmtAllNodes); }
+
+void CanCoilBus::request_reset() {
+  supervisor_.expect_restart();
+  send_nmt(NmtCommand::kResetNode, kNmtAllNodes);
+}
+
+const hal::DriverReport& CanCoilBus::poll(std::int64_t now_ns) {
+  Received in;
+  for (int i = 0; i < kMaxFramesPerPoll; ++i) {
+    const RecvStatus s = socket_.receive(in);
+    if (s == RecvStatus::kEmpty) break;
+    if (s == RecvStatus::kInterfaceDown) {
+      interface_down_ = true;
+      break;
+    }
+    if (s == RecvStatus::kError) break;
+    if (s == RecvStatus::kBusEvent) {
+      supervisor_.on_bus_event(in.bus_event);
+    } else if (s == RecvStatus::kForeignFrame) {
+      supervisor_.on_foreign_frame();
+    } else {
+      // Supervision runs on the caller's clock: the kernel stamp is CLOCK_REALTIME, the loop's is not.
+      last_kernel_rx_ns_ = in.kernel_timestamp_ns;
+      supervisor_.on_frame(in.frame, now_ns);
+    }
+  }
+  if (now_ns >= next_link_check_ns_) {
+    next_link_check_ns_ = now_ns + kLinkCheckPeriodNs;
+    if (!socket_.interface_up()) interface_down_ = true;
+  }
+  if (now_ns >= next_controller_heartbeat_ns_) {
+    next_controller_heartbeat_ns_ = now_ns + controller_heartbeat_period_ns_;
+    const Heartbeat hb{controller_node_id_, controller_state_, 0, controller_heartbeat_counter_};
+    controller_heartbeat_counter_ = e2e_next_counter(controller_heartbeat_counter_);
+    ++tx_.controller_heartbeats;
+    note(socket_.send(encode(hb)));
+  }
+  const std::uint32_t to_start = supervisor_.take_nodes_to_start();
+  for (std::size_t i = 0; i < node_ids_.size(); ++i) {
+    if ((to_start & (1U << i)) != 0) send_nmt(NmtCommand::kStart, node_ids_[i]);
+  }
+  hal::DriverReport& report = supervisor_.report();
+  report.interface_down = interface_down_;
+  return supervisor_.update(now_ns);
+}
+
+}  // namespace ema::drivers::can

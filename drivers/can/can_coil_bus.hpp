@@ -1,0 +1,92 @@
+// The coil link over SocketCAN: hal::CoilOutput (setpoints + SYNC every cycle) and hal::DriverMonitor
+// (heartbeats, status, emergencies, E2E rejections and bus state of every driver node).
+#pragma once
+
+#include "drivers/can/can_link_config.hpp"
+#include "drivers/can/driver_supervisor.hpp"
+#include "drivers/can/setpoint_packer.hpp"
+#include "drivers/can/socketcan.hpp"
+#include "hal/coil_bus.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace ema::drivers::can {
+
+/// Transmit-side counters (the receive side is DriverSupervisor::counters(), the socket's own are
+/// CanSocket::counters()).
+struct TxCounters {
+  std::uint64_t cycles = 0;            ///< write_currents() calls that sent a cycle
+  std::uint64_t rejected_inputs = 0;   ///< write_currents() calls with a non-finite or mis-sized vector
+  std::uint64_t clamped_currents = 0;  ///< currents saturated to the 12-bit range
+  std::uint64_t controller_heartbeats = 0;
+  std::uint64_t nmt_commands = 0;
+};
+
+class CanCoilBus final : public hal::CoilOutput, public hal::DriverMonitor {
+ public:
+  struct CreateResult {
+    std::unique_ptr<CanCoilBus> bus;
+    std::string error;  ///< empty on success; names the field or the interface otherwise
+  };
+
+  /// Validates config, opens the socket with filters for the configured nodes' identifiers and sends
+  /// NMT start to every node. Start-up only (allocates).
+  static CreateResult create(const CanLinkConfig& config);
+
+  int coil_count() const override { return packer_.coil_count(); }
+
+  /// Sends this cycle's setpoint frames and the SYNC. A non-finite or mis-sized vector sends nothing and
+  /// returns kError (the drivers' watchdog then de-energizes the coils). Returns kInterfaceDown, kBusOff
+  /// or kQueueFull when a frame could not be sent. Called every cycle from the real-time thread; does not
+  /// block or allocate.
+  hal::WriteResult write_currents(const control::CoilVector& current_a) override;
+
+  /// Sends zero setpoints with a SYNC, then NMT stop to every node. Does not block or allocate.
+  hal::WriteResult write_safe_state() override;
+
+  /// Drains every received frame, sends the controller heartbeat when due and NMT start to nodes that
+  /// booted after request_reset(), and re-evaluates heartbeat timeouts. Called every cycle from the
+  /// real-time thread; does not block or allocate.
+  const hal::DriverReport& poll(std::int64_t now_ns) override;
+
+  /// NMT reset of every node; nodes are started again when their boot-up heartbeat arrives.
+  void request_reset() override;
+
+  /// NMT start of every node (sent once by create()). Does not block or allocate.
+  hal::WriteResult start_nodes();
+
+  const TxCounters& tx_counters() const { return tx_; }
+  const DriverSupervisor& supervisor() const { return supervisor_; }
+  const CanSocket& socket() const { return socket_; }
+  /// [ns] kernel (CLOCK_REALTIME) receive time of the newest frame, for latency diagnostics.
+  std::int64_t last_kernel_rx_ns() const { return last_kernel_rx_ns_; }
+
+ private:
+  CanCoilBus(const CanLinkConfig& config, CanSocket socket);
+
+  hal::WriteResult send_cycle(const CycleFrames& frames);
+  hal::WriteResult send_nmt(NmtCommand command, std::uint8_t node_id);
+  hal::WriteResult note(SendStatus s);
+
+  SetpointPacker packer_;
+  DriverSupervisor supervisor_;
+  CanSocket socket_;
+  CycleFrames cycle_{};
+  std::array<std::uint8_t, hal::kMaxDriverNodes> node_ids_{};
+  std::uint8_t controller_node_id_;
+  std::int64_t controller_heartbeat_period_ns_;
+  std::int64_t next_controller_heartbeat_ns_ = 0;
+  std::uint8_t controller_heartbeat_counter_ = 0;
+  NodeState controller_state_ = NodeState::kOperational;
+  std::int64_t last_kernel_rx_ns_ = 0;
+  std::int64_t next_link_check_ns_ = 0;
+  bool interface_down_ = false;
+  TxCounters tx_{};
+};
+
+/// The receive filters for a configuration: heartbeat, status and emergency of every configured node.
+std::vector<IdFilter> receive_filters(const CanLinkConfig& config);
+
+}  // namespace ema::drivers::can

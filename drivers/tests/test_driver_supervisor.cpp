@@ -1,0 +1,162 @@
+// Receive-side supervision: heartbeats, status, emergencies, rejections and bus state.
+#include "drivers/can/driver_supervisor.hpp"
+
+#include <gtest/gtest.h>
+
+namespace ema::drivers::can {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+CanLinkConfig two_nodes() {
+  CanLinkConfig c;
+  c.node_ids = {3, 4};
+  c.coils = {{3, 0}, {3, 1}, {4, 0}};
+  return c;  // heartbeat 100 ms x 3 = 300 ms consumer timeout
+}
+
+Frame heartbeat(std::uint8_t node, std::uint8_t counter, NodeState s = NodeState::kOperational) {
+  return encode(Heartbeat{node, s, 0, counter});
+}
+
+TEST(drivers_DriverSupervisor, NodeIsUnhealthyBeforeItsFirstHeartbeat) {
+  DriverSupervisor sup(two_nodes());
+  const auto& r = sup.update(0);
+  EXPECT_EQ(r.node_count, 2);
+  EXPECT_EQ(r.nodes[0].node_id, 3);
+  EXPECT_FALSE(r.nodes[0].heartbeat_ok);
+  EXPECT_FALSE(r.all_healthy());
+}
+
+TEST(drivers_DriverSupervisor, HeartbeatsOfEveryNodeMakeTheLinkHealthy) {
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(heartbeat(3, 0), 10 * kMs);
+  sup.on_frame(heartbeat(4, 0), 10 * kMs);
+  const auto& r = sup.update(20 * kMs);
+  EXPECT_TRUE(r.all_healthy());
+  EXPECT_EQ(r.nodes[1].state, static_cast<std::uint8_t>(NodeState::kOperational));
+  EXPECT_EQ(r.nodes[1].last_heartbeat_ns, 10 * kMs);
+}
+
+TEST(drivers_DriverSupervisor, HeartbeatTimesOutAfterThreeProducerPeriods) {
+  // Consumer timeout = 3 x 100 ms = 300 ms after the last heartbeat.
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(heartbeat(3, 0), 0);
+  EXPECT_TRUE(sup.update(300 * kMs).nodes[0].heartbeat_ok);
+  EXPECT_FALSE(sup.update(300 * kMs + 1).nodes[0].heartbeat_ok);
+}
+
+TEST(drivers_DriverSupervisor, StatusIsAppliedPerChannelWithItsScale) {
+  // 1234 counts x 0.01 A = 12.34 A; 200 x 0.25 V = 50 V.
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(encode(Status{4, 0, 1234, 41, 0, 200, 0}), 5 * kMs);
+  const ChannelTelemetry& t = sup.channel(1, 0);
+  EXPECT_TRUE(t.valid);
+  EXPECT_DOUBLE_EQ(t.current_a, 12.34);
+  EXPECT_EQ(t.temperature_c, 41);
+  EXPECT_DOUBLE_EQ(t.supply_v, 50.0);
+  EXPECT_EQ(t.received_ns, 5 * kMs);
+}
+
+TEST(drivers_DriverSupervisor, CorruptedFrameIsCountedAndNotApplied) {
+  DriverSupervisor sup(two_nodes());
+  Frame f = encode(Status{4, 0, 1234, 41, 0, 200, 0});
+  f.data[0] ^= 0x80;
+  sup.on_frame(f, 0);
+  EXPECT_FALSE(sup.channel(1, 0).valid);
+  EXPECT_EQ(sup.report().e2e_rejected, 1U);
+  EXPECT_EQ(sup.counters().e2e_wrong_crc, 1U);
+}
+
+TEST(drivers_DriverSupervisor, RepeatedHeartbeatIsRejected) {
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(heartbeat(3, 5), 0);
+  sup.on_frame(heartbeat(3, 5), 50 * kMs);
+  EXPECT_EQ(sup.counters().e2e_repeated, 1U);
+  EXPECT_EQ(sup.report().nodes[0].last_heartbeat_ns, 0);  // the repeat did not refresh liveness
+}
+
+TEST(drivers_DriverSupervisor, CounterJumpIsWrongSequence) {
+  // Default max delta 2: 5 -> 9 is a jump of 4.
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(heartbeat(3, 5), 0);
+  sup.on_frame(heartbeat(3, 9), 0);
+  EXPECT_EQ(sup.counters().e2e_wrong_sequence, 1U);
+  EXPECT_EQ(sup.report().e2e_rejected, 1U);
+}
+
+TEST(drivers_DriverSupervisor, UnconfiguredNodeAndControllerTrafficAreUnknown) {
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(heartbeat(9, 0), 0);
+  sup.on_frame(encode(Sync{0}), 0);
+  sup.on_frame(Frame{0x123, 0, false, {}}, 0);
+  EXPECT_EQ(sup.report().rx_unknown, 3U);
+  EXPECT_EQ(sup.counters().unknown_id, 3U);
+}
+
+TEST(drivers_DriverSupervisor, WrongLengthIsCountedAsUnknown) {
+  DriverSupervisor sup(two_nodes());
+  Frame f = heartbeat(3, 0);
+  f.len = 1;
+  sup.on_frame(f, 0);
+  EXPECT_EQ(sup.report().rx_unknown, 1U);
+  EXPECT_EQ(sup.counters().wrong_length, 1U);
+}
+
+TEST(drivers_DriverSupervisor, EmergencyIsLatchedUntilAnErrorReset) {
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(heartbeat(3, 0), 0);
+  sup.on_frame(heartbeat(4, 0), 0);
+  sup.on_frame(encode(Emcy{4, emcy_code::kOverTemperature, error_register::kTemperature, 0, 95, 0}), 0);
+  const auto& r = sup.update(1);
+  EXPECT_TRUE(r.nodes[1].emergency);
+  EXPECT_EQ(r.nodes[1].emergency_code, emcy_code::kOverTemperature);
+  EXPECT_FALSE(r.all_healthy());
+  sup.on_frame(encode(Emcy{4, emcy_code::kNoError, 0, kEmcyWholeNode, 0, 1}), 0);
+  EXPECT_FALSE(sup.update(2).nodes[1].emergency);
+}
+
+TEST(drivers_DriverSupervisor, BusOffUntilRestarted) {
+  DriverSupervisor sup(two_nodes());
+  BusEvent off;
+  off.bus_off = true;
+  sup.on_bus_event(off);
+  EXPECT_TRUE(sup.report().bus_off);
+  BusEvent restarted;
+  restarted.restarted = true;
+  sup.on_bus_event(restarted);
+  EXPECT_FALSE(sup.report().bus_off);
+}
+
+TEST(drivers_DriverSupervisor, ErrorPassiveUntilBackToActive) {
+  DriverSupervisor sup(two_nodes());
+  BusEvent passive;
+  passive.error_passive = true;
+  sup.on_bus_event(passive);
+  EXPECT_TRUE(sup.report().error_passive);
+  BusEvent active;
+  active.back_to_active = true;
+  sup.on_bus_event(active);
+  EXPECT_FALSE(sup.report().error_passive);
+}
+
+TEST(drivers_DriverSupervisor, BootUpAfterRequestedResetAsksForStart) {
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(heartbeat(4, 7), 0);
+  sup.expect_restart();
+  // The rebooted node starts its counter again at 0: accepted because boot-up resets the receiver.
+  sup.on_frame(heartbeat(4, 0, NodeState::kBootUp), 1);
+  EXPECT_EQ(sup.take_nodes_to_start(), 1U << 1);
+  EXPECT_EQ(sup.take_nodes_to_start(), 0U);
+  EXPECT_EQ(sup.report().e2e_rejected, 0U);
+}
+
+TEST(drivers_DriverSupervisor, UnexpectedBootUpIsReportedButNotStarted) {
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(heartbeat(3, 0, NodeState::kBootUp), 0);
+  EXPECT_EQ(sup.take_nodes_to_start(), 0U);
+  EXPECT_EQ(sup.report().nodes[0].state, static_cast<std::uint8_t>(NodeState::kBootUp));
+}
+
+}  // namespace
+}  // namespace ema::drivers::can

@@ -1,0 +1,294 @@
+// The SocketCAN socket and CanCoilBus on a real vcan0 (run through scripts/vcan-run, as root inside
+// User-Mode Linux when the host kernel has no CAN).
+#include "drivers/can/can_coil_bus.hpp"
+#include "drivers/can/socketcan.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <string>
+#include <thread>
+
+namespace ema::drivers::can {
+namespace {
+
+constexpr const char* kIf = "vcan0";
+constexpr std::int64_t kMs = 1'000'000;
+
+CanSocket open_or_die(const CanSocketOptions& o) {
+  auto r = CanSocket::open(o);
+  if (!r.socket) {
+    ADD_FAILURE() << r.error;
+    std::abort();
+  }
+  return std::move(*r.socket);
+}
+
+CanSocketOptions options(bool fd = false) {
+  CanSocketOptions o;
+  o.interface_name = kIf;
+  o.fd = fd;
+  return o;
+}
+
+// Waits up to 1 s for one data frame.
+bool receive_frame(CanSocket& s, Received& out) {
+  for (int i = 0; i < 1000; ++i) {
+    const RecvStatus st = s.receive(out);
+    if (st == RecvStatus::kFrame) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return false;
+}
+
+bool ip(const std::string& args) { return std::system(("ip link set " + std::string(kIf) + " " + args).c_str()) == 0; }
+
+std::int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+CanLinkConfig link_config() {
+  CanLinkConfig c;
+  c.interface_name = kIf;
+  c.node_ids = {1, 2};
+  c.coils = {{1, 0}, {1, 1}, {2, 0}, {2, 1}};
+  return c;
+}
+
+TEST(drivers_SocketCan, MissingInterfaceIsNamedInTheError) {
+  CanSocketOptions o = options();
+  o.interface_name = "vcan9";
+  const auto r = CanSocket::open(o);
+  EXPECT_FALSE(r.socket.has_value());
+  EXPECT_NE(r.error.find("'vcan9' does not exist"), std::string::npos) << r.error;
+}
+
+TEST(drivers_SocketCan, OpensAndClosesWithoutLeakingDescriptors) {
+  int first = -1;
+  for (int i = 0; i < 200; ++i) {
+    CanSocket s = open_or_die(options());
+    if (i == 0) first = s.native_handle();
+    EXPECT_EQ(s.native_handle(), first);  // the same descriptor number comes back every time
+  }
+}
+
+TEST(drivers_SocketCan, ReceiveBufferIsReadBackFromTheKernel) {
+  // The kernel doubles the requested SO_RCVBUF for its bookkeeping; as root SO_RCVBUFFORCE is not
+  // clamped by rmem_max, unprivileged it is.
+  CanSocketOptions o = options();
+  o.rx_buffer_bytes = 1 << 20;
+  CanSocket s = open_or_die(o);
+  EXPECT_GT(s.rx_buffer_bytes(), 0);
+  if (geteuid() == 0) {
+    EXPECT_EQ(s.rx_buffer_bytes(), 2 << 20);
+  }
+}
+
+TEST(drivers_SocketCan, FrameSentOnOneSocketArrivesOnAnotherWithAKernelTimestamp) {
+  CanSocket rx = open_or_die(options());
+  CanSocket tx = open_or_die(options());
+  const Frame sent = encode(Status{2, 1, -300, 35, 0, 190, 4});
+  const std::int64_t before = realtime_ns();
+  ASSERT_EQ(tx.send(sent), SendStatus::kOk);
+  Received got;
+  ASSERT_TRUE(receive_frame(rx, got));
+  EXPECT_EQ(got.frame.id, sent.id);
+  EXPECT_EQ(got.frame.len, sent.len);
+  EXPECT_EQ(got.frame.data, sent.data);
+  EXPECT_GE(got.kernel_timestamp_ns, before - 1000 * kMs);
+  EXPECT_LE(got.kernel_timestamp_ns, realtime_ns() + 1000 * kMs);
+  EXPECT_TRUE(decode_status(got.frame).ok());
+}
+
+TEST(drivers_SocketCan, FiltersDeliverOnlyTheConfiguredIdentifiers) {
+  CanSocketOptions o = options();
+  o.filters = {{heartbeat_id(1), 0x7FF}};
+  CanSocket rx = open_or_die(o);
+  CanSocket tx = open_or_die(options());
+  ASSERT_EQ(tx.send(encode(Heartbeat{2, NodeState::kOperational, 0, 0})), SendStatus::kOk);
+  ASSERT_EQ(tx.send(encode(Heartbeat{1, NodeState::kOperational, 0, 0})), SendStatus::kOk);
+  Received got;
+  ASSERT_TRUE(receive_frame(rx, got));
+  EXPECT_EQ(got.frame.id, heartbeat_id(1));
+  EXPECT_EQ(rx.receive(got), RecvStatus::kEmpty);
+}
+
+TEST(drivers_SocketCan, ReceiveNeverBlocksOnAnEmptySocket) {
+  CanSocket rx = open_or_die(options());
+  Received got;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(rx.receive(got), RecvStatus::kEmpty);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(50));
+}
+
+TEST(drivers_SocketCan, CanFdFrameRoundTrips) {
+  // vcan has the CAN FD MTU (72) by default.
+  CanSocket rx = open_or_die(options(true));
+  CanSocket tx = open_or_die(options(true));
+  SetpointFd m;
+  m.current_counts[15] = -2047;
+  ASSERT_EQ(tx.send(encode(m)), SendStatus::kOk);
+  Received got;
+  ASSERT_TRUE(receive_frame(rx, got));
+  EXPECT_TRUE(got.frame.fd);
+  const auto d = decode_setpoint_fd(got.frame);
+  ASSERT_TRUE(d.ok()) << to_string(d.error);
+  EXPECT_EQ(d.message.current_counts[15], -2047);
+}
+
+TEST(drivers_SocketCan, CanFdOnAClassicOnlyInterfaceIsRefused) {
+  ASSERT_TRUE(ip("down") && ip("mtu 16") && ip("up"));
+  const auto r = CanSocket::open(options(true));
+  EXPECT_TRUE(ip("down") && ip("mtu 72") && ip("up"));
+  EXPECT_FALSE(r.socket.has_value());
+  EXPECT_NE(r.error.find("'vcan0' is not CAN FD capable"), std::string::npos) << r.error;
+}
+
+TEST(drivers_SocketCan, BurstOfWritesNeverBlocksAndEveryFrameIsAccounted) {
+  // vcan has no queue (qdisc noqueue, its xmit never reports busy), so ENOBUFS cannot be provoked on
+  // it; what can be checked is that a burst never blocks and that every write is either sent or
+  // counted as queue-full.
+  CanSocket tx = open_or_die(options());
+  const Frame f = encode(Sync{1});
+  const auto t0 = std::chrono::steady_clock::now();
+  constexpr int kBurst = 20000;
+  for (int i = 0; i < kBurst; ++i) tx.send(f);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  EXPECT_EQ(tx.counters().tx_frames + tx.counters().tx_queue_full, static_cast<std::uint64_t>(kBurst));
+}
+
+TEST(drivers_SocketCan, InterfaceDownMidRunIsReportedAndRecovers) {
+  CanSocket tx = open_or_die(options());
+  ASSERT_TRUE(ip("down"));
+  const SendStatus while_down = tx.send(encode(Sync{0}));
+  const bool up_while_down = tx.interface_up();
+  ASSERT_TRUE(ip("up"));
+  EXPECT_EQ(while_down, SendStatus::kInterfaceDown);
+  EXPECT_FALSE(up_while_down);
+  EXPECT_EQ(tx.send(encode(Sync{0})), SendStatus::kOk);
+}
+
+TEST(drivers_SocketCan, InterfaceNotUpAtOpenIsRefused) {
+  ASSERT_TRUE(ip("down"));
+  const auto r = CanSocket::open(options());
+  ASSERT_TRUE(ip("up"));
+  EXPECT_NE(r.error.find("'vcan0' is down"), std::string::npos) << r.error;
+}
+
+// ---- CanCoilBus against a node played by a raw socket --------------------------------------------
+
+TEST(drivers_CanCoilBus, StartupSendsNmtStartToAllNodes) {
+  CanSocket node = open_or_die(options());
+  auto created = CanCoilBus::create(link_config());
+  ASSERT_TRUE(created.bus) << created.error;
+  Received got;
+  ASSERT_TRUE(receive_frame(node, got));
+  const auto nmt = decode_nmt(got.frame);
+  ASSERT_TRUE(nmt.ok());
+  EXPECT_EQ(nmt.message.command, NmtCommand::kStart);
+  EXPECT_EQ(nmt.message.node_id, kNmtAllNodes);
+}
+
+TEST(drivers_CanCoilBus, WriteCurrentsSendsSetpointsThenSync) {
+  auto created = CanCoilBus::create(link_config());
+  ASSERT_TRUE(created.bus) << created.error;
+  CanSocket node = open_or_die(options());  // opened after the NMT start
+  control::CoilVector i(4);
+  i << 1.0, -2.5, 0.0, 20.0;  // 100, -250, 0, 2000 counts at 0.01 A
+  ASSERT_EQ(created.bus->write_currents(i), hal::WriteResult::kOk);
+  Received got;
+  ASSERT_TRUE(receive_frame(node, got));
+  const auto sp = decode_setpoint_group(got.frame);
+  ASSERT_TRUE(sp.ok()) << to_string(sp.error);
+  EXPECT_EQ(sp.message.current_counts, (std::array<std::int16_t, 4>{100, -250, 0, 2000}));
+  ASSERT_TRUE(receive_frame(node, got));
+  EXPECT_EQ(decode_sync(got.frame).message.counter, sp.message.counter);
+}
+
+TEST(drivers_CanCoilBus, PollTracksHeartbeatsStatusAndRejections) {
+  auto created = CanCoilBus::create(link_config());
+  ASSERT_TRUE(created.bus) << created.error;
+  CanCoilBus& bus = *created.bus;
+  CanSocket node = open_or_die(options());
+  ASSERT_EQ(node.send(encode(Heartbeat{1, NodeState::kOperational, 0, 0})), SendStatus::kOk);
+  ASSERT_EQ(node.send(encode(Heartbeat{2, NodeState::kOperational, 0, 0})), SendStatus::kOk);
+  ASSERT_EQ(node.send(encode(Status{2, 1, 1999, 40, 0, 192, 0})), SendStatus::kOk);
+  Frame bad = encode(Status{1, 0, 5, 40, 0, 192, 0});
+  bad.data[0] ^= 0x10;
+  ASSERT_EQ(node.send(bad), SendStatus::kOk);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const hal::DriverReport& r = bus.poll(1000 * kMs);
+  EXPECT_TRUE(r.all_healthy());
+  EXPECT_EQ(r.e2e_rejected, 1U);
+  EXPECT_DOUBLE_EQ(bus.supervisor().channel(1, 1).current_a, 19.99);
+  EXPECT_FALSE(bus.supervisor().channel(0, 0).valid);
+  // No heartbeat for more than 3 x 100 ms.
+  EXPECT_FALSE(bus.poll(1301 * kMs + 1).all_healthy());
+}
+
+TEST(drivers_CanCoilBus, PollSendsTheControllerHeartbeatAtItsPeriod) {
+  auto created = CanCoilBus::create(link_config());
+  ASSERT_TRUE(created.bus) << created.error;
+  CanSocketOptions o = options();
+  o.filters = {{heartbeat_id(0x7F), 0x7FF}};
+  CanSocket node = open_or_die(o);
+  CanCoilBus& bus = *created.bus;
+  bus.poll(0);
+  bus.poll(50 * kMs);   // not due
+  bus.poll(100 * kMs);  // due
+  Received got;
+  ASSERT_TRUE(receive_frame(node, got));
+  const auto hb = decode_heartbeat(got.frame);
+  ASSERT_TRUE(hb.ok());
+  EXPECT_EQ(hb.message.counter, 0);
+  ASSERT_TRUE(receive_frame(node, got));
+  EXPECT_EQ(decode_heartbeat(got.frame).message.counter, 1);
+  EXPECT_EQ(node.receive(got), RecvStatus::kEmpty);
+  EXPECT_EQ(bus.tx_counters().controller_heartbeats, 2U);
+}
+
+TEST(drivers_CanCoilBus, SafeStateSendsZeroSetpointsThenNmtStop) {
+  auto created = CanCoilBus::create(link_config());
+  ASSERT_TRUE(created.bus) << created.error;
+  CanSocket node = open_or_die(options());
+  ASSERT_EQ(created.bus->write_safe_state(), hal::WriteResult::kOk);
+  Received got;
+  ASSERT_TRUE(receive_frame(node, got));
+  EXPECT_EQ(decode_setpoint_group(got.frame).message.current_counts, (std::array<std::int16_t, 4>{}));
+  ASSERT_TRUE(receive_frame(node, got));
+  EXPECT_TRUE(decode_sync(got.frame).ok());
+  ASSERT_TRUE(receive_frame(node, got));
+  EXPECT_EQ(decode_nmt(got.frame).message.command, NmtCommand::kStop);
+}
+
+TEST(drivers_CanCoilBus, InterfaceDownMidRunIsReportedWithoutCrashing) {
+  auto created = CanCoilBus::create(link_config());
+  ASSERT_TRUE(created.bus) << created.error;
+  CanCoilBus& bus = *created.bus;
+  control::CoilVector i = control::CoilVector::Zero(4);
+  ASSERT_TRUE(ip("down"));
+  const hal::WriteResult w = bus.write_currents(i);
+  const bool down_reported = bus.poll(0).interface_down;
+  ASSERT_TRUE(ip("up"));
+  EXPECT_EQ(w, hal::WriteResult::kInterfaceDown);
+  EXPECT_TRUE(down_reported);
+  EXPECT_EQ(bus.write_currents(i), hal::WriteResult::kOk);
+  EXPECT_FALSE(bus.poll(200 * kMs).interface_down);
+}
+
+TEST(drivers_CanCoilBus, InvalidConfigurationIsRefusedBeforeOpening) {
+  CanLinkConfig c = link_config();
+  c.coils[0].channel = 16;
+  const auto created = CanCoilBus::create(c);
+  EXPECT_FALSE(created.bus);
+  EXPECT_EQ(created.error, "can link: coils[0].channel = 16 is outside the allowed range [0, 15]");
+}
+
+}  // namespace
+}  // namespace ema::drivers::can
