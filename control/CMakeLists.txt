@@ -8,6 +8,9 @@ add_library(ema_control STATIC
 )
 target_include_directories(ema_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ema_control PUBLIC Eigen3::Eigen PRIVATE ema_warnings)
+# Lets tests forbid Eigen heap allocation at run time (Eigen::internal::set_is_malloc_allowed); defined for
+# every user of the library so all translation units agree. The check costs nothing on the allocation-free path.
+target_compile_definitions(ema_control PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 
 add_subdirectory(estimation)
 

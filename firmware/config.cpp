@@ -39,9 +39,10 @@ void read_tuning(Section s, ControllerConfig& c, const ConfigOverrides& o) {
   c.gains = control::derive_gains(c.tuning);
   c.stability = control::check_stability(c.gains);
   if (!c.stability.stable && !allow_unstable)
-    s.fail("g1_s", "= " + num(c.tuning.g1_s) + ", tuning.g2_s = " + num(c.tuning.g2_s) + ", tuning.tau_s = " +
-                       num(c.tuning.tau_s) + ", integral_rule = \"" + rule + "\": " + c.stability.message +
-                       "; refused (set tuning.allow_unstable = true or pass --allow-unstable to run it anyway)");
+    s.fail("integral_rule", "= \"" + rule + "\" with tuning.g1_s = " + num(c.tuning.g1_s) + ", tuning.g2_s = " +
+                                num(c.tuning.g2_s) + ", tuning.tau_s = " + num(c.tuning.tau_s) + ": " +
+                                c.stability.message +
+                                "; refused (set tuning.allow_unstable = true or pass --allow-unstable to run it anyway)");
   s.finish();
 }
 

@@ -1,5 +1,6 @@
 #include "firmware/config_reader.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -7,10 +8,19 @@
 namespace ema::firmware {
 namespace {
 
+/// Shortest text that reads back as the same double (0.05, not 0.050000000000000003).
+std::string fmt(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 std::string show(const toml::node& n) {
   std::ostringstream os;
   if (const auto* s = n.as_string()) {
     os << '"' << s->get() << '"';
+  } else if (const auto* f = n.as_floating_point()) {
+    os << fmt(f->get());
   } else if (n.is_table()) {
     os << "a table";
   } else if (n.is_array()) {
@@ -21,11 +31,6 @@ std::string show(const toml::node& n) {
   return os.str();
 }
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 void merge_into(toml::table& base, toml::table&& over) {
   for (auto&& [k, v] : over) {

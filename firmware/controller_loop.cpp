@@ -79,6 +79,7 @@ void ControllerLoop::cycle() {
     record_.vhat_mps = est.velocity_mps;
     record_.vfhat_mps = est.flow_mps;
     record_.uraw_tpm = c.glc.request_tpm;
+    record_.v_outer_m = c.glc.outer_v_m;
     record_.u_tpm = applied_u_tpm_;
     record_.current_a.head(c.alloc.current_a.size()) = c.non_finite ? c.alloc.current_a * 0.0 : c.alloc.current_a;
     record_.saturated = c.saturated;

@@ -20,6 +20,7 @@ struct TelemetryRecord {
   control::AxisVector vfhat_mps = control::AxisVector::Zero();   ///< [m/s] flow estimate
   control::AxisVector u_tpm = control::AxisVector::Zero();       ///< [T/m] applied, after the cap
   control::AxisVector uraw_tpm = control::AxisVector::Zero();    ///< [T/m] requested, before the cap
+  control::AxisVector v_outer_m = control::AxisVector::Zero();   ///< [m] outer-loop v (eq. 22) the law linearised to
   control::CoilVector current_a = control::CoilVector::Zero(control::kMaxCoils);  ///< [A] setpoints
   bool saturated = false;        ///< the gradient cap or a current limit reduced this cycle's request
   bool authority_ok = true;      ///< holding the reference is feasible within the cap (DESIGN.md sec. 5)

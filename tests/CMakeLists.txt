@@ -1,0 +1,14 @@
+# tests/: cross-module, closed-loop and host-in-the-loop tests.
+ema_add_gtest(ema_closed_loop_tests
+  SOURCES closed_loop/test_exact_linearization.cpp closed_loop/test_tracking.cpp
+          closed_loop/test_scenarios.cpp closed_loop/test_tuning_refusal.cpp closed_loop/test_anti_windup.cpp
+  LIBS ema_firmware)
+target_compile_definitions(ema_closed_loop_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+target_include_directories(ema_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+ema_add_gtest(ema_config_tests
+  SOURCES config/test_config_errors.cpp
+  LIBS ema_firmware)
+target_compile_definitions(ema_config_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+                           EMA_CONTROLLER_EXE="$<TARGET_FILE:ema-controller>")
+add_dependencies(ema_config_tests ema-controller)

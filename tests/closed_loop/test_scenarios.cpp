@@ -1,0 +1,74 @@
+// Every shipped scenario: the cap holds at every cycle, and the paper-flow ones report lost authority.
+#include "closed_loop/sim_fixture.hpp"
+
+#include "control/gradient_cap.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace ema::testing {
+namespace {
+
+std::vector<std::string> shipped_scenarios() {
+  // Scenario files are the ones that are not shared bases (base.toml, axes_*.toml).
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(EMA_CONFIG_DIR)) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".toml" || name == "base.toml" || name.rfind("axes_", 0) == 0) continue;
+    out.push_back(name);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Scenarios, ThereAreSeedAndFeasibleScenariosIn1dAnd2d) {
+  const auto all = shipped_scenarios();
+  auto has = [&](const std::string& n) { return std::find(all.begin(), all.end(), n) != all.end(); };
+  EXPECT_TRUE(has("seed_constant_flow_1d.toml"));
+  EXPECT_TRUE(has("seed_eq30_1d.toml"));
+  EXPECT_TRUE(has("seed_eq29_1d.toml"));
+  EXPECT_TRUE(has("feasible_eq29_1d.toml"));
+  EXPECT_TRUE(has("feasible_eq29_2d.toml"));
+}
+
+TEST(Scenarios, AppliedGradientNeverExceedsTheCapAtAnyCycle) {
+  for (const std::string& name : shipped_scenarios()) {
+    const firmware::ControllerConfig cfg = shipped(name);
+    std::uint64_t cycles = 0;
+    double worst = 0.0;
+    firmware::run_simulation(cfg, [&](const firmware::SimSample& s) {
+      ++cycles;
+      worst = std::max(worst, s.record.u_tpm.norm());
+    });
+    EXPECT_GT(cycles, 0u) << name;
+    // The applied gradient is A i after the cap and current scaling; rounding in A A+ allows 1e-12.
+    EXPECT_LE(worst, cfg.cap_tpm * (1 + 1e-12)) << name;
+    EXPECT_LE(cfg.cap_tpm, control::kMaxGradientTPerM) << name;
+  }
+}
+
+TEST(Scenarios, PaperFlowScenariosReportLostAuthorityAndNeverClaimTracking) {
+  int seen = 0;
+  for (const std::string& name : shipped_scenarios()) {
+    if (name.rfind("seed_", 0) != 0) continue;
+    ++seen;
+    const firmware::RunSummary s = firmware::run_simulation(shipped(name));
+    EXPECT_TRUE(s.authority_lost) << name;
+    EXPECT_NE(s.verdict, "feasible") << name;
+    EXPECT_NE(s.verdict.find("authority lost"), std::string::npos) << name << ": " << s.verdict;
+  }
+  EXPECT_EQ(seen, 3);
+}
+
+TEST(Scenarios, FeasibleScenariosReportFeasible) {
+  for (const std::string& name : shipped_scenarios()) {
+    if (name.rfind("feasible_", 0) != 0) continue;
+    const firmware::RunSummary s = firmware::run_simulation(shipped(name));
+    EXPECT_FALSE(s.authority_lost) << name << ": " << s.verdict;
+    EXPECT_EQ(s.fault_flags, 0u) << name;
+  }
+}
+
+}  // namespace
+}  // namespace ema::testing
