@@ -4,6 +4,12 @@ add_library(ema_warnings INTERFACE)
 target_compile_options(ema_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual -Wcast-align
   -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough -Wmissing-declarations)
+# GCC 12 reports -Wrestrict inside libstdc++'s std::string concatenation at -O2 (GCC bug 105329), a false
+# positive in the library's inline code, not in ours.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(ema_warnings INTERFACE -Wno-restrict)
+endif()
 if(EMA_WERROR)
   target_compile_options(ema_warnings INTERFACE -Werror)
 endif()

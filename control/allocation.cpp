@@ -29,9 +29,9 @@ std::optional<std::string> Allocator::validate(const ActuationMatrix& a, const C
   }
   const Eigen::MatrixXd dense = a;
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(dense);
-  const Eigen::VectorXd s = svd.singularValues();
-  const double smax = s(0);
-  const double smin = s(s.size() - 1);
+  const Eigen::VectorXd& s = svd.singularValues();
+  const double smax = s.maxCoeff();
+  const double smin = s.minCoeff();
   if (a.rows() > a.cols() || !(smin > smax * 1e-12)) {
     std::snprintf(buf, sizeof buf,
                   "actuation matrix has rank below its %d axes (singular values %g .. %g T/m/A): some "

@@ -1,11 +1,14 @@
 # firmware/: the loop, configuration, wiring of HAL objects, the executables.
 add_library(ema_firmware STATIC
   config.cpp
+  can_config.cpp
   config_reader.cpp
   controller_loop.cpp
   csv_log.cpp
+  law_config.cpp
   run_summary.cpp
   sim_session.cpp
+  supervisor_config.cpp
 )
 target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_sim_hal PkgConfig::TOMLPLUSPLUS
                       PRIVATE ema_warnings)
@@ -13,3 +16,7 @@ target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_sim_hal PkgCon
 add_executable(ema-controller main.cpp)
 target_link_libraries(ema-controller PRIVATE ema_firmware ema_warnings)
 install(TARGETS ema-controller RUNTIME DESTINATION bin)
+
+add_subdirectory(rt)
+add_subdirectory(can)
+add_subdirectory(compare)

@@ -78,20 +78,46 @@ void read_coils(Section s, ControllerConfig& c) {
 }
 
 void read_estimator(Section s, ControllerConfig& c) {
-  const std::string kind = s.choice("kind", {"observer", "truth"});
-  c.estimator = kind == "truth" ? EstimatorKind::kTruth : EstimatorKind::kObserver;
+  const std::string kind = s.choice("kind", {"kalman", "observer", "truth"});
+  c.estimator = kind == "kalman" ? EstimatorKind::kKalman
+                : kind == "truth" ? EstimatorKind::kTruth
+                                  : EstimatorKind::kObserver;
   const std::string flow = s.choice_or("flow", "estimate", {"estimate", "zero", "known"});
   c.flow_knowledge = flow == "estimate" ? FlowKnowledge::kEstimate
                      : flow == "zero"   ? FlowKnowledge::kZero
                                         : FlowKnowledge::kKnown;
   if (c.flow_knowledge == FlowKnowledge::kKnown && c.estimator != EstimatorKind::kTruth)
     s.fail("flow", "= \"known\": only the simulation's truth estimator can know the flow (estimator.kind = \"truth\")");
+  const double starvation_s = s.number_or("starvation_s", 0.05, Range{0.0, 10.0, true, false});
+
+  // The simple observer (estimator.kind = "observer").
   c.observer.plant = c.plant;
   c.observer.axes = c.axes;
   c.observer.position_gain = s.number_or("position_gain", 0.5, Range{0.0, 1.0, true, false});
   c.observer.velocity_gain = s.number_or("velocity_gain", 0.1, Range{0.0, 2.0, true, true});
-  c.observer.starvation_s = s.number_or("starvation_s", 0.05, Range{0.0, 10.0, true, false});
+  c.observer.starvation_s = starvation_s;
   c.observer.estimate_flow = c.flow_knowledge == FlowKnowledge::kEstimate;
+
+  // The latency-compensating Kalman filter (estimator.kind = "kalman"): what the tracker delivers.
+  auto& k = c.kalman;
+  k.axes = c.axes;
+  k.plant = c.plant;
+  k.loop_rate_hz = c.rate_hz;
+  k.measurement_rate_hz = s.number_or("measurement_rate_hz", 100.0, Range{20.0, 200.0, false, false});
+  k.measurement_sigma_m = s.number_or("measurement_sigma_m", 10e-6, Range{1e-7, 1e-3, false, false});
+  k.max_latency_s = s.number_or("max_latency_s", 0.030, Range{0.0, 0.1, false, false});
+  k.heart_rate_hz = s.number_or("heart_rate_hz", 1.0, Range{0.2, 5.0, false, false});
+  const std::string model = s.choice_or("flow_model", "periodic", {"periodic", "random_walk"});
+  k.flow_model = c.flow_knowledge == FlowKnowledge::kZero ? control::estimation::FlowModel::kZero
+                 : model == "periodic"                   ? control::estimation::FlowModel::kPeriodic
+                                                         : control::estimation::FlowModel::kRandomWalk;
+  // History: the largest latency plus one measurement period and a margin, in loop cycles.
+  k.history_capacity = std::min(control::estimation::kMaxHistory,
+                                static_cast<int>(std::ceil((k.max_latency_s + 2.0 / k.measurement_rate_hz) * c.rate_hz)) + 4);
+  k.starvation_periods = starvation_s * k.measurement_rate_hz;
+  if (c.estimator == EstimatorKind::kKalman) {
+    if (auto err = k.validate()) s.fail("kind", "= \"kalman\": " + err->message());
+  }
   s.finish();
 }
 
@@ -218,13 +244,18 @@ ControllerConfig load_config(const std::string& path, const ConfigOverrides& ove
   read_reference(root.table("reference"), c);
   {
     Section s = root.table("hal");
-    s.choice("kind", {"sim"});
-    c.hal = HalKind::kSim;
+    c.hal = s.choice("kind", {"sim", "can"}) == "sim" ? HalKind::kSim : HalKind::kCan;
     s.finish();
   }
   if (c.estimator == EstimatorKind::kTruth && c.hal != HalKind::kSim)
     root.fail("estimator", "kind = \"truth\" exists only in simulation (hal.kind = \"sim\")");
-  if (c.hal == HalKind::kSim) read_sim(root.table("sim"), c);
+  c.has_sim = root.has("sim");
+  if (c.hal == HalKind::kSim || c.has_sim) read_sim(root.table("sim"), c);
+  read_control_law(root.optional_table("control"), c);
+  read_supervisor(root.optional_table("supervisor"), c);
+  read_can(root.optional_table("can"), c);
+  if (c.hal == HalKind::kCan && !c.can.present)
+    root.fail("can", "missing: hal.kind = \"can\" needs a [can] section");
   root.finish();
   return c;
 }

@@ -5,12 +5,16 @@
 #pragma once
 
 #include "control/flow.hpp"
+#include "control/estimation/estimator_config.hpp"
 #include "control/model_observer.hpp"
 #include "control/plant.hpp"
 #include "control/reference_shaper.hpp"
 #include "control/tuning.hpp"
 #include "control/types.hpp"
+#include "firmware/can_config.hpp"
 #include "firmware/controller_loop.hpp"
+#include "firmware/law_config.hpp"
+#include "firmware/supervisor_config.hpp"
 #include "sim_hal/scripted_joystick.hpp"
 #include "sim_hal/sim_coil_drivers.hpp"
 #include "sim_hal/sim_position_sensor.hpp"
@@ -20,9 +24,9 @@
 
 namespace ema::firmware {
 
-enum class EstimatorKind { kObserver, kTruth };
+enum class EstimatorKind { kKalman, kObserver, kTruth };
 enum class FlowKnowledge { kEstimate, kZero, kKnown };
-enum class HalKind { kSim };
+enum class HalKind { kSim, kCan };
 
 /// Inputs and physics of a simulated run (the [sim] section).
 struct SimulationConfig {
@@ -59,10 +63,15 @@ struct ControllerConfig {
   EstimatorKind estimator = EstimatorKind::kObserver;
   FlowKnowledge flow_knowledge = FlowKnowledge::kEstimate;
   control::ModelObserverConfig observer;
+  control::estimation::EstimatorConfig kalman;
   ReferenceMode reference_mode = ReferenceMode::kJoystick;
   std::vector<Waypoint> waypoints;
   HalKind hal = HalKind::kSim;
-  SimulationConfig sim;
+  SimulationConfig sim;   ///< [sim]: required on the simulated HAL; the bench simulator reads it too
+  bool has_sim = false;   ///< a [sim] section was given
+  LawConfig law;          ///< [control]   (firmware/law_config.cpp)
+  CanConfig can;          ///< [can]       (firmware/can_config.cpp)
+  SupervisorConfig supervisor;  ///< [supervisor] (firmware/supervisor_config.cpp)
 
   double period_s() const { return 1.0 / rate_hz; }
 };

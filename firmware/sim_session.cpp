@@ -1,6 +1,7 @@
 #include "firmware/sim_session.hpp"
 
 #include "control/control_stack.hpp"
+#include "control/estimation/ekf_state_estimator.hpp"
 #include "control/model_observer.hpp"
 #include "firmware/controller_loop.hpp"
 #include "sim_hal/scripted_joystick.hpp"
@@ -63,6 +64,8 @@ RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& o
   std::unique_ptr<control::StateEstimator> estimator;
   if (cfg.estimator == EstimatorKind::kTruth) {
     estimator = std::make_unique<sim::TruthEstimator>(plant, cfg.flow_knowledge == FlowKnowledge::kKnown);
+  } else if (cfg.estimator == EstimatorKind::kKalman) {
+    estimator = std::make_unique<control::estimation::EkfStateEstimator>(cfg.kalman);
   } else {
     estimator = std::make_unique<control::ModelObserver>(cfg.observer);
   }

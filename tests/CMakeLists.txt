@@ -12,3 +12,10 @@ ema_add_gtest(ema_config_tests
 target_compile_definitions(ema_config_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            EMA_CONTROLLER_EXE="$<TARGET_FILE:ema-controller>")
 add_dependencies(ema_config_tests ema-controller)
+
+add_subdirectory(hil)
+
+# Every frame and datagram decoder under libFuzzer, briefly (clang, its own build directory).
+add_test(NAME fuzz.decoders COMMAND bash ${PROJECT_SOURCE_DIR}/drivers/fuzz/run_fuzzers.sh 5)
+set_tests_properties(fuzz.decoders PROPERTIES TIMEOUT 1200
+                     ENVIRONMENT "EMA_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")

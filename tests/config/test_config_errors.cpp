@@ -10,11 +10,19 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <stdexcept>
 
 namespace ema::testing {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// The node, or a test failure naming what was missing (the edits below expect the shipped layout).
+template <typename T>
+T& must(T* p, const char* what) {
+  if (!p) throw std::runtime_error(std::string("shipped scenario lacks ") + what);
+  return *p;
+}
 
 struct Outcome {
   int exit_code = -1;
@@ -125,8 +133,9 @@ TEST_F(ConfigErrors, UnknownChoiceListsTheAllowedWords) {
 
 TEST_F(ConfigErrors, JoystickDeflectionOutOfRangeIsNamedWithItsRow) {
   const std::string path = write([](toml::table& t) {
-    auto* script = t["sim"]["joystick"]["script"].as_array();
-    script->get(1)->as_array()->get(2)->as_floating_point()->get() = 1.5;
+    auto& script = must(t["sim"]["joystick"]["script"].as_array(), "sim.joystick.script");
+    auto& row = must(must(script.get(1), "script row 1").as_array(), "script row 1 array");
+    row.replace(row.begin() + 2, 1.5);
   });
   const std::string e = load_error(path);
   EXPECT_NE(e.find("sim.joystick.script [1] deflection 0 = 1.5: out of range, allowed [-1, 1]"), std::string::npos) << e;
@@ -134,9 +143,10 @@ TEST_F(ConfigErrors, JoystickDeflectionOutOfRangeIsNamedWithItsRow) {
 
 TEST_F(ConfigErrors, SingularActuationMatrixIsRefused) {
   const std::string path = write([](toml::table& t) {
-    auto* row = t["coils"]["actuation_tpm_per_a"].as_array()->get(0)->as_array();
-    row->get(0)->as_floating_point()->get() = 0.0;
-    row->get(1)->as_floating_point()->get() = 0.0;
+    auto& m = must(t["coils"]["actuation_tpm_per_a"].as_array(), "coils.actuation_tpm_per_a");
+    auto& row = must(must(m.get(0), "matrix row 0").as_array(), "matrix row 0 array");
+    row.replace(row.begin(), 0.0);
+    row.replace(row.begin() + 1, 0.0);
   });
   const std::string e = load_error(path);
   EXPECT_NE(e.find("coils.actuation_tpm_per_a"), std::string::npos) << e;

@@ -1,0 +1,1 @@
+# drivers/input/: the operator's joystick through Linux evdev.

@@ -1,0 +1,1 @@
+# drivers/udp/: the position datagram from the tracking computer, receiver and sender.

@@ -1,0 +1,1 @@
+# firmware/compare/: the estimator and control-law comparison matrix (ema-compare).

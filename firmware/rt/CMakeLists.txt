@@ -1,0 +1,1 @@
+# firmware/rt/: the fixed-rate real-time runner, lock-free telemetry, real-time setup.

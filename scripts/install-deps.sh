@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs what building, running and testing the project needs, from Debian's packages only.
+# Idempotent: installs nothing when every package is already present. Needs root (or sudo) to install.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config clang         # compilers; clang for the libFuzzer targets
+  libeigen3-dev libtomlplusplus-dev              # Eigen 3.4, toml++
+  libgtest-dev libbenchmark-dev                  # GoogleTest, Google Benchmark
+  python3 python3-matplotlib python3-numpy       # the plot script (/usr/bin/python3)
+  python3-can python3-canmatrix                  # independent DBC readers for the CAN cross-check
+  user-mode-linux kmod iproute2 can-utils        # a real vcan where the host kernel has no CAN
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "install-deps: installing ${missing[*]}" >&2
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root to install: ${missing[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"

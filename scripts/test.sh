@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Quick start (2): installs what is missing, builds everything and runs every test: unit, closed-loop,
+# configuration, CAN protocol and DBC cross-check, host-in-the-loop over a real vcan (natively, or inside
+# User-Mode Linux where the kernel has no CAN), and a short run of every fuzzer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+cmake --preset dev >/dev/null
+cmake --build --preset dev -j"$(nproc)"
+ctest --preset dev
