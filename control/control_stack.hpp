@@ -15,8 +15,8 @@ struct ControlStackConfig {
   bool anti_windup = true;
   double cap_tpm = kMaxGradientTPerM;  ///< [T/m] at most kMaxGradientTPerM
   double dt_s = 1e-3;                  ///< [s] loop period
-  ActuationMatrix actuation;           ///< [T/m/A] axes x coils
-  CoilVector current_limit_a;          ///< [A] per coil
+  ActuationMatrix actuation = ActuationMatrix::Zero(1, 1);  ///< [T/m/A] axes x coils
+  CoilVector current_limit_a = CoilVector::Ones(1);          ///< [A] per coil
 };
 
 /// Everything one cycle decided.

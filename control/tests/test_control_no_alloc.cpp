@@ -14,6 +14,9 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// The replacement pair is malloc/free on both sides; GCC's -Wmismatched-new-delete cannot see that the
+// global operator new below is the one that produced the pointer.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
