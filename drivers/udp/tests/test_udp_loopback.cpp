@@ -1,0 +1,145 @@
+// The receiver and the sender on 127.0.0.1: acceptance, ordering rules and counters.
+#include "drivers/udp/udp_position_sender.hpp"
+#include "drivers/udp/udp_position_source.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+namespace {
+
+using namespace ema::drivers::udp;
+
+class drivers_udp_Loopback : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    UdpSourceOptions o;
+    o.axes = 1;
+    o.tracker_to_loop_offset_ns = 1'000;
+    auto r = UdpPositionSource::create(o);
+    ASSERT_TRUE(r.source) << r.error;
+    source_ = std::move(r.source);
+    auto s = UdpPositionSender::create("127.0.0.1", source_->port());
+    ASSERT_TRUE(s.sender) << s.error;
+    sender_ = std::move(s.sender);
+  }
+
+  void send(std::uint32_t seq, double x = 1e-3) {
+    PositionDatagram d;
+    d.axes = 1;
+    d.sequence = seq;
+    d.timestamp_ns = 5'000 + seq;
+    d.position_m[0] = x;
+    ASSERT_TRUE(sender_->send(d));
+  }
+
+  // Loopback delivery is immediate in practice; wait until the socket is readable, bounded.
+  std::optional<ema::control::PositionMeasurement> poll_after_send() {
+    for (int i = 0; i < 200 && !source_->readable(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return source_->poll();
+  }
+
+  std::unique_ptr<UdpPositionSource> source_;
+  std::unique_ptr<UdpPositionSender> sender_;
+};
+
+TEST_F(drivers_udp_Loopback, NothingSentPollsEmptyWithoutBlocking) {
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(source_->poll().has_value());
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(50));
+}
+
+TEST_F(drivers_udp_Loopback, AcceptedDatagramIsShiftedOntoTheLoopClock) {
+  send(7, 2.5e-3);
+  const auto m = poll_after_send();
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->sequence, 7U);
+  EXPECT_EQ(m->position_m[0], 2.5e-3);
+  EXPECT_EQ(m->timestamp_ns, 5'007 - 1'000);  // datagram stamp minus the configured offset
+  EXPECT_EQ(source_->stats().received, 1U);
+}
+
+TEST_F(drivers_udp_Loopback, DuplicatesAndReorderedDatagramsAreRejectedAndCounted) {
+  send(10);
+  ASSERT_TRUE(poll_after_send());
+  send(10);  // duplicate
+  EXPECT_FALSE(poll_after_send());
+  send(9);  // older than the last accepted
+  EXPECT_FALSE(poll_after_send());
+  send(11);
+  EXPECT_TRUE(poll_after_send());
+  EXPECT_EQ(source_->stats().rejected_duplicate, 1U);
+  EXPECT_EQ(source_->stats().rejected_reordered, 1U);
+  EXPECT_EQ(source_->stats().received, 2U);
+}
+
+TEST_F(drivers_udp_Loopback, SequenceWrapIsNewerNotReordered) {
+  send(0xFFFFFFFFU);
+  ASSERT_TRUE(poll_after_send());
+  send(0);  // 0 - 0xFFFFFFFF = +1 modulo 2^32
+  EXPECT_TRUE(poll_after_send());
+  EXPECT_EQ(source_->stats().rejected_reordered, 0U);
+}
+
+TEST_F(drivers_udp_Loopback, NewestOfSeveralPendingIsHandedOver) {
+  send(1);
+  send(2);
+  send(3);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto m = source_->poll();
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->sequence, 3U);
+  EXPECT_EQ(source_->counters().superseded, 2U);
+}
+
+TEST_F(drivers_udp_Loopback, ShortLongCorruptedWrongVersionAndNonFiniteAreCountedByReason) {
+  std::array<std::uint8_t, kDatagramLen> b{};
+  PositionDatagram d;
+  d.axes = 1;
+  d.sequence = 1;
+  encode(d, b);
+  ASSERT_TRUE(sender_->send_raw(b.data(), kDatagramLen - 4));  // short
+  std::array<std::uint8_t, kDatagramLen + 8> longer{};
+  std::copy(b.begin(), b.end(), longer.begin());
+  ASSERT_TRUE(sender_->send_raw(longer.data(), longer.size()));  // long
+  auto bad = b;
+  bad[30] ^= 0x10;
+  ASSERT_TRUE(sender_->send_raw(bad.data(), bad.size()));  // corrupted
+  bad = b;
+  bad[4] = 9;
+  ASSERT_TRUE(sender_->send_raw(bad.data(), bad.size()));  // wrong version
+  d.position_m[0] = std::nan("");
+  encode(d, bad);
+  ASSERT_TRUE(sender_->send_raw(bad.data(), bad.size()));  // non-finite
+  PositionDatagram two_axes;
+  two_axes.axes = 2;
+  encode(two_axes, bad);
+  ASSERT_TRUE(sender_->send_raw(bad.data(), bad.size()));  // axis count mismatch
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(source_->poll());
+  const UdpSourceCounters& c = source_->counters();
+  EXPECT_EQ(c.datagrams, 6U);
+  EXPECT_EQ(c.wrong_length, 2U);
+  EXPECT_EQ(c.wrong_crc, 1U);
+  EXPECT_EQ(c.wrong_version, 1U);
+  EXPECT_EQ(c.bad_value, 1U);
+  EXPECT_EQ(source_->stats().rejected_non_finite, 1U);
+  EXPECT_EQ(source_->stats().rejected_malformed, 5U);
+}
+
+TEST(drivers_udp_SourceCreate, BadAddressAndBusyPortNameTheProblem) {
+  UdpSourceOptions o;
+  o.bind_address = "not-an-address";
+  EXPECT_NE(UdpPositionSource::create(o).error.find("not-an-address"), std::string::npos);
+  UdpSourceOptions a;
+  auto first = UdpPositionSource::create(a);
+  ASSERT_TRUE(first.source);
+  a.port = first.source->port();
+  const auto second = UdpPositionSource::create(a);
+  EXPECT_FALSE(second.source);
+  EXPECT_NE(second.error.find(std::to_string(a.port)), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,43 @@
+// The tracker's end of the position stream: a non-blocking UDP socket sending position datagrams.
+#pragma once
+
+#include "drivers/udp/position_datagram.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace ema::drivers::udp {
+
+struct UdpSenderCounters {
+  std::uint64_t sent = 0;
+  std::uint64_t errors = 0;  ///< the kernel refused a datagram (queue full, no route...): dropped
+};
+
+class UdpPositionSender final {
+ public:
+  struct CreateResult {
+    std::unique_ptr<UdpPositionSender> sender;
+    std::string error;
+  };
+  /// Target host (IPv4 literal) and port. Start-up only (allocates).
+  static CreateResult create(const std::string& host, std::uint16_t port);
+
+  ~UdpPositionSender();
+  UdpPositionSender(const UdpPositionSender&) = delete;
+  UdpPositionSender& operator=(const UdpPositionSender&) = delete;
+
+  /// Encodes and sends one datagram without blocking. Returns false when the kernel refused it.
+  bool send(const PositionDatagram& d);
+  /// Sends raw bytes (fault injection and tests: short, long or corrupted datagrams).
+  bool send_raw(const std::uint8_t* bytes, std::size_t len);
+
+  const UdpSenderCounters& counters() const { return counters_; }
+
+ private:
+  explicit UdpPositionSender(int sock) : sock_(sock) {}
+  int sock_;
+  UdpSenderCounters counters_{};
+};
+
+}  // namespace ema::drivers::udp

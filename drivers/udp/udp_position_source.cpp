@@ -1,0 +1,106 @@
+#include "drivers/udp/udp_position_source.hpp"
+
+#include <arpa/inet.h>
+#include <cerrno>
+#include <cstring>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+namespace ema::drivers::udp {
+
+UdpPositionSource::CreateResult UdpPositionSource::create(const UdpSourceOptions& o) {
+  const std::string where = o.bind_address + ":" + std::to_string(o.port);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(o.port);
+  if (inet_pton(AF_INET, o.bind_address.c_str(), &addr.sin_addr) != 1)
+    return {nullptr, "position source: '" + o.bind_address + "' is not an IPv4 address"};
+  if (o.axes < 1 || o.axes > kDatagramMaxAxes)
+    return {nullptr, "position source: axes = " + std::to_string(o.axes) + " outside 1..3"};
+  const int s = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (s < 0) return {nullptr, "position source " + where + ": socket: " + std::strerror(errno)};
+  if (::bind(s, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    const int e = errno;
+    ::close(s);
+    return {nullptr, "position source " + where + ": bind: " + std::strerror(e)};
+  }
+  socklen_t len = sizeof addr;
+  ::getsockname(s, reinterpret_cast<sockaddr*>(&addr), &len);
+  return {std::unique_ptr<UdpPositionSource>(new UdpPositionSource(s, ntohs(addr.sin_port), o)), {}};
+}
+
+UdpPositionSource::UdpPositionSource(int sock, std::uint16_t port, const UdpSourceOptions& o)
+    : sock_(sock), port_(port), axes_(o.axes), offset_ns_(o.tracker_to_loop_offset_ns) {}
+
+UdpPositionSource::~UdpPositionSource() { ::close(sock_); }
+
+bool UdpPositionSource::readable() const {
+  pollfd p{sock_, POLLIN, 0};
+  return ::poll(&p, 1, 0) > 0 && (p.revents & POLLIN) != 0;
+}
+
+void UdpPositionSource::reject(DatagramError e) {
+  ++stats_.rejected_malformed;
+  switch (e) {
+    case DatagramError::kWrongLength: ++counters_.wrong_length; break;
+    case DatagramError::kWrongMagic: ++counters_.wrong_magic; break;
+    case DatagramError::kWrongVersion: ++counters_.wrong_version; break;
+    case DatagramError::kWrongCrc: ++counters_.wrong_crc; break;
+    default: ++counters_.bad_value; break;
+  }
+}
+
+std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
+  std::optional<control::PositionMeasurement> newest;
+  // One byte more than a datagram, and MSG_TRUNC reporting the true size, so long datagrams are seen.
+  std::array<std::uint8_t, kDatagramLen + 1> buf{};
+  for (int i = 0; i < 64; ++i) {  // bounded: a flood waits for the next cycle
+    const ssize_t n = ::recv(sock_, buf.data(), buf.size(), MSG_TRUNC | MSG_DONTWAIT);
+    if (n < 0) {
+      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) ++counters_.socket_errors;
+      break;
+    }
+    ++counters_.datagrams;
+    const auto size = static_cast<std::size_t>(n);
+    const DecodedDatagram d =
+        decode(std::span<const std::uint8_t>(buf.data(), size > buf.size() ? buf.size() : size));
+    if (d.error == DatagramError::kNonFinite) {
+      ++stats_.rejected_non_finite;
+      continue;
+    }
+    if (!d.ok()) {
+      reject(d.error);
+      continue;
+    }
+    if (d.datagram.axes != axes_) {
+      reject(DatagramError::kBadValue);
+      continue;
+    }
+    if (has_last_) {
+      const auto delta = static_cast<std::int32_t>(d.datagram.sequence - last_sequence_);
+      if (delta == 0) {
+        ++stats_.rejected_duplicate;
+        continue;
+      }
+      if (delta < 0) {
+        ++stats_.rejected_reordered;
+        continue;
+      }
+    }
+    has_last_ = true;
+    last_sequence_ = d.datagram.sequence;
+    if (newest) ++counters_.superseded;
+    control::PositionMeasurement m;
+    m.timestamp_ns = d.datagram.timestamp_ns - offset_ns_;
+    for (int k = 0; k < axes_; ++k) m.position_m[k] = d.datagram.position_m[static_cast<std::size_t>(k)];
+    m.sequence = d.datagram.sequence;
+    m.quality = d.datagram.quality;
+    newest = m;
+  }
+  if (newest) ++stats_.received;
+  return newest;
+}
+
+}  // namespace ema::drivers::udp

@@ -1,0 +1,74 @@
+// The controller's end of the position stream: a non-blocking UDP socket that implements
+// hal::PositionSource. Rejected datagrams are counted by reason, never fatal to the loop.
+#pragma once
+
+#include "drivers/udp/position_datagram.hpp"
+#include "hal/position_source.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace ema::drivers::udp {
+
+struct UdpSourceOptions {
+  std::string bind_address = "127.0.0.1";  ///< IPv4 address to listen on
+  std::uint16_t port = 0;                  ///< UDP port; 0 lets the kernel pick one (tests)
+  int axes = 1;                            ///< datagrams must carry exactly this many axes
+  /// [ns] subtracted from every datagram timestamp to put it on the loop's clock. On one host both sides
+  /// use CLOCK_MONOTONIC and this is the loop's epoch; a real bench puts its estimated offset here.
+  std::int64_t tracker_to_loop_offset_ns = 0;
+};
+
+/// Counters by reason, beyond hal::PositionSourceStats (whose rejected_malformed is their sum).
+struct UdpSourceCounters {
+  std::uint64_t datagrams = 0;     ///< every datagram read from the socket
+  std::uint64_t wrong_length = 0;
+  std::uint64_t wrong_magic = 0;
+  std::uint64_t wrong_version = 0;
+  std::uint64_t wrong_crc = 0;
+  std::uint64_t bad_value = 0;     ///< field out of range or axis count mismatch
+  std::uint64_t superseded = 0;    ///< accepted but replaced by a newer one before the loop polled
+  std::uint64_t socket_errors = 0;
+};
+
+class UdpPositionSource final : public hal::PositionSource {
+ public:
+  struct CreateResult {
+    std::unique_ptr<UdpPositionSource> source;
+    std::string error;  ///< names the address, the port and the failing step
+  };
+  /// Opens and binds the socket (non-blocking). Start-up only (allocates).
+  static CreateResult create(const UdpSourceOptions& options);
+
+  ~UdpPositionSource() override;
+  UdpPositionSource(const UdpPositionSource&) = delete;
+  UdpPositionSource& operator=(const UdpPositionSource&) = delete;
+
+  /// Drains the socket and returns the newest accepted measurement. A datagram whose sequence number is
+  /// not newer than the last accepted one is a duplicate (equal) or reordered (older, modulo 2^32).
+  /// Called every cycle from the real-time thread; does not block or allocate.
+  std::optional<control::PositionMeasurement> poll() override;
+
+  hal::PositionSourceStats stats() const override { return stats_; }
+  const UdpSourceCounters& counters() const { return counters_; }
+  std::uint16_t port() const { return port_; }  ///< the bound port (the kernel's pick when 0 was asked)
+  int native_handle() const { return sock_; }
+  /// True when a datagram is waiting (does not consume it). Does not block.
+  bool readable() const;
+
+ private:
+  UdpPositionSource(int sock, std::uint16_t port, const UdpSourceOptions& options);
+  void reject(DatagramError e);
+
+  int sock_;
+  std::uint16_t port_;
+  int axes_;
+  std::int64_t offset_ns_;
+  bool has_last_ = false;
+  std::uint32_t last_sequence_ = 0;
+  hal::PositionSourceStats stats_{};
+  UdpSourceCounters counters_{};
+};
+
+}  // namespace ema::drivers::udp
