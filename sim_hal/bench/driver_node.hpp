@@ -1,0 +1,137 @@
+// One emulated coil driver node, as docs/can-protocol.md specifies the driver side: NMT states,
+// heartbeat, per-channel status, emergencies, E2E checks of received setpoints, SYNC-applied setpoints,
+// first-order coil current dynamics (L, R), current limits and the latching setpoint watchdog.
+//
+// Pure: frames in, frames out, time passed in; no socket, so every rule is unit-tested. Not real-time code
+// (the bench simulator is a test tool): the outbox is a std::vector.
+#pragma once
+
+#include "drivers/can/e2e.hpp"
+#include "drivers/can/protocol.hpp"
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace ema::sim::bench {
+
+/// One output channel of a node: which coil of the configuration it drives and its electrical model.
+struct NodeChannel {
+  std::uint8_t channel = 0;     ///< 0..15, output of this node
+  int coil_index = 0;           ///< 0..15, position of the coil in the setpoint frames
+  double inductance_h = 1e-3;   ///< [H]
+  double resistance_ohm = 1.0;  ///< [ohm]
+  double current_limit_a = 5.0; ///< [A] the amplifier never drives more than this
+};
+
+struct NodeConfig {
+  std::uint8_t node_id = 1;
+  std::vector<NodeChannel> channels;
+  bool fd = false;
+  double current_scale_a_per_count = 0.01;   ///< [A/count]
+  std::int64_t cycle_ns = 1'000'000;         ///< [ns] controller's setpoint period
+  int watchdog_cycles = 3;
+  std::int64_t heartbeat_period_ns = 100'000'000;
+  std::int64_t status_period_ns = 20'000'000;  ///< [ns] each channel's status period
+  std::uint8_t controller_node_id = 0x7F;
+  std::int64_t controller_heartbeat_timeout_ns = 300'000'000;  ///< 3 x the controller's period
+  double temperature_c = 35.0;  ///< [degC] reported while healthy
+  double supply_v = 48.0;       ///< [V]
+};
+
+/// Faults this node injects on itself.
+struct NodeFaults {
+  double heartbeat_stop_at_s = std::numeric_limits<double>::infinity();   ///< stops sending heartbeats
+  double over_temperature_at_s = std::numeric_limits<double>::infinity(); ///< reports 95 degC + EMCY
+};
+
+struct NodeCounters {
+  std::uint64_t setpoint_frames = 0;    ///< setpoint frames holding one of this node's coils
+  std::uint64_t e2e_ok = 0;
+  std::uint64_t e2e_wrong_crc = 0;
+  std::uint64_t e2e_repeated = 0;
+  std::uint64_t e2e_wrong_sequence = 0;
+  std::uint64_t wrong_length = 0;       ///< frames of a known identifier with a wrong length or format
+  std::uint64_t syncs = 0;
+  std::uint64_t syncs_applied = 0;      ///< SYNCs that applied new setpoints
+  std::uint64_t syncs_skipped = 0;      ///< SYNCs in OPERATIONAL without a complete valid set
+  std::uint64_t currents_limited = 0;   ///< setpoints reduced to the channel's current limit
+  std::uint64_t watchdog_expiries = 0;
+  std::uint64_t emergencies = 0;        ///< EMCY frames sent
+  std::uint64_t nmt = 0;
+};
+
+class DriverNode {
+ public:
+  static constexpr double kOverTemperatureC = 95.0;  ///< [degC] reported by the over-temperature fault
+
+  DriverNode(const NodeConfig& config, const NodeFaults& faults = {});
+
+  /// Power-on at t_ns: boot-up heartbeat, then PRE-OPERATIONAL.
+  void power_on(std::int64_t t_ns);
+
+  /// A frame from the bus at t_ns (the node's own frames are never fed back).
+  void on_frame(const drivers::can::Frame& f, std::int64_t t_ns);
+
+  /// Advances the coil currents to t_ns, runs the watchdogs and queues due heartbeats and status frames.
+  void tick(std::int64_t t_ns);
+
+  /// Frames queued since the previous call, in order.
+  std::vector<drivers::can::Frame> take_outbox();
+
+  drivers::can::NodeState state() const { return state_; }
+  bool latched() const { return latched_; }
+  std::uint16_t error_flags() const { return flags_; }
+  /// [A] actual current of channel index k (index into NodeConfig::channels)
+  double current_a(std::size_t k) const { return current_a_[k]; }
+  double target_a(std::size_t k) const { return target_a_[k]; }
+  const NodeConfig& config() const { return c_; }
+  const NodeCounters& counters() const { return n_; }
+
+ private:
+  struct GroupRx {
+    bool needed = false;
+    drivers::can::E2eReceiver rx{1};
+    bool pending = false;
+    std::uint8_t counter = 0;
+    std::array<std::int16_t, drivers::can::kMaxCoils> counts{};
+  };
+
+  void boot(std::int64_t t_ns);
+  void on_nmt(const drivers::can::Nmt& m, std::int64_t t_ns);
+  void on_setpoint(int group, bool crc_ok, std::uint8_t counter, const std::int16_t* counts, int n);
+  void on_sync(std::uint8_t counter, std::int64_t t_ns);
+  void de_energize(std::uint16_t flag, std::uint16_t emcy, std::uint8_t reg, std::uint16_t detail);
+  void send_heartbeat(drivers::can::NodeState state);
+  void send_status(std::size_t k);
+  void send_emcy(std::uint16_t code, std::uint8_t reg, std::uint16_t detail);
+  int group_of(int coil) const;
+
+  NodeConfig c_;
+  NodeFaults faults_;
+  drivers::can::NodeState state_ = drivers::can::NodeState::kBootUp;
+  bool powered_ = false;
+  bool latched_ = false;
+  bool over_temperature_ = false;
+  std::uint16_t flags_ = 0;
+  std::array<GroupRx, drivers::can::kSetpointGroups + 1> groups_{};  // index 0: the FD frame
+  std::vector<double> target_a_;
+  std::vector<double> current_a_;
+  std::int64_t t_ns_ = 0;
+  std::int64_t last_applied_ns_ = 0;
+  std::int64_t last_controller_heartbeat_ns_ = 0;
+  drivers::can::E2eReceiver controller_hb_rx_{2};
+  int failed_syncs_ = 0;
+  bool e2e_emcy_sent_ = false;
+  std::int64_t next_heartbeat_ns_ = 0;
+  std::vector<std::int64_t> next_status_ns_;
+  std::uint8_t hb_counter_ = 0;
+  std::uint8_t status_counter_ = 0;
+  std::uint8_t emcy_counter_ = 0;
+  bool emergency_active_ = false;
+  std::vector<drivers::can::Frame> outbox_;
+  NodeCounters n_{};
+};
+
+}  // namespace ema::sim::bench

@@ -1,0 +1,269 @@
+// The emulated driver node against the driver-side rules of docs/can-protocol.md. Expected values come
+// from the protocol (periods, watchdog cycles, counters) and from the first-order coil model.
+#include "sim_hal/bench/driver_node.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+using namespace ema::drivers::can;
+using ema::sim::bench::DriverNode;
+using ema::sim::bench::NodeConfig;
+
+constexpr std::int64_t kMs = 1'000'000;
+
+// Node 1 drives coils 0 and 1 (both in setpoint group 1) on channels 0 and 1; L = 1 mH, R = 1 ohm gives
+// tau = L/R = 1 ms; limit 5 A.
+NodeConfig two_coil_node() {
+  NodeConfig c;
+  c.node_id = 1;
+  c.channels = {{0, 0, 1e-3, 1.0, 5.0}, {1, 1, 1e-3, 1.0, 5.0}};
+  c.watchdog_cycles = 3;
+  return c;
+}
+
+struct Bus {
+  std::uint8_t counter = 0;
+  Frame setpoint(double i0_a, double i1_a) const {
+    SetpointGroup g;
+    g.group = 1;
+    g.current_counts[0] = current_to_counts(i0_a, 0.01);
+    g.current_counts[1] = current_to_counts(i1_a, 0.01);
+    g.counter = counter;
+    return encode(g);
+  }
+  Frame sync() const { return encode(Sync{counter}); }
+  // One controller cycle: the setpoint frame, then the SYNC, then the counter advances.
+  void cycle(DriverNode& n, std::int64_t t, double i0_a, double i1_a) {
+    n.on_frame(setpoint(i0_a, i1_a), t);
+    n.on_frame(sync(), t);
+    counter = e2e_next_counter(counter);
+  }
+};
+
+int count_emcy(const std::vector<Frame>& frames, std::uint16_t code) {
+  int n = 0;
+  for (const Frame& f : frames) {
+    const auto d = decode_emcy(f);
+    if (d.ok() && d.message.error_code == code) ++n;
+  }
+  return n;
+}
+
+DriverNode started_node(std::int64_t t = 0) {
+  DriverNode n(two_coil_node());
+  n.power_on(t);
+  n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), t);
+  return n;
+}
+
+TEST(sim_bench_DriverNode, PowerOnSendsBootUpHeartbeatAndWaitsPreOperational) {
+  DriverNode n(two_coil_node());
+  n.power_on(0);
+  const auto out = n.take_outbox();
+  ASSERT_EQ(out.size(), 1U);
+  const auto hb = decode_heartbeat(out[0]);
+  ASSERT_TRUE(hb.ok());
+  EXPECT_EQ(hb.message.state, NodeState::kBootUp);
+  EXPECT_EQ(n.state(), NodeState::kPreOperational);
+}
+
+TEST(sim_bench_DriverNode, SetpointsBeforeNmtStartAreNotApplied) {
+  DriverNode n(two_coil_node());
+  n.power_on(0);
+  Bus b;
+  b.cycle(n, kMs, 1.0, -1.0);
+  EXPECT_EQ(n.target_a(0), 0.0);
+  EXPECT_EQ(n.counters().syncs_applied, 0U);
+}
+
+TEST(sim_bench_DriverNode, SyncAppliesTheSetpointAndCurrentFollowsFirstOrder) {
+  DriverNode n = started_node();
+  Bus b;
+  b.cycle(n, 0, 2.0, -1.0);
+  EXPECT_DOUBLE_EQ(n.target_a(0), 2.0);
+  EXPECT_DOUBLE_EQ(n.target_a(1), -1.0);
+  n.tick(kMs);  // one time constant: i = i_target (1 - e^-1)
+  EXPECT_NEAR(n.current_a(0), 2.0 * (1.0 - std::exp(-1.0)), 1e-12);
+  EXPECT_NEAR(n.current_a(1), -1.0 * (1.0 - std::exp(-1.0)), 1e-12);
+}
+
+TEST(sim_bench_DriverNode, SetpointWithoutItsSyncChangesNothing) {
+  DriverNode n = started_node();
+  n.on_frame(Bus{}.setpoint(2.0, 2.0), 0);
+  EXPECT_EQ(n.target_a(0), 0.0);
+}
+
+TEST(sim_bench_DriverNode, SyncWithAnotherCounterKeepsThePreviousCurrents) {
+  DriverNode n = started_node();
+  Bus b;
+  b.cycle(n, 0, 1.0, 1.0);
+  n.on_frame(b.setpoint(3.0, 3.0), kMs);
+  n.on_frame(encode(Sync{static_cast<std::uint8_t>(b.counter + 1)}), kMs);
+  EXPECT_DOUBLE_EQ(n.target_a(0), 1.0);
+  EXPECT_EQ(n.counters().syncs_skipped, 1U);
+}
+
+TEST(sim_bench_DriverNode, CorruptedSetpointIsRejectedAsWrongCrcAndNotApplied) {
+  DriverNode n = started_node();
+  Bus b;
+  b.cycle(n, 0, 1.0, 1.0);
+  Frame bad = b.setpoint(4.0, 4.0);
+  bad.data[0] ^= 0x01;  // one bit: CRC-8 detects every single-bit error
+  n.on_frame(bad, kMs);
+  n.on_frame(b.sync(), kMs);
+  EXPECT_EQ(n.counters().e2e_wrong_crc, 1U);
+  EXPECT_DOUBLE_EQ(n.target_a(0), 1.0);
+}
+
+TEST(sim_bench_DriverNode, RepeatedSetpointIsCountedAndTheOriginalStillApplies) {
+  DriverNode n = started_node();
+  Bus b;
+  const Frame f = b.setpoint(1.5, 0.5);
+  n.on_frame(f, 0);
+  n.on_frame(f, 0);  // same counter again: REPEATED
+  n.on_frame(b.sync(), 0);
+  EXPECT_EQ(n.counters().e2e_repeated, 1U);
+  EXPECT_DOUBLE_EQ(n.target_a(0), 1.5);
+}
+
+TEST(sim_bench_DriverNode, SetpointAboveTheCurrentLimitIsReducedToTheLimit) {
+  DriverNode n = started_node();
+  Bus b;
+  b.cycle(n, 0, 8.0, -8.0);  // limit 5 A
+  EXPECT_DOUBLE_EQ(n.target_a(0), 5.0);
+  EXPECT_DOUBLE_EQ(n.target_a(1), -5.0);
+  EXPECT_EQ(n.counters().currents_limited, 2U);
+}
+
+TEST(sim_bench_DriverNode, WatchdogExpiresAfterItsCyclesDeEnergizesAndLatches) {
+  DriverNode n = started_node();
+  Bus b;
+  b.cycle(n, 0, 2.0, 2.0);
+  n.take_outbox();
+  // 3 cycles of 1 ms without a valid setpoint are tolerated; the first tick beyond 3 ms expires.
+  n.tick(3 * kMs);
+  EXPECT_EQ(n.state(), NodeState::kOperational);
+  n.tick(3 * kMs + 1);
+  EXPECT_EQ(n.state(), NodeState::kStopped);
+  EXPECT_TRUE(n.latched());
+  EXPECT_EQ(n.target_a(0), 0.0);
+  EXPECT_TRUE(n.error_flags() & error_flag::kWatchdogExpired);
+  EXPECT_TRUE(n.error_flags() & error_flag::kDeEnergized);
+  EXPECT_EQ(count_emcy(n.take_outbox(), emcy_code::kWatchdogExpired), 1);
+  // Latched: NMT start does not restart it, setpoints are ignored.
+  n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 4 * kMs);
+  b.cycle(n, 4 * kMs, 1.0, 1.0);
+  EXPECT_EQ(n.state(), NodeState::kStopped);
+  EXPECT_EQ(n.target_a(0), 0.0);
+}
+
+TEST(sim_bench_DriverNode, NmtResetClearsTheLatchAndStartResumes) {
+  DriverNode n = started_node();
+  n.tick(10 * kMs);
+  ASSERT_TRUE(n.latched());
+  n.take_outbox();
+  n.on_frame(encode(Nmt{NmtCommand::kResetNode, 1}), 11 * kMs);
+  const auto out = n.take_outbox();
+  ASSERT_FALSE(out.empty());
+  EXPECT_EQ(decode_heartbeat(out[0]).message.state, NodeState::kBootUp);
+  EXPECT_EQ(count_emcy(out, emcy_code::kNoError), 1);  // the emergency is reset
+  EXPECT_FALSE(n.latched());
+  n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 11 * kMs);
+  Bus b;
+  b.cycle(n, 11 * kMs, 1.0, 1.0);
+  EXPECT_EQ(n.state(), NodeState::kOperational);
+  EXPECT_DOUBLE_EQ(n.target_a(0), 1.0);
+}
+
+TEST(sim_bench_DriverNode, NmtForAnotherNodeIsIgnored) {
+  DriverNode n = started_node();
+  n.on_frame(encode(Nmt{NmtCommand::kStop, 2}), 0);
+  EXPECT_EQ(n.state(), NodeState::kOperational);
+}
+
+TEST(sim_bench_DriverNode, HeartbeatsComeAtTheirPeriodAndStatusPerChannel) {
+  DriverNode n(two_coil_node());
+  n.power_on(0);
+  n.take_outbox();
+  // 1 s in 1 ms ticks: heartbeat every 100 ms -> 10; status every 20 ms per channel -> 50 x 2 channels.
+  for (int k = 1; k <= 1000; ++k) n.tick(k * kMs);
+  int hb = 0, st = 0;
+  for (const Frame& f : n.take_outbox()) {
+    if (decode_heartbeat(f).ok()) ++hb;
+    if (decode_status(f).ok()) ++st;
+  }
+  EXPECT_EQ(hb, 10);
+  EXPECT_EQ(st, 100);
+}
+
+TEST(sim_bench_DriverNode, OverTemperatureAtItsTimeSendsEmcyAndDeEnergizes) {
+  ema::sim::bench::NodeFaults f;
+  f.over_temperature_at_s = 0.005;
+  DriverNode n(two_coil_node(), f);
+  n.power_on(0);
+  n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 0);
+  Bus b;
+  for (int k = 0; k < 5; ++k) {
+    b.cycle(n, k * kMs, 1.0, 1.0);
+    n.tick(k * kMs);
+  }
+  EXPECT_EQ(count_emcy(n.take_outbox(), emcy_code::kOverTemperature), 0);
+  b.cycle(n, 5 * kMs, 1.0, 1.0);
+  n.tick(5 * kMs);
+  EXPECT_EQ(count_emcy(n.take_outbox(), emcy_code::kOverTemperature), 1);
+  EXPECT_EQ(n.target_a(0), 0.0);
+  EXPECT_TRUE(n.error_flags() & error_flag::kOverTemperature);
+}
+
+TEST(sim_bench_DriverNode, HeartbeatStopsAtItsTimeWhileStatusContinues) {
+  ema::sim::bench::NodeFaults f;
+  f.heartbeat_stop_at_s = 0.25;
+  DriverNode n(two_coil_node(), f);
+  n.power_on(0);
+  n.take_outbox();
+  for (int k = 1; k <= 1000; ++k) n.tick(k * kMs);
+  int hb = 0, st = 0;
+  for (const Frame& fr : n.take_outbox()) {
+    if (decode_heartbeat(fr).ok()) ++hb;
+    if (decode_status(fr).ok()) ++st;
+  }
+  EXPECT_EQ(hb, 2);  // 100 ms and 200 ms
+  EXPECT_EQ(st, 100);
+}
+
+TEST(sim_bench_DriverNode, LostControllerHeartbeatDeEnergizes) {
+  NodeConfig c = two_coil_node();
+  c.watchdog_cycles = 100;  // keep the setpoint watchdog out of the way
+  DriverNode n(c);
+  n.power_on(0);
+  n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 0);
+  Bus b;
+  // Setpoints keep coming every 1 ms but the controller heartbeat never does: timeout 300 ms.
+  for (int k = 0; k <= 301; ++k) {
+    b.cycle(n, k * kMs, 0.5, 0.5);
+    n.tick(k * kMs);
+  }
+  EXPECT_TRUE(n.latched());
+  EXPECT_EQ(count_emcy(n.take_outbox(), emcy_code::kControllerHeartbeatLost), 1);
+}
+
+TEST(sim_bench_DriverNode, StatusReportsTheMeasuredCurrent) {
+  DriverNode n = started_node();
+  Bus b;
+  b.cycle(n, 0, 2.0, 0.0);
+  n.take_outbox();
+  n.tick(20 * kMs);  // 20 tau: current has settled at 2 A = 200 counts
+  int seen = 0;
+  for (const Frame& f : n.take_outbox()) {
+    const auto s = decode_status(f);
+    if (!s.ok() || s.message.channel != 0) continue;
+    EXPECT_EQ(s.message.current_counts, 200);
+    ++seen;
+  }
+  EXPECT_EQ(seen, 1);
+}
+
+}  // namespace
