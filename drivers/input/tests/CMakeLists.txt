@@ -1,0 +1,7 @@
+# drivers/input/ unit tests: the pure decoder, the configuration, and the driver reading recorded event
+# streams through a pipe (there is no uinput on the build machines).
+ema_add_gtest(drivers_input_unit_test
+  SOURCES test_event_decoder.cpp test_joystick_config.cpp test_evdev_joystick_pipe.cpp
+  LIBS ema_input)
+target_compile_definitions(drivers_input_unit_test PRIVATE
+  EMA_INPUT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
