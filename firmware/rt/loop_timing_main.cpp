@@ -25,10 +25,16 @@ struct TimingRecord {
   std::int64_t wake_latency_ns = 0;
 };
 
+/// Spins for the configured work, hands a record to the logger, and ends the run at its deadline (like
+/// cyclictest -D: a duration, whatever the number of cycles it holds).
 class SpinTask final : public rt::CycleTask {
  public:
-  SpinTask(std::int64_t work_ns, rt::SpscRing<TimingRecord, 1024>& ring) : work_ns_(work_ns), ring_(ring) {}
+  SpinTask(std::int64_t work_ns, std::int64_t duration_ns, std::atomic<bool>& stop,
+           rt::SpscRing<TimingRecord, 1024>& ring)
+      : work_ns_(work_ns), duration_ns_(duration_ns), stop_(stop), ring_(ring) {}
   void cycle(const rt::CycleInfo& info) override {
+    if (info.index == 0) end_ns_ = info.scheduled_ns + duration_ns_;
+    if (info.now_ns >= end_ns_) stop_.store(true, std::memory_order_release);
     if (work_ns_ > 0) {
       while (rt::monotonic_now_ns() - info.now_ns < work_ns_) {
       }
@@ -38,6 +44,9 @@ class SpinTask final : public rt::CycleTask {
 
  private:
   std::int64_t work_ns_;
+  std::int64_t duration_ns_;
+  std::int64_t end_ns_ = 0;
+  std::atomic<bool>& stop_;
   rt::SpscRing<TimingRecord, 1024>& ring_;
 };
 
@@ -86,7 +95,6 @@ int main(int argc, char** argv) {
   if (!(seconds > 0.0 && seconds <= 86400.0)) return usage("--seconds must be in (0, 86400]");
   if (!(rate_hz >= 1.0 && rate_hz <= 100000.0)) return usage("--rate must be in [1, 100000]");
   cfg.period_ns = static_cast<std::int64_t>(1e9 / rate_hz + 0.5);
-  cfg.max_cycles = static_cast<std::uint64_t>(seconds * rate_hz + 0.5);
   cfg.overrun_fault_count = 1000;  // a measurement, not a controller: never stop on overruns
   if (const auto err = cfg.validate()) return usage(err->c_str());
 
@@ -95,8 +103,8 @@ int main(int argc, char** argv) {
   rt::TelemetryLogger<TimingRecord, 1024> logger(ring, writer);
   logger.start();  // before the real-time set-up, so it does not inherit SCHED_FIFO
 
-  SpinTask task(static_cast<std::int64_t>(work_us * 1e3), ring);
   static std::atomic<bool> stop{false};
+  SpinTask task(static_cast<std::int64_t>(work_us * 1e3), static_cast<std::int64_t>(seconds * 1e9), stop, ring);
   rt::StopSignals signals(stop);
   auto* runner = new rt::FixedRateRunner(cfg, task);  // about 160 KB of histograms: not on the stack
   const rt::RtSetupReport setup = runner->prepare();
