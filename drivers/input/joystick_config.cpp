@@ -20,22 +20,26 @@ std::string axis_field(std::size_t k, const char* name) { return "joystick.axes[
 }  // namespace
 
 std::optional<ConfigError> JoystickConfig::validate() const {
-  if (device.empty() || device.front() != '/') return ConfigError{"joystick.device", '"' + device + '"', "an absolute path"};
+  if (device.empty() || device.front() != '/')
+    return ConfigError{"joystick.device", '"' + device + '"', "an absolute path"};
   for (std::size_t k = 0; k < axes.size(); ++k) {
     const AxisConfig& a = axes[k];
     if (a.code < -1 || a.code > ABS_MAX)
       return ConfigError{axis_field(k, "code"), str(a.code), "-1 (unused) or 0.." + str(ABS_MAX) + " (ABS_*)"};
     for (std::size_t j = 0; j < k; ++j)
       if (a.code >= 0 && axes[j].code == a.code)
-        return ConfigError{axis_field(k, "code"), str(a.code), "a code not already used by joystick.axes[" + str(j) + "]"};
+        return ConfigError{axis_field(k, "code"), str(a.code),
+                           "a code not already used by joystick.axes[" + str(j) + "]"};
     if (!std::isfinite(a.dead_zone) || a.dead_zone < 0.0 || a.dead_zone > 0.9)
       return ConfigError{axis_field(k, "dead_zone"), str(a.dead_zone), "0..0.9"};
     if (a.min.has_value() != a.max.has_value())
       return ConfigError{axis_field(k, a.min ? "max" : "min"), "(missing)", "both min and max, or neither"};
     if (a.min && *a.min >= *a.max)
-      return ConfigError{axis_field(k, "max"), str(*a.max), "greater than joystick.axes[" + str(k) + "].min = " + str(*a.min)};
+      return ConfigError{axis_field(k, "max"), str(*a.max),
+                         "greater than joystick.axes[" + str(k) + "].min = " + str(*a.min)};
     if (a.center && a.min && (*a.center <= *a.min || *a.center >= *a.max))
-      return ConfigError{axis_field(k, "center"), str(*a.center), "strictly between min " + str(*a.min) + " and max " + str(*a.max)};
+      return ConfigError{axis_field(k, "center"), str(*a.center),
+                         "strictly between min " + str(*a.min) + " and max " + str(*a.max)};
   }
   if (deadman_code < 0 || deadman_code > KEY_MAX)
     return ConfigError{"joystick.deadman_code", str(deadman_code), "0.." + str(KEY_MAX) + " (KEY_* / BTN_*)"};

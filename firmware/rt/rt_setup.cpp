@@ -89,7 +89,8 @@ RtSetupReport RtSetup::apply(const RtSetupConfig& cfg) {
     if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
       report.memory_locked = true;
     } else {
-      warn(cfg, report, errno, "mlockall(MCL_CURRENT|MCL_FUTURE) refused; memory is not locked, the loop may page-fault");
+      warn(cfg, report, errno,
+           "mlockall(MCL_CURRENT|MCL_FUTURE) refused; memory is not locked, the loop may page-fault");
     }
   }
 

@@ -13,6 +13,7 @@
 #include <functional>
 #include <limits>
 #include <thread>
+#include <utility>
 
 namespace ema::firmware::rt {
 

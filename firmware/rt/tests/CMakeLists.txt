@@ -7,3 +7,6 @@ ema_add_gtest(firmware_rt_unit_test
 # Own programs: a counting global operator new, and a seccomp filter on the loop thread.
 ema_add_gtest(firmware_rt_no_allocation_test SOURCES test_no_allocation.cpp LIBS ema_rt)
 ema_add_gtest(firmware_rt_syscall_test SOURCES test_loop_syscalls.cpp LIBS ema_rt)
+
+# The ring and the logger thread writing the run-log CSV of firmware/csv_log.hpp.
+ema_add_gtest(firmware_rt_csv_test SOURCES test_csv_telemetry.cpp LIBS ema_rt ema_firmware)

@@ -40,7 +40,8 @@ void collect(void* ctx, const char* line) { static_cast<std::vector<std::string>
 /// Sleeps on the cycles whose index is listed; records what the runner told it.
 class ScriptedTask final : public CycleTask {
  public:
-  ScriptedTask(std::vector<std::uint64_t> slow, std::chrono::milliseconds sleep) : slow_(std::move(slow)), sleep_(sleep) {
+  ScriptedTask(std::vector<std::uint64_t> slow, std::chrono::milliseconds sleep)
+      : slow_(std::move(slow)), sleep_(sleep) {
     infos.reserve(1000);
   }
   void cycle(const CycleInfo& info) override {
