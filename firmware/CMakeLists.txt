@@ -8,6 +8,7 @@ add_library(ema_firmware STATIC
   law_config.cpp
   run_summary.cpp
   sim_session.cpp
+  supervisor.cpp
   supervisor_config.cpp
 )
 target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_sim_hal PkgConfig::TOMLPLUSPLUS
@@ -22,4 +23,8 @@ add_subdirectory(can)
 add_subdirectory(compare)
 if(EMA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(EMA_BUILD_TESTS)
+  add_subdirectory(tests)
 endif()

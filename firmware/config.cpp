@@ -201,13 +201,14 @@ void read_sim(Section s, ControllerConfig& c) {
     }
     jt->finish();
   }
-  if (c.reference_mode == ReferenceMode::kJoystick && m.joystick.empty())
-    s.fail("joystick", "missing: reference.mode = \"joystick\" in simulation needs [sim.joystick] script");
+  if (m.joystick.empty())
+    s.fail("joystick", "missing: the simulated operator needs a [sim.joystick] script (the deadman arms the loop)");
 
   if (auto ft = s.optional_table("faults")) {
     m.faults.heartbeat_stop_after_s = ft->number_or("heartbeat_stop_after_s", INFINITY, Range::at_least(0.0));
     m.faults.emergency_after_s = ft->number_or("emergency_after_s", INFINITY, Range::at_least(0.0));
     m.faults.bus_off_after_s = ft->number_or("bus_off_after_s", INFINITY, Range::at_least(0.0));
+    m.joystick_disconnect_after_s = ft->number_or("joystick_disconnect_after_s", 1e300, Range::at_least(0.0));
     ft->finish();
   }
   s.finish();

@@ -39,6 +39,7 @@ struct SimulationConfig {
   control::AxisVector initial_position_m = control::AxisVector::Zero();
   std::vector<sim::JoystickKeyframe> joystick;
   sim::SimDriverFaults faults;
+  double joystick_disconnect_after_s = 1e300;  ///< fault injection: the joystick goes silent
   double actuation_error = 0.0;  ///< [1] relative error of the bench's true matrix vs. the calibrated one
 };
 

@@ -1,5 +1,7 @@
 #include "firmware/controller_loop.hpp"
 
+#include <algorithm>
+
 namespace ema::firmware {
 
 ControllerLoop::ControllerLoop(const LoopConfig& cfg, const LoopPorts& ports,
@@ -8,22 +10,56 @@ ControllerLoop::ControllerLoop(const LoopConfig& cfg, const LoopPorts& ports,
     : cfg_(cfg), ports_(ports), estimator_(estimator), stack_(stack), shaper_(shaper) {
   record_.axes = cfg_.axes;
   record_.coils = ports_.coils.coil_count();
-}
-
-void ControllerLoop::latch_fault(std::uint32_t bits) {
-  fault_flags_ |= bits;
-  state_ = LoopState::kFault;
-}
-
-void ControllerLoop::enter_safe_state() {
-  ports_.coils.write_safe_state();
-  applied_u_tpm_.setZero();
+  zero_a_ = control::CoilVector::Zero(ports_.coils.coil_count());
 }
 
 const control::AxisVector& ControllerLoop::waypoint_target(double t_s) {
   while (waypoint_index_ + 1 < cfg_.waypoint_count && cfg_.waypoints[waypoint_index_ + 1].t_s <= t_s)
     ++waypoint_index_;
   return cfg_.waypoints[waypoint_index_].position_m;
+}
+
+std::uint32_t ControllerLoop::detect_faults(std::int64_t now, const hal::DriverReport& drivers, bool closed_loop) {
+  std::uint32_t bits = 0;
+  const SupervisorState s = supervisor_.state();
+  const bool drivers_expected = s != SupervisorState::kBoot && s != SupervisorState::kWaitingForDrivers;
+  if (drivers.bus_off || drivers.interface_down) bits |= kFaultBus;
+  for (int i = 0; i < drivers.node_count; ++i) {
+    const hal::DriverNodeStatus& n = drivers.nodes[static_cast<unsigned>(i)];
+    if (n.emergency) bits |= kFaultDriverEmergency;
+    if (drivers_expected && !n.heartbeat_ok) bits |= kFaultDriverHeartbeat;
+  }
+  // End-to-end rejections: a leaky bucket that drains e2e_fault_count per window, so isolated rejections
+  // are tolerated (and counted) while a burst over the threshold is a fault.
+  const std::uint64_t rejected = drivers.e2e_rejected;
+  const double fresh = static_cast<double>(rejected - std::min(rejected, last_e2e_rejected_));
+  last_e2e_rejected_ = rejected;
+  const double leak = cfg_.e2e_fault_count * control::to_seconds(cfg_.period_ns) / cfg_.e2e_window_s;
+  e2e_bucket_ = std::max(0.0, e2e_bucket_ - leak) + fresh;
+  if (e2e_bucket_ > cfg_.e2e_fault_count) bits |= kFaultE2e;
+  if (overrun_.exchange(false, std::memory_order_relaxed)) bits |= kFaultOverrun;
+  if (pending_non_finite_) bits |= kFaultNonFiniteOutput;
+  pending_non_finite_ = false;
+  if (drivers_expected) {
+    if (!last_position_finite_) bits |= kFaultPositionNonFinite;
+    if (!last_position_inside_) bits |= kFaultPositionOutside;
+  }
+  if (closed_loop) {
+    if (now - last_measurement_arrival_ns_ > cfg_.position_timeout_ns) bits |= kFaultPositionStale;
+    const control::EstimatorHealth h = estimator_.health();
+    if (cfg_.estimator_faults && (h.starved || h.diverged)) bits |= kFaultEstimator;
+  }
+  return bits;
+}
+
+void ControllerLoop::command_zero(bool safe_state) {
+  const SupervisorState prev = static_cast<SupervisorState>(record_.state);
+  const bool entering = prev != SupervisorState::kFault && prev != SupervisorState::kShutdown;
+  // The safe state (zero current and the drivers told to stop) is sent on entry; afterwards zero
+  // setpoints keep flowing so every driver sees a live, de-energized controller.
+  if (safe_state && entering) ports_.coils.write_safe_state();
+  else ports_.coils.write_currents(zero_a_);
+  applied_u_tpm_.setZero();
 }
 
 void ControllerLoop::cycle() {
@@ -35,43 +71,60 @@ void ControllerLoop::cycle() {
   const std::optional<control::PositionMeasurement> meas = ports_.position.poll();
   const hal::DriverReport& drivers = ports_.drivers.poll(now);
 
-  record_.t_ns = now;
-  record_.saturated = false;
-
-  // Guard clauses first: faults latch and command zero current in this same cycle.
-  if (drivers.bus_off || drivers.interface_down) latch_fault(kFaultBus);
-  else if (!drivers.all_healthy()) latch_fault(kFaultDriver);
-
-  if (state_ == LoopState::kWaitingForPosition && meas && meas->position_m.allFinite()) {
-    // Acquire: the estimator, the reference and the integral all start from where the robot is.
-    estimator_.reset(*meas);
-    shaper_.reset(meas->position_m);
-    stack_.reset();
-    state_ = LoopState::kRunning;
-  } else if (state_ == LoopState::kRunning) {
+  if (meas) {
+    last_measurement_arrival_ns_ = now;
+    last_position_finite_ = meas->position_m.allFinite();
+    last_position_inside_ = true;
+    for (int k = 0; k < cfg_.axes; ++k)
+      if (!(meas->position_m[k] >= cfg_.workspace_min_m[k] && meas->position_m[k] <= cfg_.workspace_max_m[k]))
+        last_position_inside_ = false;
+  }
+  const bool usable = meas && last_position_finite_ && last_position_inside_ && meas->quality > 0.0;
+  // The estimator runs from the first usable measurement on, in every state (with the gradient actually
+  // applied, zero when disarmed), so it has converged when the operator arms.
+  if (!estimator_started_) {
+    if (usable) {
+      estimator_.reset(*meas);
+      estimator_started_ = true;
+    }
+  } else {
     estimator_.propagate(now, applied_u_tpm_);
-    if (meas) estimator_.add_measurement(*meas);
-    const control::EstimatorHealth h = estimator_.health();
-    if (cfg_.fault_on_estimator_starvation && (h.starved || h.diverged)) latch_fault(kFaultEstimator);
+    if (usable) estimator_.add_measurement(*meas);
   }
 
-  if (state_ != LoopState::kRunning) {
-    enter_safe_state();
-  } else {
+  const SupervisorState before = supervisor_.state();
+  const bool was_closed = before == SupervisorState::kTracking || before == SupervisorState::kHold;
+  SupervisorInputs in;
+  in.faults = detect_faults(now, drivers, was_closed);
+  in.drivers_ready = drivers.all_healthy();
+  const control::EstimatorHealth health = estimator_.health();
+  in.estimator_ready = estimator_started_ && !(cfg_.estimator_faults && (health.starved || health.diverged));
+  in.position_valid = estimator_started_ && now - last_measurement_arrival_ns_ <= cfg_.position_timeout_ns &&
+                      last_position_finite_ && last_position_inside_;
+  in.deadman = js.deadman && js.connected && now - js.timestamp_ns <= cfg_.joystick_timeout_ns;
+  in.reset_request = js.reset;
+  in.shutdown_request = shutdown_.load(std::memory_order_relaxed);
+  const SupervisorDecision& d = supervisor_.step(in);
+  if (d.reset_drivers) ports_.drivers.request_reset();
+
+  record_.t_ns = now;
+  record_.saturated = false;
+  record_.authority_ok = true;
+  bool energized = false;
+  if (d.closed_loop) {
     const control::StateEstimate est = estimator_.estimate();
+    if (d.start_tracking) {
+      // Bumpless: the reference and the integral start from where the robot is.
+      shaper_.reset(est.position_m);
+      stack_.reset();
+    }
     control::AxisVector deflection = control::AxisVector::Zero();
     for (int k = 0; k < cfg_.axes; ++k) deflection[k] = js.deflection[static_cast<unsigned>(k)];
-    const control::Reference& ref = (cfg_.reference_mode == ReferenceMode::kWaypoints)
-                                        ? shaper_.step_to(waypoint_target(t_s))
-                                        : shaper_.step_rate(deflection, js.deadman && js.connected);
+    const control::Reference& ref =
+        (cfg_.reference_mode == ReferenceMode::kWaypoints && d.operator_moves)
+            ? shaper_.step_to(waypoint_target(t_s))
+            : shaper_.step_rate(deflection, d.operator_moves && cfg_.reference_mode == ReferenceMode::kJoystick);
     const control::ControlCycle& c = stack_.step(ref, est);
-    if (c.non_finite) {
-      latch_fault(kFaultNonFiniteOutput);
-      enter_safe_state();
-    } else {
-      ports_.coils.write_currents(c.alloc.current_a);
-      applied_u_tpm_ = c.applied_tpm;
-    }
     record_.y_m = est.position_m;
     record_.yd_m = ref.position_m;
     record_.yd_dot_mps = ref.velocity_mps;
@@ -80,17 +133,30 @@ void ControllerLoop::cycle() {
     record_.vfhat_mps = est.flow_mps;
     record_.uraw_tpm = c.glc.request_tpm;
     record_.v_outer_m = c.glc.outer_v_m;
-    record_.u_tpm = applied_u_tpm_;
-    record_.current_a.head(c.alloc.current_a.size()) = c.non_finite ? c.alloc.current_a * 0.0 : c.alloc.current_a;
     record_.saturated = c.saturated;
     record_.authority_ok = c.authority_ok;
+    if (c.non_finite) {
+      // Zero current now; the fault latches in the supervisor's next step through the pending bit.
+      pending_non_finite_ = true;
+    } else {
+      ports_.coils.write_currents(c.alloc.current_a);
+      applied_u_tpm_ = c.applied_tpm;
+      record_.current_a.head(c.alloc.current_a.size()) = c.alloc.current_a;
+      energized = true;
+    }
+  } else {
+    const control::StateEstimate est = estimator_.estimate();
+    record_.y_m = est.position_m;
+    record_.vhat_mps = est.velocity_mps;
+    record_.vfhat_mps = est.flow_mps;
   }
-  if (state_ != LoopState::kRunning) {
-    record_.u_tpm.setZero();
+  if (!energized) {
+    command_zero(d.safe_state || pending_non_finite_);
     record_.current_a.setZero();
   }
-  record_.state = static_cast<std::uint8_t>(state_);
-  record_.fault_flags = fault_flags_;
+  record_.u_tpm = applied_u_tpm_;
+  record_.state = static_cast<std::uint8_t>(d.state);
+  record_.fault_flags = d.latched_faults;
   ports_.telemetry.record(record_);
 }
 

@@ -5,6 +5,7 @@
 #include "control/control_stack.hpp"
 #include "control/reference_shaper.hpp"
 #include "control/state_estimator.hpp"
+#include "firmware/supervisor.hpp"
 #include "hal/clock.hpp"
 #include "hal/coil_bus.hpp"
 #include "hal/joystick.hpp"
@@ -13,6 +14,7 @@
 #include "hal/watchdog.hpp"
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 
@@ -28,28 +30,19 @@ struct Waypoint {
 };
 inline constexpr std::size_t kMaxWaypoints = 64;
 
-/// State of the loop as the operator sees it.
-enum class LoopState : std::uint8_t {
-  kWaitingForPosition = 0,  ///< no position yet: zero current
-  kRunning = 1,             ///< closed loop; the deadman gates the reference's motion
-  kFault = 2,               ///< latched: zero current every cycle
-};
-
-/// Fault sources, as bits of TelemetryRecord::fault_flags.
-enum FaultBits : std::uint32_t {
-  kFaultNonFiniteOutput = 1u << 0,  ///< the law produced NaN or infinity
-  kFaultDriver = 1u << 1,           ///< a driver lost its heartbeat or sent an emergency
-  kFaultBus = 1u << 2,              ///< bus-off or interface down
-  kFaultEstimator = 1u << 3,        ///< estimator starved or diverged
-};
-
 struct LoopConfig {
   int axes = 1;
   std::int64_t period_ns = 1'000'000;
   ReferenceMode reference_mode = ReferenceMode::kJoystick;
   std::array<Waypoint, kMaxWaypoints> waypoints{};
   std::size_t waypoint_count = 0;
-  bool fault_on_estimator_starvation = true;
+  bool estimator_faults = true;          ///< estimator starvation/divergence is a fault (not for the truth estimator)
+  std::int64_t position_timeout_ns = 50'000'000;  ///< no new measurement for this long: fault in closed loop
+  control::AxisVector workspace_min_m = control::AxisVector::Constant(-0.05);
+  control::AxisVector workspace_max_m = control::AxisVector::Constant(0.05);
+  std::int64_t joystick_timeout_ns = 100'000'000;  ///< silent joystick: hold
+  double e2e_fault_count = 10.0;        ///< rejections in e2e_window_s that make a fault
+  double e2e_window_s = 1.0;
 };
 
 /// The HAL objects the loop talks to; owned by the wiring of each executable.
@@ -68,31 +61,42 @@ class ControllerLoop {
   ControllerLoop(const LoopConfig& cfg, const LoopPorts& ports, control::StateEstimator& estimator,
                  control::ControlStack& stack, control::ReferenceShaper& shaper);
 
-  /// One cycle: read inputs, estimate, shape the reference, run the law, write the currents, record.
-  /// Called every period from the real-time thread; must not block or allocate.
+  /// One cycle: read inputs, supervise, estimate, shape the reference, run the law, write the currents,
+  /// record. Called every period from the real-time thread; must not block or allocate.
   void cycle();
 
-  /// Commands zero current (shutdown or an external fault). Must not block or allocate.
-  void enter_safe_state();
+  /// Asks the next cycle to shut down (safe state). Async-signal-safe: only stores an atomic flag.
+  void request_shutdown() { shutdown_.store(true, std::memory_order_relaxed); }
+  /// Reports that the runner saw its configured number of consecutive overruns. Thread-safe flag.
+  void report_overrun_fault() { overrun_.store(true, std::memory_order_relaxed); }
 
-  LoopState state() const { return state_; }
-  std::uint32_t fault_flags() const { return fault_flags_; }
-  const control::ControlCycle& last_cycle() const { return stack_.step_result(); }
+  SupervisorState state() const { return supervisor_.state(); }
+  std::uint32_t fault_flags() const { return supervisor_.latched_faults(); }
   const hal::TelemetryRecord& last_record() const { return record_; }
   std::uint64_t cycles() const { return cycles_; }
 
  private:
-  void latch_fault(std::uint32_t bits);
+  std::uint32_t detect_faults(std::int64_t now, const hal::DriverReport& drivers, bool closed_loop);
   const control::AxisVector& waypoint_target(double t_s);
+  void command_zero(bool safe_state);
 
   LoopConfig cfg_;
   LoopPorts ports_;
   control::StateEstimator& estimator_;
   control::ControlStack& stack_;
   control::ReferenceShaper& shaper_;
-  LoopState state_ = LoopState::kWaitingForPosition;
-  std::uint32_t fault_flags_ = 0;
+  Supervisor supervisor_;
+  std::atomic<bool> shutdown_{false};
+  std::atomic<bool> overrun_{false};
+  bool estimator_started_ = false;
+  bool pending_non_finite_ = false;  ///< the law's output was non-finite last cycle: latch the fault
+  std::int64_t last_measurement_arrival_ns_ = 0;
+  bool last_position_finite_ = true;
+  bool last_position_inside_ = true;
+  std::uint64_t last_e2e_rejected_ = 0;
+  double e2e_bucket_ = 0.0;  ///< leaky bucket of end-to-end rejections
   control::AxisVector applied_u_tpm_ = control::AxisVector::Zero();
+  control::CoilVector zero_a_;
   std::size_t waypoint_index_ = 0;
   std::uint64_t cycles_ = 0;
   hal::TelemetryRecord record_;

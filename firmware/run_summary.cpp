@@ -1,6 +1,6 @@
 #include "firmware/run_summary.hpp"
 
-#include "firmware/controller_loop.hpp"
+#include "firmware/supervisor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,8 @@ namespace ema::firmware {
 
 void SummaryAccumulator::add(const hal::TelemetryRecord& r, const control::AxisVector& position_m) {
   s_.fault_flags |= r.fault_flags;
-  if (r.state != static_cast<std::uint8_t>(LoopState::kRunning)) return;
+  const auto st = static_cast<SupervisorState>(r.state);
+  if (st != SupervisorState::kTracking && st != SupervisorState::kHold) return;
   const double e = (r.yd_m - position_m).norm();
   ++s_.cycles;
   sum_sq_ += e * e;
@@ -26,7 +27,7 @@ RunSummary SummaryAccumulator::finish() const {
   RunSummary s = s_;
   if (s.cycles == 0) {
     s.authority_lost = true;
-    s.verdict = "no closed-loop cycle: no position measurement was ever received";
+    s.verdict = "no closed-loop cycle: the supervisor never armed (no position, no driver, or no deadman)";
     return s;
   }
   const double n = static_cast<double>(s.cycles);

@@ -57,7 +57,8 @@ RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& o
 
   sim::VirtualClock clock;
   sim::SimPositionSensor sensor(cfg.sim.sensor);
-  sim::ScriptedJoystick joystick(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size());
+  sim::ScriptedJoystick joystick(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(),
+                                 cfg.sim.joystick_disconnect_after_s);
   sim::SimCoilDrivers drivers(plant, static_cast<int>(cfg.actuation.cols()), cfg.sim.faults);
   hal::Watchdog watchdog;
 
@@ -88,7 +89,13 @@ RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& o
   lc.reference_mode = cfg.reference_mode;
   lc.waypoint_count = cfg.waypoints.size();
   for (std::size_t i = 0; i < cfg.waypoints.size(); ++i) lc.waypoints[i] = cfg.waypoints[i];
-  lc.fault_on_estimator_starvation = cfg.estimator != EstimatorKind::kTruth;
+  lc.estimator_faults = cfg.estimator != EstimatorKind::kTruth;
+  lc.position_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.position_timeout_s * 1e9);
+  lc.workspace_min_m = cfg.supervisor.workspace_min_m;
+  lc.workspace_max_m = cfg.supervisor.workspace_max_m;
+  lc.joystick_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.joystick_timeout_s * 1e9);
+  lc.e2e_fault_count = cfg.supervisor.e2e_fault_count;
+  lc.e2e_window_s = cfg.supervisor.e2e_window_s;
 
   SummaryAccumulator summary(cfg.max_relative_speed_mps);
   SimTelemetry telemetry(plant, summary, on_cycle);

@@ -22,8 +22,10 @@ class ScriptedJoystick final : public hal::Joystick {
  public:
   static constexpr std::size_t kMaxKeyframes = 256;
 
-  ScriptedJoystick(const hal::Clock& clock, const JoystickKeyframe* frames, std::size_t count)
-      : clock_(clock), count_(count < kMaxKeyframes ? count : kMaxKeyframes) {
+  /// disconnect_after_s: fault injection, the device goes silent (no events, not connected) from then on.
+  ScriptedJoystick(const hal::Clock& clock, const JoystickKeyframe* frames, std::size_t count,
+                   double disconnect_after_s = 1e300)
+      : clock_(clock), count_(count < kMaxKeyframes ? count : kMaxKeyframes), disconnect_after_s_(disconnect_after_s) {
     for (std::size_t i = 0; i < count_; ++i) frames_[i] = frames[i];
   }
 
@@ -32,6 +34,10 @@ class ScriptedJoystick final : public hal::Joystick {
     const double t_s = static_cast<double>(clock_.now_ns()) * 1e-9;
     while (next_ < count_ && frames_[next_].t_s <= t_s) ++next_;
     hal::JoystickState s;
+    if (t_s >= disconnect_after_s_) {
+      s.timestamp_ns = static_cast<std::int64_t>(disconnect_after_s_ * 1e9);  // the last event
+      return s;
+    }
     s.connected = true;
     s.timestamp_ns = clock_.now_ns();
     if (next_ == 0) return s;  // before the first line: centred, no buttons
@@ -47,6 +53,7 @@ class ScriptedJoystick final : public hal::Joystick {
   std::array<JoystickKeyframe, kMaxKeyframes> frames_{};
   std::size_t count_;
   std::size_t next_ = 0;
+  double disconnect_after_s_;
 };
 
 }  // namespace ema::sim

@@ -26,7 +26,8 @@ inline SimRun run(const firmware::ControllerConfig& cfg) {
 }
 
 inline bool running(const firmware::SimSample& s) {
-  return s.record.state == static_cast<std::uint8_t>(firmware::LoopState::kRunning);
+  const auto st = static_cast<firmware::SupervisorState>(s.record.state);
+  return st == firmware::SupervisorState::kTracking || st == firmware::SupervisorState::kHold;
 }
 
 }  // namespace ema::testing
