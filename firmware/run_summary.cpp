@@ -51,7 +51,8 @@ RunSummary SummaryAccumulator::finish() const {
 }
 
 std::string format_summary(const RunSummary& s) {
-  char buf[1200];
+  char names[256];
+  char buf[1400];
   std::snprintf(buf, sizeof buf,
                 "closed-loop cycles      %llu\n"
                 "RMS tracking error      %.6g m\n"
@@ -60,10 +61,11 @@ std::string format_summary(const RunSummary& s) {
                 "max |u| applied         %.6g T/m\n"
                 "cycles at the limit     %.2f %%\n"
                 "cycles infeasible       %.2f %%\n"
-                "fault flags             0x%x\n"
+                "faults latched          0x%x (%s)\n"
                 "authority               %s\n",
                 static_cast<unsigned long long>(s.cycles), s.rms_error_m, s.max_error_m, s.final_error_m,
                 s.max_u_tpm, 100.0 * s.saturated_fraction, 100.0 * s.infeasible_fraction, s.fault_flags,
+                describe_faults(s.fault_flags, names, sizeof names),
                 s.verdict.c_str());
   return buf;
 }
