@@ -2,6 +2,7 @@
 // virtual time and prints its summary.
 #include "control/tuning.hpp"
 #include "firmware/config.hpp"
+#include "firmware/can/can_session.hpp"
 #include "firmware/config_reader.hpp"
 #include "firmware/csv_log.hpp"
 #include "firmware/sim_session.hpp"
@@ -101,6 +102,8 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (!quiet) print_derived(cfg);
+  if (cfg.hal == ema::firmware::HalKind::kCan)  // the board's drivers: firmware/can/can_session.hpp
+    return ema::firmware::can::run_on_can(cfg, ema::firmware::can::CanRunOptions{log_path});
 
   try {
     std::optional<ema::firmware::CsvLog> log;

@@ -77,6 +77,14 @@ class DriverNode {
   /// Advances the coil currents to t_ns, runs the watchdogs and queues due heartbeats and status frames.
   void tick(std::int64_t t_ns);
 
+  /// The emulator itself did not run for stall_ns (its process was descheduled): shifts the watchdogs'
+  /// references by it, so a stall of the emulator is not blamed on the controller. A real driver's
+  /// firmware never stalls; on a loaded host (User-Mode Linux on a busy machine) the emulator does.
+  void forgive(std::int64_t stall_ns) {
+    last_applied_ns_ += stall_ns;
+    last_controller_heartbeat_ns_ += stall_ns;
+  }
+
   /// Frames queued since the previous call, in order.
   std::vector<drivers::can::Frame> take_outbox();
 

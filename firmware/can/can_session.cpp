@@ -1,0 +1,235 @@
+#include "firmware/can/can_session.hpp"
+
+#include "control/control_stack.hpp"
+#include "control/estimation/ekf_state_estimator.hpp"
+#include "control/model_observer.hpp"
+#include "drivers/can/can_coil_bus.hpp"
+#include "drivers/udp/udp_position_source.hpp"
+#include "firmware/can/pacer.hpp"
+#include "firmware/controller_loop.hpp"
+#include "firmware/csv_log.hpp"
+#include "firmware/run_summary.hpp"
+#include "sim_hal/scripted_joystick.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <exception>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace ema::firmware::can {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+/// CLOCK_MONOTONIC relative to the run's epoch, so that scripted inputs start at t = 0.
+class MonotonicClock final : public hal::Clock {
+ public:
+  explicit MonotonicClock(std::int64_t epoch_ns) : epoch_ns_(epoch_ns) {}
+  std::int64_t now_ns() const override { return monotonic_ns() - epoch_ns_; }
+
+ private:
+  std::int64_t epoch_ns_;
+};
+
+/// Summary and CSV. On the board there is no truth: the summary's error is against the estimate, and the
+/// log's "true" columns hold the estimate (ema-bench-sim logs the truth of an emulated bench).
+class CanTelemetry final : public hal::TelemetrySink {
+ public:
+  CanTelemetry(SummaryAccumulator& summary, CsvLog* log) : summary_(summary), log_(log) {}
+  void record(const hal::TelemetryRecord& r) override {
+    summary_.add(r, r.y_m);
+    last_ = r;
+    if (!log_) return;
+    sample_.record = r;
+    sample_.y_true_m = r.y_m;
+    sample_.v_true_mps = r.vhat_mps;
+    sample_.vf_true_mps = r.vfhat_mps;
+    log_->write(sample_);  // stdio-buffered; the real-time runner moves this to a logger thread
+  }
+  const hal::TelemetryRecord& last() const { return last_; }
+
+ private:
+  SummaryAccumulator& summary_;
+  CsvLog* log_;
+  SimSample sample_;
+  hal::TelemetryRecord last_;
+};
+
+std::unique_ptr<control::StateEstimator> make_estimator(const ControllerConfig& cfg) {
+  if (cfg.estimator == EstimatorKind::kKalman)
+    return std::make_unique<control::estimation::EkfStateEstimator>(cfg.kalman);
+  return std::make_unique<control::ModelObserver>(cfg.observer);
+}
+
+control::ControlStackConfig stack_config(const ControllerConfig& cfg) {
+  control::ControlStackConfig sc;
+  sc.plant = cfg.plant;
+  sc.gains = cfg.gains;
+  sc.axes = cfg.axes;
+  sc.anti_windup = cfg.anti_windup;
+  sc.cap_tpm = cfg.cap_tpm;
+  sc.dt_s = cfg.period_s();
+  sc.actuation = cfg.actuation;
+  sc.current_limit_a = cfg.current_limit_a;
+  return sc;
+}
+
+LoopConfig loop_config(const ControllerConfig& cfg, std::int64_t period_ns) {
+  LoopConfig lc;
+  lc.axes = cfg.axes;
+  lc.period_ns = period_ns;
+  lc.reference_mode = cfg.reference_mode;
+  lc.waypoint_count = cfg.waypoints.size();
+  for (std::size_t i = 0; i < cfg.waypoints.size(); ++i) lc.waypoints[i] = cfg.waypoints[i];
+  lc.fault_on_estimator_starvation = true;
+  return lc;
+}
+
+void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
+                        const drivers::udp::UdpPositionSource& pos, const Pacer& pacer, std::int64_t epoch_ns,
+                        std::uint32_t fault_flags, int state) {
+  const auto& rx = bus.supervisor().counters();
+  const auto& sock = bus.socket().counters();
+  const hal::PositionSourceStats ps = pos.stats();
+  const auto& pc = pos.counters();
+  std::printf("hal                     can %s\n", bus.socket().interface_name().c_str());
+  std::printf("loop epoch              %lld ns CLOCK_MONOTONIC\n", static_cast<long long>(epoch_ns));
+  std::printf("loop state              %d, fault flags 0x%x\n", state, fault_flags);
+  std::printf("loop overruns           %llu, slips %llu\n", static_cast<unsigned long long>(pacer.overruns()),
+              static_cast<unsigned long long>(pacer.slips()));
+  std::printf("can e2e_rejected        %llu (wrong crc %llu, repeated %llu, wrong sequence %llu, lost %llu)\n",
+              static_cast<unsigned long long>(r.e2e_rejected), static_cast<unsigned long long>(rx.e2e_wrong_crc),
+              static_cast<unsigned long long>(rx.e2e_repeated),
+              static_cast<unsigned long long>(rx.e2e_wrong_sequence), static_cast<unsigned long long>(rx.e2e_lost));
+  std::printf("can rx                  %llu frames, %llu unknown, %llu wrong length, %llu emergencies\n",
+              static_cast<unsigned long long>(rx.frames), static_cast<unsigned long long>(rx.unknown_id),
+              static_cast<unsigned long long>(rx.wrong_length), static_cast<unsigned long long>(rx.emergencies));
+  std::printf("can tx                  %llu frames, %llu queue full, %llu errors\n",
+              static_cast<unsigned long long>(sock.tx_frames), static_cast<unsigned long long>(sock.tx_queue_full),
+              static_cast<unsigned long long>(sock.tx_errors));
+  std::printf("can link                bus_off %d, interface_down %d\n", r.bus_off ? 1 : 0, r.interface_down ? 1 : 0);
+  for (int i = 0; i < r.node_count; ++i) {
+    const hal::DriverNodeStatus& n = r.nodes[static_cast<unsigned>(i)];
+    std::printf("driver node %-3u         heartbeat_ok %d, emergency %d (0x%04x), state 0x%02x, flags 0x%04x\n",
+                n.node_id, n.heartbeat_ok ? 1 : 0, n.emergency ? 1 : 0, n.emergency_code, n.state, n.error_flags);
+  }
+  std::printf("position                %llu received, %llu malformed, %llu non-finite, %llu duplicate, "
+              "%llu reordered, %llu superseded\n",
+              static_cast<unsigned long long>(ps.received), static_cast<unsigned long long>(ps.rejected_malformed),
+              static_cast<unsigned long long>(ps.rejected_non_finite),
+              static_cast<unsigned long long>(ps.rejected_duplicate),
+              static_cast<unsigned long long>(ps.rejected_reordered), static_cast<unsigned long long>(pc.superseded));
+}
+
+int run(const ControllerConfig& cfg, const CanRunOptions& options);
+
+}  // namespace
+
+int run_on_can(const ControllerConfig& cfg, const CanRunOptions& options) {
+  try {
+    return run(cfg, options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ema-controller: %s\n", e.what());
+    return 1;
+  }
+}
+
+namespace {
+
+int run(const ControllerConfig& cfg, const CanRunOptions& options) {
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / cfg.rate_hz));
+  const std::int64_t epoch_ns = monotonic_ns();
+  MonotonicClock clock(epoch_ns);
+
+  drivers::udp::UdpSourceOptions uo;
+  uo.bind_address = cfg.can.position_bind;
+  uo.port = cfg.can.position_port;
+  uo.axes = cfg.axes;
+  uo.tracker_to_loop_offset_ns = epoch_ns;  // one host: both sides stamp with CLOCK_MONOTONIC
+  auto pr = drivers::udp::UdpPositionSource::create(uo);
+  if (!pr.source) {
+    std::fprintf(stderr, "ema-controller: %s\n", pr.error.c_str());
+    return 1;
+  }
+  auto br = drivers::can::CanCoilBus::create(cfg.can.link);
+  if (!br.bus) {
+    std::fprintf(stderr, "ema-controller: CAN link refused: %s\n", br.error.c_str());
+    return 1;
+  }
+  drivers::udp::UdpPositionSource& position = *pr.source;
+  drivers::can::CanCoilBus& bus = *br.bus;
+
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+
+  // Start-up: every driver's heartbeat, then the first position datagram (not consumed: the loop's first
+  // cycle must see it, or it would start in the safe state). Zero setpoints every cycle meanwhile keep the
+  // drivers' watchdogs fed.
+  Pacer pacer(monotonic_ns(), period_ns);
+  const control::CoilVector zero = control::CoilVector::Zero(bus.coil_count());
+  const std::int64_t wait_ns = static_cast<std::int64_t>(cfg.can.driver_wait_s * 1e9);
+  const std::int64_t wait_start = clock.now_ns();
+  bool drivers_ok = false;
+  while (!g_stop.load()) {
+    const hal::DriverReport& r = bus.poll(clock.now_ns());
+    drivers_ok = drivers_ok || r.all_healthy();
+    if (drivers_ok && position.readable()) break;
+    if (clock.now_ns() - wait_start > wait_ns) {
+      bus.write_safe_state();
+      if (!drivers_ok) {
+        std::fprintf(stderr, "ema-controller: drivers did not all answer within %.3g s ([can] driver_wait_s):",
+                     cfg.can.driver_wait_s);
+        for (int i = 0; i < r.node_count; ++i) {
+          const hal::DriverNodeStatus& n = r.nodes[static_cast<unsigned>(i)];
+          if (!n.heartbeat_ok) std::fprintf(stderr, " node %u silent;", n.node_id);
+          else if (n.emergency) std::fprintf(stderr, " node %u emergency 0x%04x;", n.node_id, n.emergency_code);
+        }
+        std::fprintf(stderr, "%s\n", r.interface_down ? " interface down" : "");
+      } else {
+        std::fprintf(stderr, "ema-controller: no position datagram on %s:%u within %.3g s\n",
+                     cfg.can.position_bind.c_str(), position.port(), cfg.can.driver_wait_s);
+      }
+      return 1;
+    }
+    bus.write_currents(zero);
+    pacer.wait_next();
+  }
+
+  std::optional<CsvLog> log;
+  if (options.log_path) log.emplace(*options.log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
+  const std::vector<sim::JoystickKeyframe>& script = cfg.sim.joystick;
+  sim::ScriptedJoystick joystick(clock, script.data(), script.size());
+  hal::Watchdog watchdog;
+  std::unique_ptr<control::StateEstimator> estimator = make_estimator(cfg);
+  control::ControlStack stack(stack_config(cfg));
+  control::ReferenceShaper shaper(cfg.shaper, cfg.axes, cfg.period_s());
+  SummaryAccumulator summary(cfg.max_relative_speed_mps);
+  CanTelemetry telemetry(summary, log ? &*log : nullptr);
+  ControllerLoop loop(loop_config(cfg, period_ns), LoopPorts{clock, position, joystick, bus, bus, telemetry, watchdog},
+                      *estimator, stack, shaper);
+
+  const std::int64_t end_ns =
+      cfg.can.run_duration_s > 0 ? clock.now_ns() + static_cast<std::int64_t>(cfg.can.run_duration_s * 1e9) : -1;
+  Pacer run_pacer(monotonic_ns(), period_ns);
+  while (!g_stop.load() && (end_ns < 0 || clock.now_ns() < end_ns)) {
+    loop.cycle();
+    run_pacer.wait_next();
+  }
+  // Shutdown: zero current and NMT stop, then the report.
+  loop.enter_safe_state();
+  const hal::DriverReport& final_report = bus.poll(clock.now_ns());
+  if (log) log->close();
+  std::printf("%s", format_summary(summary.finish()).c_str());
+  print_link_summary(bus, final_report, position, run_pacer, epoch_ns, loop.fault_flags(),
+                     static_cast<int>(loop.state()));
+  if (options.log_path) std::printf("log                     %s\n", options.log_path->c_str());
+  std::fflush(stdout);
+  return 0;
+}
+
+}  // namespace
+}  // namespace ema::firmware::can

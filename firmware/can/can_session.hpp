@@ -1,0 +1,25 @@
+// Wiring of the loop to the board's drivers: CLOCK_MONOTONIC, the UDP position source, the scripted
+// joystick of [sim.joystick] (until the evdev driver exists), CanCoilBus and the CSV telemetry, paced at
+// the configured rate. The loop code is the same as in simulation; only this wiring differs.
+#pragma once
+
+#include "firmware/config.hpp"
+
+#include <optional>
+#include <string>
+
+namespace ema::firmware::can {
+
+struct CanRunOptions {
+  std::optional<std::string> log_path;  ///< CSV, one row per cycle (the "true" columns hold the estimate)
+};
+
+/// Runs cfg (hal.kind = "can") until SIGINT/SIGTERM or [can] run_duration_s: waits for every driver's
+/// heartbeat (feeding the drivers' watchdogs with zero setpoints), then for the first position datagram,
+/// then runs the loop. At the end commands zero current (write_safe_state), flushes the log and prints the
+/// summary. Returns the process exit status: 0 after a normal end (a latched fault is reported in the
+/// summary, not as a failure of the run), 1 when the link or the position socket cannot be opened or a
+/// driver never answered.
+int run_on_can(const ControllerConfig& cfg, const CanRunOptions& options);
+
+}  // namespace ema::firmware::can
