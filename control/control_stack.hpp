@@ -1,16 +1,26 @@
-// One cycle of the control path after estimation: GLC, gradient cap, allocation, anti-windup.
+// One cycle of the control path after estimation: the law (GLC, or the PID baseline for comparison),
+// gradient cap, allocation, anti-windup.
 #pragma once
 
 #include "control/allocation.hpp"
 #include "control/authority.hpp"
 #include "control/glc.hpp"
 #include "control/gradient_cap.hpp"
+#include "control/pid_baseline.hpp"
 
 namespace ema::control {
 
+/// Which law computes the request.
+enum class ControlLawKind {
+  kGlc,  ///< globally linearizing control (the product's law)
+  kPid,  ///< PID on position without linearization (pid_baseline.hpp), for comparison only
+};
+
 struct ControlStackConfig {
+  ControlLawKind law = ControlLawKind::kGlc;
   PlantCoefficients plant;
   GlcGains gains;
+  PidGains pid;  ///< used when law == kPid (derive_pid_gains())
   int axes = 1;
   bool anti_windup = true;
   double cap_tpm = kMaxGradientTPerM;  ///< [T/m] at most kMaxGradientTPerM
@@ -36,15 +46,20 @@ class ControlStack {
   explicit ControlStack(const ControlStackConfig& cfg)
       : cfg_(cfg),
         glc_(cfg.plant, cfg.gains, cfg.axes, cfg.anti_windup),
+        pid_(cfg.pid, cfg.axes, cfg.anti_windup),
         cap_(cfg.cap_tpm),
         alloc_(cfg.actuation, cfg.current_limit_a) {}
 
-  void reset() { glc_.reset(); }
+  void reset() {
+    glc_.reset();
+    pid_.reset();
+  }
 
   /// Called every cycle from the real-time thread; must not block or allocate.
   const ControlCycle& step(const Reference& ref, const StateEstimate& est) {
     ControlCycle& c = cycle_;
-    c.glc = glc_.compute(ref, est);
+    const bool pid = cfg_.law == ControlLawKind::kPid;
+    c.glc = pid ? pid_.compute(ref, est) : glc_.compute(ref, est);
     c.cap = cap_.apply(c.glc.request_tpm);
     c.non_finite = c.cap.non_finite;
     c.alloc = alloc_.allocate(c.cap.applied_tpm);
@@ -55,7 +70,8 @@ class ControlStack {
       for (int k = 0; k < cfg_.axes; ++k)
         c.cap.clipped_direction[k] = (c.glc.request_tpm[k] > 0.0) - (c.glc.request_tpm[k] < 0.0);
     }
-    glc_.commit(c.glc, c.cap, cfg_.dt_s);
+    if (pid) pid_.commit(c.glc, c.cap, cfg_.dt_s);
+    else glc_.commit(c.glc, c.cap, cfg_.dt_s);
     // Authority: the steady gradient that the reference itself needs against the estimated flow.
     AxisVector ff = AxisVector::Zero();
     for (int k = 0; k < cfg_.axes; ++k)
@@ -66,12 +82,14 @@ class ControlStack {
 
   const ControlCycle& step_result() const { return cycle_; }
   const GlcController& glc() const { return glc_; }
+  const PidBaseline& pid() const { return pid_; }
   const Allocator& allocator() const { return alloc_; }
   const ControlStackConfig& config() const { return cfg_; }
 
  private:
   ControlStackConfig cfg_;
   GlcController glc_;
+  PidBaseline pid_;
   GradientCap cap_;
   Allocator alloc_;
   ControlCycle cycle_;

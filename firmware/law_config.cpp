@@ -6,8 +6,16 @@ namespace ema::firmware {
 
 void read_control_law(std::optional<Section> s, ControllerConfig& c) {
   c.law = LawConfig{};
+  const std::optional<control::PidGains> pid = control::derive_pid_gains(c.plant, c.gains);
+  if (pid) c.law.pid = *pid;
   if (!s) return;
-  s->choice_or("law", "glc", {"glc"});
+  const std::string law = s->choice_or("law", "glc", {"glc", "pid"});
+  if (law == "pid") {
+    if (!pid)
+      s->fail("law", "= \"pid\": no PID gains for the same bandwidth as the GLC: the plant needs drag (a1 < 0) "
+                     "and authority (a5 > 0), and the GLC tuning a finite closed-loop bandwidth");
+    c.law.law = ControlLaw::kPid;
+  }
   s->finish();
 }
 

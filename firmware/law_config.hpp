@@ -1,6 +1,7 @@
 // The [control] section: which control law runs (the GLC, or a baseline for comparison).
 #pragma once
 
+#include "control/pid_baseline.hpp"
 #include "firmware/config_reader.hpp"
 
 #include <optional>
@@ -9,13 +10,21 @@ namespace ema::firmware {
 
 struct ControllerConfig;
 
-enum class ControlLaw { kGlc };
+enum class ControlLaw {
+  kGlc,  ///< law = "glc": globally linearizing control (the default)
+  kPid,  ///< law = "pid": PID on position without linearization, for comparison (control/pid_baseline.hpp)
+};
 
 struct LawConfig {
   ControlLaw law = ControlLaw::kGlc;
+  /// Gains of the PID baseline, derived from the plant and the GLC tuning for the same closed-loop
+  /// bandwidth (control/pid_baseline.hpp). Derived whatever the law, so that a comparison can switch
+  /// the law of a loaded configuration; all zero when they cannot be derived.
+  control::PidGains pid;
 };
 
-/// Reads [control] (optional: the GLC when absent) into c.law.
+/// Reads [control] (optional: the GLC when absent) into c.law. Needs c.plant and c.gains read first.
+/// Throws ConfigError when law = "pid" and no PID gains can be derived from the plant and tuning.
 void read_control_law(std::optional<Section> s, ControllerConfig& c);
 
 }  // namespace ema::firmware
