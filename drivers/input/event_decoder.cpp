@@ -24,12 +24,17 @@ double normalise(const AxisCalibration& c, std::int32_t raw) noexcept {
 }
 
 std::int64_t event_time_ns(const input_event& ev) noexcept {
-  constexpr std::int64_t kMaxS = std::numeric_limits<std::int64_t>::max() / 1'000'000'000 - 1;
+  // A device (or a corrupted stream) may report any sec/usec: checked arithmetic, saturating.
   const auto s = static_cast<std::int64_t>(ev.input_event_sec);
   const auto us = static_cast<std::int64_t>(ev.input_event_usec);
-  if (s > kMaxS || s < -kMaxS || us > 1'000'000'000 || us < -1'000'000'000)
-    return s < 0 ? std::numeric_limits<std::int64_t>::min() : std::numeric_limits<std::int64_t>::max();
-  return s * 1'000'000'000 + us * 1'000;
+  std::int64_t s_ns = 0;
+  std::int64_t us_ns = 0;
+  std::int64_t t = 0;
+  if (__builtin_mul_overflow(s, std::int64_t{1'000'000'000}, &s_ns) ||
+      __builtin_mul_overflow(us, std::int64_t{1'000}, &us_ns) || __builtin_add_overflow(s_ns, us_ns, &t))
+    return (s < 0 || (s == 0 && us < 0)) ? std::numeric_limits<std::int64_t>::min()
+                                         : std::numeric_limits<std::int64_t>::max();
+  return t;
 }
 
 JoystickDecoder::JoystickDecoder(const DecoderConfig& cfg) : cfg_(cfg) {

@@ -5,3 +5,8 @@ ema_add_gtest(drivers_input_unit_test
   LIBS ema_input)
 target_compile_definitions(drivers_input_unit_test PRIVATE
   EMA_INPUT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# A short run of the event-decoder fuzzer (builds it with clang in its own directory).
+add_test(NAME input.fuzz_events COMMAND bash ${PROJECT_SOURCE_DIR}/drivers/input/fuzz/run.sh 5)
+set_tests_properties(input.fuzz_events PROPERTIES TIMEOUT 1200
+                     ENVIRONMENT "EMA_INPUT_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz-input")

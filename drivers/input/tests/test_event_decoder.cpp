@@ -162,6 +162,10 @@ TEST(input_EventTime, SaturatesInsteadOfOverflowing) {
   EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, 3, 250)), 3'000'250'000);
   EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, std::numeric_limits<long>::max(), 0)),
             std::numeric_limits<std::int64_t>::max());
+  // Found by fuzz_input_events: seconds that fit alone, overflowing once the microseconds are added
+  // (9223372035 s = 9223372035000000000 ns, 1807 ms short of INT64_MAX; 16711680 us is 16.7 s more).
+  EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, 9'223'372'035L, 16'711'680L)), std::numeric_limits<std::int64_t>::max());
+  EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, -9'223'372'036L, -1'000'000L)), std::numeric_limits<std::int64_t>::min());
 }
 
 TEST(input_EventFramer, ReassemblesRecordsSplitAcrossReads) {

@@ -77,10 +77,11 @@ TEST(rt_FixedRateRunner, ACallbackThatSleepsPastThePeriodCountsOverrunsSlipsAndS
 }
 
 TEST(rt_FixedRateRunner, OverrunsThatAreNotConsecutiveAreNoFault) {
-  // Limit 3; cycles 1,2 and 4,5 overrun (bursts of 2) with quick cycles between: no fault. A 20 ms period
-  // against a 30 ms sleep keeps the quick cycles far from overrunning even on a loaded machine.
-  ScriptedTask task({1, 2, 4, 5}, 30ms);
-  auto runner = std::make_unique<FixedRateRunner>(quiet_config(20'000'000, 8), task);
+  // Limit 3; cycles 1,2 and 4,5 overrun (bursts of 2) with quick cycles between: no fault. A 50 ms period
+  // against a 60 ms sleep keeps the quick cycles (microseconds of work) far from overrunning even on a
+  // loaded machine.
+  ScriptedTask task({1, 2, 4, 5}, 60ms);
+  auto runner = std::make_unique<FixedRateRunner>(quiet_config(50'000'000, 8), task);
   std::atomic<bool> stop{false};
   runner->run(stop);
   EXPECT_EQ(runner->stats().overruns.load(), 4u);
@@ -95,8 +96,8 @@ TEST(rt_FixedRateRunner, OverrunsThatAreNotConsecutiveAreNoFault) {
 TEST(rt_FixedRateRunner, ThreeConsecutiveOverrunsRaiseTheFaultOnce) {
   // Cycles 2, 3, 4, 5 overrun: the fault fires when the third of them (cycle 4) ends, once, and stays
   // latched; the next cycle sees it in CycleInfo.
-  ScriptedTask task({2, 3, 4, 5}, 30ms);
-  auto runner = std::make_unique<FixedRateRunner>(quiet_config(20'000'000, 8), task);
+  ScriptedTask task({2, 3, 4, 5}, 60ms);
+  auto runner = std::make_unique<FixedRateRunner>(quiet_config(50'000'000, 8), task);
   std::atomic<bool> stop{false};
   runner->run(stop);
   ASSERT_EQ(task.faults.size(), 1u);
