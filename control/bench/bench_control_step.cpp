@@ -4,28 +4,11 @@
 #include "control/control_stack.hpp"
 #include "control/estimation/ekf_state_estimator.hpp"
 #include "control/reference_shaper.hpp"
+#include "tests/support/counting_new.hpp"
 
 #include <benchmark/benchmark.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// The replacement pair is malloc/free on both sides; GCC's -Wmismatched-new-delete cannot see that the
-// global operator new below is the one that produced the pointer.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace ema::control {
 namespace {
@@ -56,7 +39,7 @@ void BM_ControlStep(benchmark::State& state) {
   StateEstimate est;
   est.valid = true;
   long k = 0;
-  const long before = g_allocations.load();
+  const long before = ema::testing::allocations();
   for (auto _ : state) {
     ++k;
     const double s = std::sin(1e-3 * static_cast<double>(k));
@@ -66,7 +49,7 @@ void BM_ControlStep(benchmark::State& state) {
     const Reference& ref = shaper.step_rate(AxisVector(s, 0.5, 0.0), true);
     benchmark::DoNotOptimize(stack.step(ref, est).alloc.current_a.data());
   }
-  state.counters["allocations"] = static_cast<double>(g_allocations.load() - before);
+  state.counters["allocations"] = static_cast<double>(ema::testing::allocations() - before);
 }
 BENCHMARK(BM_ControlStep)->Arg(1)->Arg(3)->ArgName("axes");
 
@@ -80,7 +63,7 @@ void BM_ControlStepWithEkf(benchmark::State& state) {
   ekf.reset(m);
   AxisVector u = AxisVector::Zero();
   std::int64_t k = 0;
-  const long before = g_allocations.load();
+  const long before = ema::testing::allocations();
   for (auto _ : state) {
     ++k;
     const std::int64_t t = k * 1'000'000;
@@ -95,7 +78,7 @@ void BM_ControlStepWithEkf(benchmark::State& state) {
     u = stack.step(ref, ekf.estimate()).applied_tpm;
     benchmark::DoNotOptimize(u.data());
   }
-  state.counters["allocations"] = static_cast<double>(g_allocations.load() - before);
+  state.counters["allocations"] = static_cast<double>(ema::testing::allocations() - before);
 }
 BENCHMARK(BM_ControlStepWithEkf);
 

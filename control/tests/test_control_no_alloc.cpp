@@ -3,27 +3,9 @@
 #include "control/control_stack.hpp"
 #include "control/model_observer.hpp"
 #include "control/reference_shaper.hpp"
+#include "tests/support/counting_new.hpp"
 
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// The replacement pair is malloc/free on both sides; GCC's -Wmismatched-new-delete cannot see that the
-// global operator new below is the one that produced the pointer.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace ema::control {
 namespace {
@@ -52,7 +34,7 @@ TEST(ControlNoAlloc, ControlStepShaperAndObserverAllocateNothing) {
   obs.reset(m);
   shaper.reset(AxisVector::Zero());
 
-  const long before = g_allocations.load();
+  const long before = ema::testing::allocations();
   Eigen::internal::set_is_malloc_allowed(false);
   AxisVector u = AxisVector::Zero();
   double checksum = 0.0;
@@ -70,15 +52,15 @@ TEST(ControlNoAlloc, ControlStepShaperAndObserverAllocateNothing) {
     checksum += c.alloc.current_a.sum();
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(ema::testing::allocations() - before, 0);
   EXPECT_TRUE(std::isfinite(checksum));
 }
 
 TEST(ControlNoAlloc, CounterSeesAnAllocation) {
   // The counting operator new is live in this binary: one new must be seen (the test can fail).
-  const long before = g_allocations.load();
+  const long before = ema::testing::allocations();
   auto* p = new int(3);
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(ema::testing::allocations() - before, 1);
   delete p;
 }
 
