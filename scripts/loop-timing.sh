@@ -34,7 +34,13 @@ model="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
 echo "machine: nproc=$(nproc) kernel=$(uname -r) cpu=\"${model:-unknown}\" preempt=\"$(uname -v | grep -oE 'PREEMPT[_A-Z]*' | head -1)\""
 echo "run: ${rate_hz} Hz, SCHED_FIFO priority ${prio}, mlockall, ${seconds} s each, one after the other, cpu=${cpu:-any}"
 
+# Steal time (a hypervisor running other guests on our CPUs) and load, which dominate the tail on VMs.
+steal_ticks() { awk '/^cpu / { print $9 + 0 }' /proc/stat; }
+total_ticks() { awk '/^cpu / { t = 0; for (i = 2; i <= NF; ++i) t += $i; print t }' /proc/stat; }
+steal_pct() { awk -v s0="$1" -v s1="$2" -v t0="$3" -v t1="$4" 'BEGIN { printf "%.1f", (t1 > t0) ? 100 * (s1 - s0) / (t1 - t0) : 0 }'; }
+
 # --- ours
+s0="$(steal_ticks)"; t0="$(total_ticks)"; load_before="$(cut -d' ' -f1 /proc/loadavg)"
 ours_args=(--seconds "$seconds" --rate "$rate_hz" --priority "$prio")
 [ -n "$cpu" ] && ours_args+=(--cpu "$cpu")
 "$exe" "${ours_args[@]}" >"$work/ours.txt" 2>"$work/ours.err" || { cat "$work/ours.txt" "$work/ours.err"; exit 1; }
@@ -44,11 +50,13 @@ field() { echo "$1" | tr ' ' '\n' | grep "^$2=" | cut -d= -f2; }
 o50="$(field "$ours_line" p50)"; o99="$(field "$ours_line" p99)"; o999="$(field "$ours_line" p99.9)"
 omax="$(field "$ours_line" max)"
 ocycles="$(grep -oE '^loop: [0-9]+' "$work/ours.txt" | grep -oE '[0-9]+')"
+s1="$(steal_ticks)"; t1="$(total_ticks)"
 
 # --- cyclictest: one thread, same interval, priority, memory locking and CPU; 1 us histogram to 10 ms
 ct_args=(-m -q -t 1 -p "$prio" -i "$((1000000 / rate_hz))" -D "$seconds" -h 10000 --histfile="$work/ct.hist")
 [ -n "$cpu" ] && ct_args+=(-a "$cpu")
 cyclictest "${ct_args[@]}" >"$work/ct.txt" 2>&1 || { cat "$work/ct.txt"; exit 1; }
+s2="$(steal_ticks)"; t2="$(total_ticks)"
 read -r c50 c99 c999 ccount < <(awk '
   /^[0-9]/ { bin[$1 + 0] += $2; n += $2; if ($1 + 0 > top) top = $1 + 0 }
   /Histogram Overflows/ { over = $NF + 0; n += over }
@@ -72,3 +80,5 @@ awk -v o99="$o99" -v c99="$c99" -v omax="$omax" -v cmax="$cmax" 'BEGIN {
   r99 = (c99 > 0) ? sprintf("%.2f", o99 / c99) : "n/a"; rmax = (cmax > 0) ? sprintf("%.2f", omax / cmax) : "n/a"
   printf "ratio ours/cyclictest: p99 %s, max %s\n", r99, rmax }'
 grep -E "^loop:|^compute" "$work/ours.txt" | sed 's/^/ours: /'
+echo "conditions: load average ${load_before} at start; CPU steal during ours $(steal_pct "$s0" "$s1" "$t0" "$t1")%," \
+  "during cyclictest $(steal_pct "$s1" "$s2" "$t1" "$t2")%"
