@@ -31,7 +31,21 @@ if [ -z "$exe" ]; then
 fi
 
 model="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
-echo "machine: nproc=$(nproc) kernel=$(uname -r) cpu=\"${model:-unknown}\" preempt=\"$(uname -v | grep -oE 'PREEMPT[_A-Z]*' | head -1)\""
+# The preemption model decides the tail: PREEMPT_RT bounds it, PREEMPT_NONE lets kernel work of any task
+# delay the loop. The active one is in debugfs when mounted, else the build's default in /proc/config.gz.
+preempt_model() {
+  local active
+  if active="$(cat /sys/kernel/debug/sched/preempt 2>/dev/null)" && [ -n "$active" ]; then
+    echo "$active" | grep -oE '\([a-z]+\)' | tr -d '()'
+  elif [ -r /proc/config.gz ]; then
+    zcat /proc/config.gz | grep -oE '^CONFIG_PREEMPT(_RT|_NONE|_VOLUNTARY|_LAZY)?=y' | sed 's/^CONFIG_//; s/=y$//' |
+      tr '\n' ' ' | sed 's/ $//'
+  else
+    uname -v | grep -oE 'PREEMPT[_A-Z]*' | head -1
+  fi
+}
+virt="$(grep -qw hypervisor /proc/cpuinfo && echo "virtual machine" || echo "bare metal")"
+echo "machine: nproc=$(nproc) kernel=$(uname -r) preemption=\"$(preempt_model)\" cpu=\"${model:-unknown}\" ($virt)"
 echo "run: ${rate_hz} Hz, SCHED_FIFO priority ${prio}, mlockall, ${seconds} s each, one after the other, cpu=${cpu:-any}"
 
 # Steal time (a hypervisor running other guests on our CPUs) and load, which dominate the tail on VMs.
