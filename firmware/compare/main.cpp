@@ -1,0 +1,128 @@
+// ema-compare: runs the comparison matrix of issue 5 in virtual time and writes its table and CSV.
+//
+//   ema-compare --config-dir DIR --md FILE --csv FILE [--jobs N]
+//   ema-compare --config-dir DIR --trace AXES,RATE_HZ,LATENCY_MS,SIGMA_UM,FLOW,VARIANT FILE
+//
+// The second form runs one cell (FLOW: eq29|eq30|constant; VARIANT: truth|ekf|ekf-zero|pid) and writes
+// its every cycle to FILE (CSV), for investigating a cell.
+//
+// Prints the headline cell and one verdict line per target; exit status 0 whether or not the targets
+// are met (they are benchmarks, reported), 2 on a usage or configuration error.
+#include "firmware/compare/matrix.hpp"
+#include "firmware/compare/report.hpp"
+#include "firmware/config_reader.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+
+namespace {
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: ema-compare --config-dir DIR --md FILE --csv FILE [--jobs N]\n"
+               "       ema-compare --config-dir DIR --trace AXES,RATE_HZ,LATENCY_MS,SIGMA_UM,FLOW,VARIANT FILE\n");
+  return 2;
+}
+
+/// Parses "AXES,RATE_HZ,LATENCY_MS,SIGMA_UM,FLOW,VARIANT"; false when malformed.
+bool parse_trace(const std::string& spec, ema::compare::Cell& cell, ema::compare::Variant& variant) {
+  using namespace ema;
+  char flow[16] = {};
+  char var[16] = {};
+  double rate = 0.0, lat_ms = 0.0, sigma_um = 0.0;
+  int axes = 0;
+  if (std::sscanf(spec.c_str(), "%d,%lf,%lf,%lf,%15[^,],%15s", &axes, &rate, &lat_ms, &sigma_um, flow, var) != 6)
+    return false;
+  cell.axes = axes;
+  cell.tracker_rate_hz = rate;
+  cell.latency_s = 1e-3 * lat_ms;
+  cell.noise_sigma_m = 1e-6 * sigma_um;
+  bool flow_ok = false;
+  for (control::FlowKind f : {control::FlowKind::kPulsatile, control::FlowKind::kPulsatileHalved,
+                              control::FlowKind::kConstant})
+    if (std::string(flow) == compare::flow_name(f)) cell.flow = f, flow_ok = true;
+  bool var_ok = false;
+  for (compare::Variant v : compare::kVariants)
+    if (std::string(var) == compare::variant_name(v)) variant = v, var_ok = true;
+  return (axes == 1 || axes == 2) && flow_ok && var_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace ema;
+  std::string config_dir;
+  std::string md_path;
+  std::string csv_path;
+  std::string trace_spec;
+  std::string trace_path;
+  int jobs = 2;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) return usage();
+    if (a == "--config-dir") config_dir = argv[++i];
+    else if (a == "--trace" && i + 2 < argc) trace_spec = argv[++i], trace_path = argv[++i];
+    else if (a == "--md") md_path = argv[++i];
+    else if (a == "--csv") csv_path = argv[++i];
+    else if (a == "--jobs") jobs = std::atoi(argv[++i]);
+    else return usage();
+  }
+  if (config_dir.empty()) return usage();
+  if (!trace_spec.empty()) {
+    compare::Cell cell;
+    compare::Variant variant = compare::Variant::kEkfFlow;
+    if (!parse_trace(trace_spec, cell, variant)) return usage();
+    try {
+      const auto base = firmware::load_config(config_dir + (cell.axes == 1 ? "/feasible_eq29_1d.toml"
+                                                                            : "/feasible_eq29_2d.toml"));
+      const compare::Result r = compare::trace_cell(base, cell, variant, trace_path);
+      std::printf("%s: %s; fault flags 0x%x; wrote %s\n", trace_spec.c_str(), compare::figures(r).c_str(),
+                  r.summary.fault_flags, trace_path.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ema-compare: %s\n", e.what());
+      return 2;
+    }
+    return 0;
+  }
+  if (md_path.empty() || csv_path.empty() || jobs < 1) return usage();
+
+  try {
+    const firmware::ControllerConfig base1d = firmware::load_config(config_dir + "/feasible_eq29_1d.toml");
+    const firmware::ControllerConfig base2d = firmware::load_config(config_dir + "/feasible_eq29_2d.toml");
+    const std::vector<compare::Cell> cells = compare::matrix_cells();
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<compare::Result> results = compare::run_matrix(base1d, base2d, cells, jobs);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    const std::vector<compare::Verdict> verdicts = {compare::headline_verdict(results, 1),
+                                                    compare::headline_verdict(results, 2),
+                                                    compare::flow_estimation_verdict(results)};
+    compare::RunInfo info;
+    info.machine = compare::machine_description();
+    info.workers = jobs;
+    info.wall_s = wall_s;
+    info.command = "scripts/compare.sh";
+    compare::write_csv(csv_path, results);
+    compare::write_markdown(md_path, results, verdicts, base1d, info);
+
+    std::printf("%zu runs (%zu cells x %d variants) in %.1f s on %d worker threads (%s)\n", results.size(),
+                cells.size(), compare::kVariantCount, wall_s, jobs, info.machine.c_str());
+    for (int axes : {1, 2}) {
+      std::printf("headline %dD (100 Hz, 10 ms, 10 um, eq. 29, v0 = 3 mm/s):\n", axes);
+      for (compare::Variant v : compare::kVariants)
+        if (const compare::Result* r = compare::find(results, compare::headline_cell(axes), v))
+          std::printf("  %-9s %s\n", compare::variant_name(v), compare::figures(*r).c_str());
+    }
+    for (const auto& v : verdicts) std::printf("%s\n", v.line.c_str());
+    std::printf("%s\n", compare::observations(results).c_str());
+    std::printf("wrote %s and %s\n", md_path.c_str(), csv_path.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ema-compare: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,70 @@
+// The PID path of the control stack allocates nothing: a counting operator new and Eigen's
+// EIGEN_RUNTIME_NO_MALLOC check, over a run that saturates and unsaturates.
+#include "control/control_stack.hpp"
+#include "control/reference_shaper.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace ema::control {
+namespace {
+
+TEST(PidNoAlloc, PidControlStepAllocatesNothing) {
+  ControlStackConfig c;
+  c.law = ControlLawKind::kPid;
+  c.plant = coefficients(PhysicalParams{});
+  c.gains = derive_gains({0.05, 0.05, 0.1, IntegralRule::kImc});
+  c.pid = *derive_pid_gains(c.plant, c.gains);
+  c.axes = 3;
+  c.actuation = ActuationMatrix(3, 4);
+  c.actuation << 2.5e-3, -2.5e-3, 0.4e-3, -0.4e-3,  //
+      0.3e-3, -0.3e-3, 2.5e-3, -2.5e-3,            //
+      0.8e-3, 0.8e-3, -2e-3, -2e-3;
+  c.current_limit_a = CoilVector::Constant(4, 2.0);
+  ControlStack stack(c);
+  ReferenceShaper shaper({2e-3, 2e-2}, 3, 1e-3);
+  shaper.reset(AxisVector::Zero());
+  StateEstimate est;
+  est.valid = true;
+
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  int saturated = 0;
+  for (int k = 1; k <= 5000; ++k) {
+    const Reference& ref = shaper.step_rate(AxisVector(std::sin(k * 1e-3), 0.5, -0.5), true);
+    // A lagging estimate: the error grows to millimetres, so some cycles sit at the cap.
+    est.position_m = 0.5 * ref.position_m;
+    est.velocity_mps = 0.5 * ref.velocity_mps;
+    saturated += stack.step(ref, est).saturated ? 1 : 0;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(saturated, 0);  // the saturated branch ran too
+}
+
+TEST(PidNoAlloc, CounterSeesAnAllocation) {
+  const long before = g_allocations.load();
+  auto* p = new int(3);
+  EXPECT_EQ(g_allocations.load() - before, 1);
+  delete p;
+}
+
+}  // namespace
+}  // namespace ema::control
