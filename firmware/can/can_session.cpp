@@ -85,20 +85,26 @@ LoopConfig loop_config(const ControllerConfig& cfg, std::int64_t period_ns) {
   lc.reference_mode = cfg.reference_mode;
   lc.waypoint_count = cfg.waypoints.size();
   for (std::size_t i = 0; i < cfg.waypoints.size(); ++i) lc.waypoints[i] = cfg.waypoints[i];
-  lc.fault_on_estimator_starvation = true;
+  lc.estimator_faults = cfg.estimator != EstimatorKind::kTruth;
+  lc.position_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.position_timeout_s * 1e9);
+  lc.workspace_min_m = cfg.supervisor.workspace_min_m;
+  lc.workspace_max_m = cfg.supervisor.workspace_max_m;
+  lc.joystick_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.joystick_timeout_s * 1e9);
+  lc.e2e_fault_count = cfg.supervisor.e2e_fault_count;
+  lc.e2e_window_s = cfg.supervisor.e2e_window_s;
   return lc;
 }
 
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
                         const drivers::udp::UdpPositionSource& pos, const Pacer& pacer, std::int64_t epoch_ns,
-                        std::uint32_t fault_flags, int state) {
+                        std::uint32_t fault_flags, SupervisorState state) {
   const auto& rx = bus.supervisor().counters();
   const auto& sock = bus.socket().counters();
   const hal::PositionSourceStats ps = pos.stats();
   const auto& pc = pos.counters();
   std::printf("hal                     can %s\n", bus.socket().interface_name().c_str());
   std::printf("loop epoch              %lld ns CLOCK_MONOTONIC\n", static_cast<long long>(epoch_ns));
-  std::printf("loop state              %d, fault flags 0x%x\n", state, fault_flags);
+  std::printf("loop state              %s, fault flags 0x%x\n", to_string(state), fault_flags);
   std::printf("loop overruns           %llu, slips %llu\n", static_cast<unsigned long long>(pacer.overruns()),
               static_cast<unsigned long long>(pacer.slips()));
   std::printf("can e2e_rejected        %llu (wrong crc %llu, repeated %llu, wrong sequence %llu, lost %llu)\n",
@@ -166,43 +172,10 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
 
-  // Start-up: every driver's heartbeat, then the first position datagram (not consumed: the loop's first
-  // cycle must see it, or it would start in the safe state). Zero setpoints every cycle meanwhile keep the
-  // drivers' watchdogs fed.
-  Pacer pacer(monotonic_ns(), period_ns);
-  const control::CoilVector zero = control::CoilVector::Zero(bus.coil_count());
-  const std::int64_t wait_ns = static_cast<std::int64_t>(cfg.can.driver_wait_s * 1e9);
-  const std::int64_t wait_start = clock.now_ns();
-  bool drivers_ok = false;
-  while (!g_stop.load()) {
-    const hal::DriverReport& r = bus.poll(clock.now_ns());
-    drivers_ok = drivers_ok || r.all_healthy();
-    if (drivers_ok && position.readable()) break;
-    if (clock.now_ns() - wait_start > wait_ns) {
-      bus.write_safe_state();
-      if (!drivers_ok) {
-        std::fprintf(stderr, "ema-controller: drivers did not all answer within %.3g s ([can] driver_wait_s):",
-                     cfg.can.driver_wait_s);
-        for (int i = 0; i < r.node_count; ++i) {
-          const hal::DriverNodeStatus& n = r.nodes[static_cast<unsigned>(i)];
-          if (!n.heartbeat_ok) std::fprintf(stderr, " node %u silent;", n.node_id);
-          else if (n.emergency) std::fprintf(stderr, " node %u emergency 0x%04x;", n.node_id, n.emergency_code);
-        }
-        std::fprintf(stderr, "%s\n", r.interface_down ? " interface down" : "");
-      } else {
-        std::fprintf(stderr, "ema-controller: no position datagram on %s:%u within %.3g s\n",
-                     cfg.can.position_bind.c_str(), position.port(), cfg.can.driver_wait_s);
-      }
-      return 1;
-    }
-    bus.write_currents(zero);
-    pacer.wait_next();
-  }
-
   std::optional<CsvLog> log;
   if (options.log_path) log.emplace(*options.log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
   const std::vector<sim::JoystickKeyframe>& script = cfg.sim.joystick;
-  sim::ScriptedJoystick joystick(clock, script.data(), script.size());
+  sim::ScriptedJoystick joystick(clock, script.data(), script.size(), cfg.sim.joystick_disconnect_after_s);
   hal::Watchdog watchdog;
   std::unique_ptr<control::StateEstimator> estimator = make_estimator(cfg);
   control::ControlStack stack(stack_config(cfg));
@@ -214,21 +187,35 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
 
   const std::int64_t end_ns =
       cfg.can.run_duration_s > 0 ? clock.now_ns() + static_cast<std::int64_t>(cfg.can.run_duration_s * 1e9) : -1;
-  Pacer run_pacer(monotonic_ns(), period_ns);
+  const std::int64_t wait_ns = static_cast<std::int64_t>(cfg.can.driver_wait_s * 1e9);
+  Pacer pacer(monotonic_ns(), period_ns);
+  int status = 0;
   while (!g_stop.load() && (end_ns < 0 || clock.now_ns() < end_ns)) {
     loop.cycle();
-    run_pacer.wait_next();
+    // Start-up: a driver that never answers is a clear error, not an endless wait.
+    if (loop.state() == SupervisorState::kWaitingForDrivers && clock.now_ns() > wait_ns) {
+      const hal::DriverReport& r = bus.poll(clock.now_ns());
+      std::fprintf(stderr, "ema-controller: drivers did not all answer within %.3g s ([can] driver_wait_s):",
+                   cfg.can.driver_wait_s);
+      for (int i = 0; i < r.node_count; ++i)
+        if (!r.nodes[static_cast<unsigned>(i)].heartbeat_ok)
+          std::fprintf(stderr, " node %u silent;", r.nodes[static_cast<unsigned>(i)].node_id);
+      std::fprintf(stderr, "%s\n", r.interface_down ? " interface down" : "");
+      status = 1;
+      break;
+    }
+    pacer.wait_next();
   }
-  // Shutdown: zero current and NMT stop, then the report.
-  loop.enter_safe_state();
+  // Shutdown: the supervisor's shutdown state sends zero current and NMT stop in one last cycle.
+  loop.request_shutdown();
+  loop.cycle();
   const hal::DriverReport& final_report = bus.poll(clock.now_ns());
   if (log) log->close();
   std::printf("%s", format_summary(summary.finish()).c_str());
-  print_link_summary(bus, final_report, position, run_pacer, epoch_ns, loop.fault_flags(),
-                     static_cast<int>(loop.state()));
+  print_link_summary(bus, final_report, position, pacer, epoch_ns, loop.fault_flags(), loop.state());
   if (options.log_path) std::printf("log                     %s\n", options.log_path->c_str());
   std::fflush(stdout);
-  return 0;
+  return status;
 }
 
 }  // namespace
