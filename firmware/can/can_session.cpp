@@ -69,6 +69,8 @@ control::ControlStackConfig stack_config(const ControllerConfig& cfg) {
   control::ControlStackConfig sc;
   sc.plant = cfg.plant;
   sc.gains = cfg.gains;
+  sc.law = cfg.law.law == ControlLaw::kPid ? control::ControlLawKind::kPid : control::ControlLawKind::kGlc;
+  sc.pid = cfg.law.pid;
   sc.axes = cfg.axes;
   sc.anti_windup = cfg.anti_windup;
   sc.cap_tpm = cfg.cap_tpm;

@@ -14,12 +14,12 @@ struct CanRunOptions {
   std::optional<std::string> log_path;  ///< CSV, one row per cycle (the "true" columns hold the estimate)
 };
 
-/// Runs cfg (hal.kind = "can") until SIGINT/SIGTERM or [can] run_duration_s: waits for every driver's
-/// heartbeat (feeding the drivers' watchdogs with zero setpoints), then for the first position datagram,
-/// then runs the loop. At the end commands zero current (write_safe_state), flushes the log and prints the
-/// summary. Returns the process exit status: 0 after a normal end (a latched fault is reported in the
-/// summary, not as a failure of the run), 1 when the link or the position socket cannot be opened or a
-/// driver never answered.
+/// Runs cfg (hal.kind = "can") until SIGINT/SIGTERM or [can] run_duration_s; the loop's supervisor waits
+/// for the drivers and the position (zero current meanwhile). At the end one shutdown cycle commands the
+/// safe state (zero current, NMT stop), the log is flushed and the summary printed. Returns the process
+/// exit status: 0 after a normal end (a latched fault is reported in the summary, not as a failure of the
+/// run), 1 when the link or the position socket cannot be opened or a driver did not answer within [can]
+/// driver_wait_s.
 int run_on_can(const ControllerConfig& cfg, const CanRunOptions& options);
 
 }  // namespace ema::firmware::can
