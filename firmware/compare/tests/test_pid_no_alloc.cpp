@@ -2,26 +2,11 @@
 // EIGEN_RUNTIME_NO_MALLOC check, over a run that saturates and unsaturates.
 #include "control/control_stack.hpp"
 #include "control/reference_shaper.hpp"
+#include "tests/support/counting_new.hpp"
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace ema::control {
 namespace {
@@ -44,7 +29,7 @@ TEST(PidNoAlloc, PidControlStepAllocatesNothing) {
   StateEstimate est;
   est.valid = true;
 
-  const long before = g_allocations.load();
+  const long before = testing::allocations();
   Eigen::internal::set_is_malloc_allowed(false);
   int saturated = 0;
   for (int k = 1; k <= 5000; ++k) {
@@ -55,14 +40,14 @@ TEST(PidNoAlloc, PidControlStepAllocatesNothing) {
     saturated += stack.step(ref, est).saturated ? 1 : 0;
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing::allocations() - before, 0);
   EXPECT_GT(saturated, 0);  // the saturated branch ran too
 }
 
 TEST(PidNoAlloc, CounterSeesAnAllocation) {
-  const long before = g_allocations.load();
+  const long before = testing::allocations();
   auto* p = new int(3);
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(testing::allocations() - before, 1);
   delete p;
 }
 
