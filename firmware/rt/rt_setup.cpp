@@ -16,6 +16,19 @@
 namespace ema::firmware::rt {
 namespace {
 
+// AddressSanitizer's runtime replaces mlockall() with a no-op that reports success.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kMlockIgnored = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kMlockIgnored = true;
+#else
+constexpr bool kMlockIgnored = false;
+#endif
+#else
+constexpr bool kMlockIgnored = false;
+#endif
+
 constexpr std::size_t kMaxPrefaultBytes = 64u * 1024 * 1024;
 // Kept free below the pre-faulted region so that the set-up's own frames and the loop's fit.
 constexpr std::size_t kStackMarginBytes = 64u * 1024;
@@ -86,7 +99,10 @@ RtSetupReport RtSetup::apply(const RtSetupConfig& cfg) {
   RtSetupReport report;
 
   if (cfg.lock_memory) {
-    if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+    if (kMlockIgnored) {
+      warn(cfg, report, 0,
+           "mlockall(MCL_CURRENT|MCL_FUTURE) refused: AddressSanitizer builds ignore it; memory is not locked");
+    } else if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
       report.memory_locked = true;
     } else {
       warn(cfg, report, errno,

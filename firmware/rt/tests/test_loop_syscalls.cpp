@@ -43,6 +43,20 @@ constexpr std::uint32_t kAuditArch = AUDIT_ARCH_ARM;
 #error "add the AUDIT_ARCH_ value of this architecture"
 #endif
 
+// Sanitizer runtimes wrap signal handlers and call sigaltstack() around them; that is theirs, not the
+// loop's, and happens only while a signal is delivered.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_UNDEFINED__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 constexpr int kExitOk = 0;
 constexpr int kExitTrapped = 10;
 constexpr int kExitNoSeccomp = 20;
@@ -53,9 +67,16 @@ struct Shared {
 };
 Shared* g_shared = nullptr;
 
+// exit_group itself, not _exit(): sanitizer runtimes intercept _exit() to run their own checks, which
+// make system calls the filter would trap.
+[[noreturn]] void exit_now(int code) {
+  ::syscall(SYS_exit_group, code);
+  __builtin_unreachable();
+}
+
 extern "C" void on_sigsys(int, siginfo_t* si, void*) {
   g_shared->syscall_nr.store(si->si_syscall);
-  ::_exit(kExitTrapped);  // exit_group: allowed by the filter
+  exit_now(kExitTrapped);
 }
 
 // Installs the filter on the calling thread only (no SECCOMP_FILTER_FLAG_TSYNC). False if unsupported.
@@ -80,6 +101,7 @@ bool restrict_this_thread_to_the_loops_syscalls() {
   allow(__NR_rt_sigreturn);
   allow(__NR_exit);
   allow(__NR_exit_group);
+  if (kSanitized) allow(__NR_sigaltstack);
   f.push_back(BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_TRAP));
   sock_fprog prog{static_cast<unsigned short>(f.size()), f.data()};
   if (::prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0) return false;
@@ -144,6 +166,9 @@ TEST(rt_LoopSyscalls, TheRunningLoopOnlySleepsAndReadsTheClock) {
   // Full real-time set-up (as root here: SCHED_FIFO 50, mlockall, pre-faulted stack; without privilege it
   // warns and goes on), a logger thread draining the telemetry ring, then the filter on the loop thread
   // and a loop that SIGTERM stops after about 200 cycles of 1 ms. Exit 0 means no other system call.
+  if (kSanitized)
+    GTEST_SKIP() << "sanitizer runtimes make system calls of their own inside the loop (UBSan's vptr check "
+                    "probes memory through a pipe on the first virtual call); run this in a plain build";
   const int status = in_child([] {
     static TelemetryRing ring;
     RingTelemetrySink<kTelemetryRingCapacity> sink(ring);
@@ -169,7 +194,7 @@ TEST(rt_LoopSyscalls, TheRunningLoopOnlySleepsAndReadsTheClock) {
     runner->loop(stop);
     g_shared->cycles.store(runner->stats().cycles.load());
     // Straight to exit_group: destructors (join, sigaction, free) would make system calls of their own.
-    ::_exit(kExitOk);
+    exit_now(kExitOk);
   });
   if (WIFEXITED(status) && WEXITSTATUS(status) == kExitNoSeccomp) GTEST_SKIP() << "no seccomp filters here";
   ASSERT_TRUE(WIFEXITED(status)) << "child killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
