@@ -231,6 +231,20 @@ TEST(input_EvdevJoystickPipe, AnAxisWithoutAnyCalibrationIsRefusedNamingTheField
   }
 }
 
+TEST(input_EvdevJoystick, AReadErrorReadsAsDisconnected) {
+  // Without uinput there is no way to unplug a device here; a directory descriptor gives read() an error
+  // (EISDIR) through the same path ENODEV takes.
+  FakeClock clock;
+  const int fd = ::open("/", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  EvdevJoystick js(fd, bench_stick(), clock);
+  const hal::JoystickState s = js.read();
+  EXPECT_FALSE(s.connected);
+  EXPECT_FALSE(s.deadman);
+  EXPECT_EQ(js.disconnect_reason(), Disconnect::kReadError);
+  EXPECT_STREQ(to_string(js.disconnect_reason()), "read error");
+}
+
 TEST(input_EvdevJoystick, AMissingDeviceIsRefusedNamingIt) {
   FakeClock clock;
   JoystickConfig c = bench_stick();

@@ -171,6 +171,17 @@ TEST(rt_FixedRateRunner, SigtermSetsTheStopFlagAndEndsTheLoop) {
       std::logic_error);
 }
 
+TEST(rt_FixedRateRunner, RunsAPlainCallableThroughCallableTask) {
+  // A lambda held by reference: no std::function, nothing allocated to adapt it.
+  std::uint64_t seen = 0;
+  auto body = [&seen](const CycleInfo& info) { seen = info.index + 1; };
+  CallableTask<decltype(body)> task(body);
+  auto runner = std::make_unique<FixedRateRunner>(quiet_config(1'000'000, 7), task);
+  std::atomic<bool> stop{false};
+  runner->run(stop);
+  EXPECT_EQ(seen, 7u);
+}
+
 TEST(rt_RunnerConfig, AnInvalidPeriodIsRefusedNamingFieldValueAndRange) {
   RunnerConfig c;
   c.period_ns = 0;
