@@ -189,12 +189,13 @@ void print_counters(const std::vector<sim::bench::DriverNode>& nodes, const sim:
     const auto& c = n.counters();
     rejected += c.e2e_wrong_crc + c.e2e_repeated + c.e2e_wrong_sequence;
     std::printf("bench node %u: state 0x%02x latched %d flags 0x%04x setpoint_frames %llu e2e_ok %llu "
-                "wrong_crc %llu repeated %llu wrong_sequence %llu syncs %llu applied %llu skipped %llu "
+                "wrong_crc %llu repeated %llu wrong_sequence %llu malformed %llu syncs %llu applied %llu skipped %llu "
                 "limited %llu watchdog_expiries %llu emergencies %llu\n",
                 n.config().node_id, static_cast<unsigned>(n.state()), n.latched() ? 1 : 0, n.error_flags(),
                 static_cast<unsigned long long>(c.setpoint_frames), static_cast<unsigned long long>(c.e2e_ok),
                 static_cast<unsigned long long>(c.e2e_wrong_crc), static_cast<unsigned long long>(c.e2e_repeated),
-                static_cast<unsigned long long>(c.e2e_wrong_sequence), static_cast<unsigned long long>(c.syncs),
+                static_cast<unsigned long long>(c.e2e_wrong_sequence), static_cast<unsigned long long>(c.wrong_length),
+                static_cast<unsigned long long>(c.syncs),
                 static_cast<unsigned long long>(c.syncs_applied), static_cast<unsigned long long>(c.syncs_skipped),
                 static_cast<unsigned long long>(c.currents_limited),
                 static_cast<unsigned long long>(c.watchdog_expiries), static_cast<unsigned long long>(c.emergencies));

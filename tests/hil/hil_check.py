@@ -1,0 +1,407 @@
+#!/usr/bin/python3
+"""Judges the outputs of one host-in-the-loop run (tests/hil/hil_test.sh).
+
+  hil_check.py tracking  WORK NAME SIM_CSV
+  hil_check.py dbc       WORK NAME DBC_FILE
+  hil_check.py kill      WORK NAME SCENARIO
+  hil_check.py heartbeat WORK NAME SCENARIO NODE
+  hil_check.py faults    WORK NAME SIM_CSV
+  hil_check.py bad_input WORK
+
+WORK/NAME.dump is the candump -L capture, NAME.ctrl.csv / NAME.ctrl.out the controller's log and summary,
+NAME.truth.csv / NAME.bench.out the bench's truth and counters. Bounds are derived from the scenario's
+numbers; each check prints what it measured.
+"""
+import bisect
+import csv
+import math
+import os
+import re
+import sys
+import tomllib
+
+TRACKING = "3"        # SupervisorState::kTracking in the CSV's state column
+FAULT_BIT_HEARTBEAT = 1 << 1
+FAULT_BIT_BUS = 1 << 2
+
+# Bound on the true RMS tracking error over the bus relative to the in-process simulation of the same
+# scenario. Sources of the difference: (1) the bench starts before the controller, so at acquisition the
+# robot is already moving with the blood (in process it starts at rest): a larger start transient;
+# (2) setpoints reach the coils one SYNC later plus the coils' L/R = 1 ms, against instant currents in
+# process; (3) on a loaded host the loop loses cycles (slips) and holds its current for them. Measured
+# ratios on the 2-core CI-class machine were 2.2-2.5; 4 leaves room for load without hiding a regression
+# (a broken estimator, a wrong sign or a lost axis gives errors of millimetres, 100x).
+TRACKING_FACTOR = 4.0
+
+failures = []
+
+
+def fail(msg):
+    failures.append(msg)
+    print("FAIL:", msg)
+
+
+def ok(msg):
+    print("ok:", msg)
+
+
+def done():
+    if failures:
+        print(f"{len(failures)} check(s) failed")
+        sys.exit(1)
+    print("all checks passed")
+    sys.exit(0)
+
+
+# ---- inputs -----------------------------------------------------------------------------------------
+
+def read_dump(path):
+    """[(t_s, id, bytes)] from a candump -L log."""
+    frames = []
+    pat = re.compile(r"^\((\d+\.\d+)\)\s+\S+\s+([0-9A-Fa-f]+)#(#?)([0-9A-Fa-f]*)")
+    for line in open(path):
+        m = pat.match(line)
+        if not m:
+            continue
+        data = m.group(4)
+        if m.group(3):  # FD: "##<flags><data>"
+            data = data[1:]
+        frames.append((float(m.group(1)), int(m.group(2), 16), bytes.fromhex(data)))
+    return frames
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def summary_value(path, prefix):
+    for line in open(path):
+        if line.startswith(prefix):
+            return line[len(prefix):].strip()
+    return None
+
+
+def scenario(path):
+    """The scenario's [can] and [loop] numbers, following include = ..."""
+    with open(path, "rb") as f:
+        t = tomllib.load(f)
+    base = {}
+    if "include" in t:
+        base = scenario(os.path.join(os.path.dirname(path), t["include"]))
+    for k, v in t.items():
+        if isinstance(v, dict) and isinstance(base.get(k), dict):
+            base[k].update(v)
+        else:
+            base[k] = v
+    return base
+
+
+def crc8_sae_j1850(data):
+    reg = 0xFF
+    for b in data:
+        reg ^= b
+        for _ in range(8):
+            reg = ((reg << 1) ^ 0x1D) & 0xFF if reg & 0x80 else (reg << 1) & 0xFF
+    return reg ^ 0xFF
+
+
+def e2e_ok(can_id, payload):
+    data_id = 0xE000 + can_id
+    return crc8_sae_j1850(bytes([data_id & 0xFF, data_id >> 8]) + payload[:-1]) == payload[-1]
+
+
+def s12(raw):
+    return raw - 4096 if raw & 0x800 else raw
+
+
+def setpoint_counts(payload):
+    v = int.from_bytes(payload[:6], "little")
+    return [s12((v >> (12 * k)) & 0xFFF) for k in range(4)]
+
+
+def true_rms(work, name):
+    """RMS of y_d (controller log) - true y (bench truth) over the controller's tracking cycles."""
+    ctrl = read_csv(os.path.join(work, name + ".ctrl.csv"))
+    epoch = int(summary_value(os.path.join(work, name + ".ctrl.out"), "loop epoch").split()[0])
+    truth = read_csv(os.path.join(work, name + ".truth.csv"))
+    tt = [int(r["t_mono_ns"]) for r in truth]
+    ty = [float(r["y0_m"]) for r in truth]
+    err = []
+    for r in ctrl:
+        if r["state"] != TRACKING:
+            continue
+        ta = epoch + float(r["t_s"]) * 1e9
+        i = bisect.bisect_left(tt, ta)
+        if i <= 0 or i >= len(tt):
+            continue
+        y = ty[i - 1] + (ty[i] - ty[i - 1]) * (ta - tt[i - 1]) / (tt[i] - tt[i - 1])
+        err.append(float(r["yd0_m"]) - y)
+    return (math.sqrt(sum(e * e for e in err) / len(err)) if err else float("inf")), len(err)
+
+
+def sim_rms(path):
+    rows = [r for r in read_csv(path) if r["state"] == TRACKING]
+    return math.sqrt(sum((float(r["yd0_m"]) - float(r["y0_m"])) ** 2 for r in rows) / len(rows)), len(rows)
+
+
+def check_tracking(work, name, sim_csv):
+    bus, n_bus = true_rms(work, name)
+    ref, n_ref = sim_rms(sim_csv)
+    print(f"true RMS tracking error over the bus {bus * 1e6:.2f} um ({n_bus} cycles), in process "
+          f"{ref * 1e6:.2f} um ({n_ref} cycles), ratio {bus / ref:.2f}, bound {TRACKING_FACTOR}")
+    if n_bus < 0.5 * n_ref:
+        fail(f"only {n_bus} tracking cycles over the bus against {n_ref} in process")
+    if bus <= TRACKING_FACTOR * ref:
+        ok(f"bus accuracy within {TRACKING_FACTOR}x of the in-process simulation")
+    else:
+        fail(f"bus RMS {bus * 1e6:.2f} um > {TRACKING_FACTOR} x {ref * 1e6:.2f} um")
+
+
+def latched_faults(work, name):
+    v = summary_value(os.path.join(work, name + ".ctrl.out"), "faults latched")
+    return int(v.split()[0], 16) if v else None
+
+
+# ---- cases ------------------------------------------------------------------------------------------
+
+def case_tracking(work, name, sim_csv):
+    check_tracking(work, name, sim_csv)
+    f = latched_faults(work, name)
+    if f != 0:
+        fail(f"faults latched 0x{f:x}" if f is not None else "no summary from the controller")
+    done()
+
+
+def case_dbc(work, name, dbc_path):
+    import canmatrix
+    import canmatrix.formats
+    db = canmatrix.formats.loadp_flat(dbc_path)
+    frames = read_dump(os.path.join(work, name + ".dump"))
+    if len(frames) < 1000:
+        fail(f"only {len(frames)} frames captured")
+    kinds, bad = {}, 0
+    for t, can_id, data in frames:
+        fr = db.frame_by_id(canmatrix.ArbitrationId(id=can_id, extended=False))
+        if fr is None:
+            bad += 1
+            if bad <= 5:
+                fail(f"0x{can_id:03X} at {t:.6f}: not in the DBC")
+            continue
+        if len(data) != fr.size:
+            bad += 1
+            if bad <= 5:
+                fail(f"{fr.name} at {t:.6f}: {len(data)} bytes, DBC says {fr.size}")
+            continue
+        try:
+            sig = fr.decode(data)
+        except Exception as e:  # noqa: BLE001 - report any decoder complaint
+            bad += 1
+            fail(f"{fr.name} at {t:.6f}: DBC decode failed: {e}")
+            continue
+        if "E2E_CRC" in sig and not e2e_ok(can_id, data):
+            bad += 1
+            if bad <= 5:
+                fail(f"{fr.name} at {t:.6f}: E2E CRC 0x{data[-1]:02X} does not match")
+            continue
+        kinds[fr.name] = kinds.get(fr.name, 0) + 1
+    print("frames by message:", ", ".join(f"{k} {v}" for k, v in sorted(kinds.items())))
+    for need in ("SYNC", "NMT"):
+        if not any(k.startswith(need) for k in kinds):
+            fail(f"no {need} frame captured")
+    for prefix in ("SETPOINT", "HEARTBEAT", "STATUS"):
+        if not any(k.startswith(prefix) for k in kinds):
+            fail(f"no {prefix} frame captured")
+    if bad == 0:
+        ok(f"all {len(frames)} captured frames decode with the DBC and pass their E2E check")
+    done()
+
+
+def case_kill(work, name, scenario_path):
+    sc = scenario(scenario_path)
+    can, rate = sc["can"], sc["loop"]["rate_hz"]
+    period = 1.0 / rate
+    watchdog = can["watchdog_cycles"] * period
+    status_period = can["status_period_s"]
+    frames = read_dump(os.path.join(work, name + ".dump"))
+    syncs = [t for t, i, _ in frames if i == 0x080]
+    if not syncs:
+        fail("no SYNC captured")
+        done()
+    last_sync = syncs[-1]
+    # Scheduling allowance: the largest gap between consecutive SYNCs while the controller ran (how late
+    # this host can run a process); on a real-time host it is about one period.
+    gaps = [b - a for a, b in zip(syncs, syncs[1:])]
+    allowance = max(gaps) if gaps else period
+    # Coil current decays with tau = L/R from at most the current limit to below half a count.
+    bench = sc["can"].get("bench", {})
+    tau = max(l / r for l, r in zip(bench.get("coil_inductance_h", [1e-3]), bench.get("coil_resistance_ohm", [1.0])))
+    limit = max(sc["coils"]["current_limit_a"])
+    scale = can.get("current_scale_a_per_count", 0.01)
+    decay = tau * math.log(limit / (0.5 * scale))
+    emcy_bound = watchdog + allowance
+    status_bound = watchdog + decay + status_period + allowance
+    print(f"last SYNC at {last_sync:.6f}; watchdog {watchdog * 1e3:.1f} ms, status period {status_period * 1e3:.0f} "
+          f"ms, decay to < 0.5 count {decay * 1e3:.1f} ms, scheduling allowance (largest SYNC gap) "
+          f"{allowance * 1e3:.1f} ms")
+    for node in can["node_ids"]:
+        emcy = [(t, d) for t, i, d in frames if i == 0x080 + node and t > last_sync and len(d) == 8
+                and int.from_bytes(d[0:2], "little") == 0xFF02]
+        zero = [(t, d) for t, i, d in frames if i == 0x280 + node and t > last_sync and len(d) == 8
+                and abs(int.from_bytes(d[0:2], "little", signed=True)) == 0
+                and int.from_bytes(d[3:5], "little") & (1 << 8)]
+        if not emcy:
+            fail(f"node {node}: no watchdog EMCY (0xFF02) after the last SYNC")
+        else:
+            dt = emcy[0][0] - last_sync
+            (ok if dt <= emcy_bound else fail)(
+                f"node {node}: watchdog EMCY {dt * 1e3:.1f} ms after the last SYNC (bound {emcy_bound * 1e3:.1f} ms)")
+        if not zero:
+            fail(f"node {node}: no status with zero current and 'de-energized' after the last SYNC")
+        else:
+            dt = zero[0][0] - last_sync
+            (ok if dt <= status_bound else fail)(
+                f"node {node}: status shows 0 A, de-energized, {dt * 1e3:.1f} ms after the last SYNC "
+                f"(bound {status_bound * 1e3:.1f} ms)")
+    bench_out = open(os.path.join(work, name + ".bench.out")).read()
+    exp = len(re.findall(r"latched 1", bench_out))
+    (ok if exp == len(can["node_ids"]) else fail)(f"{exp} of {len(can['node_ids'])} nodes latched at bench exit")
+    done()
+
+
+def case_heartbeat(work, name, scenario_path, node):
+    sc = scenario(scenario_path)
+    can = sc["can"]
+    timeout = can["heartbeat_period_s"] * can.get("heartbeat_timeout_factor", 3.0)
+    frames = read_dump(os.path.join(work, name + ".dump"))
+    hbs = [t for t, i, _ in frames if i == 0x700 + node]
+    if not hbs:
+        fail(f"no heartbeat of node {node}")
+        done()
+    deadline = hbs[-1] + timeout
+    zeros = [t for t, i, d in frames if 0x201 <= i <= 0x204 and t > deadline and len(d) == 8
+             and all(c == 0 for c in setpoint_counts(d))]
+    nonzero_before = [t for t, i, d in frames if 0x201 <= i <= 0x204 and hbs[-1] - 1.0 < t < hbs[-1] and len(d) == 8
+                      and any(c != 0 for c in setpoint_counts(d))]
+    if not nonzero_before:
+        fail("the controller was not commanding current before the heartbeat stopped (nothing to test)")
+    if not zeros:
+        fail("no all-zero setpoint after the heartbeat timeout")
+        done()
+    cycles = sum(1 for t, i, _ in frames if i == 0x080 and deadline < t < zeros[0])
+    print(f"node {node}: last heartbeat {hbs[-1]:.6f}, timeout {timeout * 1e3:.0f} ms, first all-zero setpoint "
+          f"{(zeros[0] - deadline) * 1e3:.1f} ms after the timeout, {cycles} SYNC cycles in between")
+    (ok if cycles <= 2 else fail)(f"zero current commanded within {cycles} cycle(s) of the heartbeat timeout (bound 2)")
+    # Every setpoint after that one stays zero (latched).
+    later = [d for t, i, d in frames if 0x201 <= i <= 0x204 and t >= zeros[0] and len(d) == 8]
+    (ok if all(all(c == 0 for c in setpoint_counts(d)) for d in later) else fail)(
+        f"all {len(later)} setpoint frames after it are zero")
+    f = latched_faults(work, name)
+    (ok if f is not None and f & FAULT_BIT_HEARTBEAT else fail)(
+        f"controller summary: faults latched {summary_value(os.path.join(work, name + '.ctrl.out'), 'faults latched')}")
+    ctrl = read_csv(os.path.join(work, name + ".ctrl.csv"))
+    (ok if ctrl and int(ctrl[-1]["faults"]) & FAULT_BIT_HEARTBEAT else fail)(
+        f"controller CSV: last row faults = {ctrl[-1]['faults'] if ctrl else '?'}")
+    done()
+
+
+def counters(text, key):
+    return sum(int(m) for m in re.findall(key + r" (\d+)", text))
+
+
+def case_faults(work, name, sim_csv):
+    bench_out = open(os.path.join(work, name + ".bench.out")).read()
+    ctrl_out = os.path.join(work, name + ".ctrl.out")
+    injected_rx = re.search(r"bench faults rx: frames (\d+) dropped \d+ repeated (\d+) corrupted (\d+)", bench_out)
+    injected_tx = re.search(r"bench faults tx: frames (\d+) dropped \d+ repeated (\d+) corrupted (\d+)", bench_out)
+    rx_rep, rx_cor = int(injected_rx.group(2)), int(injected_rx.group(3))
+    tx_rep, tx_cor = int(injected_tx.group(2)), int(injected_tx.group(3))
+    print(f"injected: to the nodes {rx_cor} corrupted, {rx_rep} repeated; from the nodes {tx_cor} corrupted, "
+          f"{tx_rep} repeated")
+    if min(rx_rep, rx_cor, tx_rep, tx_cor) == 0:
+        fail("a fault kind was never injected (run too short?)")
+    # Bench side: every node sees every setpoint frame (one group holds both coils), so each injected
+    # corruption is one wrong CRC and each repeat one REPEATED per node.
+    node_lines = "\n".join(re.findall(r"^bench node .*$", bench_out, re.M))
+    nodes = len(node_lines.splitlines())
+    # A flipped bit can also make a current slot -2048, which the decoder refuses as a bad value: those
+    # count as malformed.
+    b_crc, b_rep = counters(node_lines, "wrong_crc"), counters(node_lines, "repeated")
+    b_bad = counters(node_lines, "malformed")
+    (ok if b_crc + b_bad == nodes * rx_cor else fail)(
+        f"bench: {b_crc} wrong CRC + {b_bad} malformed = {nodes} nodes x {rx_cor} corrupted")
+    (ok if b_rep == nodes * rx_rep else fail)(f"bench: {b_rep} repeated = {nodes} nodes x {rx_rep} repeated")
+    # Controller side, against the capture: node frames (heartbeat, status, EMCY) failing their CRC and
+    # identical back-to-back repeats, up to the controller's last NMT frame (its shutdown: it reads the bus
+    # once more right after it). The bench runs on after the controller, so its injection totals are larger.
+    frames = read_dump(os.path.join(work, name + ".dump"))
+    end = max(t for t, i, _ in frames if i == 0x000)
+    cap_crc = cap_rep = 0
+    last = {}
+    for t, i, d in frames:
+        if t > end or not (0x081 <= i <= 0x0FF or 0x281 <= i <= 0x2FF or 0x701 <= i <= 0x77E):
+            continue
+        if not e2e_ok(i, d):
+            cap_crc += 1
+        elif last.get(i) == d:
+            cap_rep += 1
+        last[i] = d
+    m = re.search(r"can e2e_rejected\s+(\d+) \(wrong crc (\d+), repeated (\d+)", open(ctrl_out).read())
+    c_rej, c_crc, c_rep = int(m.group(1)), int(m.group(2)), int(m.group(3))
+    print(f"controller: e2e_rejected {c_rej} (wrong crc {c_crc}, repeated {c_rep}); in the capture up to its "
+          f"shutdown: {cap_crc} bad CRC, {cap_rep} repeats")
+    # Lower bound: what the capture shows up to the shutdown, less one (a frame can arrive between the
+    # controller's last read and its NMT frame); upper bound: what the bench injected in the whole run
+    # (candump itself may miss frames on a stalled host, so the capture alone is not exact).
+    (ok if cap_rep > 0 and cap_rep - 1 <= c_rep <= tx_rep else fail)(
+        f"controller: {c_rep} repeated, within [{cap_rep - 1}, {tx_rep}]")
+    (ok if cap_crc > 0 and cap_crc - 1 <= c_crc <= tx_cor else fail)(
+        f"controller: {c_crc} wrong CRC, within [{cap_crc - 1}, {tx_cor}]")
+    (ok if c_rej >= c_crc + c_rep else fail)(f"controller: e2e_rejected {c_rej} counts both")
+    f = latched_faults(work, name)
+    (ok if f == 0 else fail)(f"no fault latched (0x{f if f is not None else -1:x}): below the E2E fault threshold")
+    check_tracking(work, name, sim_csv)
+    done()
+
+
+def case_bad_input(work):
+    out = open(os.path.join(work, "missing.out")).read()
+    rc = open(os.path.join(work, "missing.rc")).read().split()[1]
+    (ok if rc != "0" else fail)(f"missing interface: exit status {rc}")
+    named = [l for l in out.splitlines() if "vcan9" in l]
+    (ok if named else fail)(f"missing interface: message names it: {named[0] if named else out.strip()}")
+    rc = open(os.path.join(work, "down.ctrl.rc")).read().split()[1]
+    (ok if rc == "0" else fail)(f"interface down mid-run: controller exit status {rc} (no crash)")
+    ctrl_out = open(os.path.join(work, "down.ctrl.out")).read()
+    f = latched_faults(work, "down")
+    (ok if f is not None and f & FAULT_BIT_BUS else fail)(
+        f"interface down: faults latched {summary_value(os.path.join(work, 'down.ctrl.out'), 'faults latched')}")
+    (ok if "interface_down 1" in ctrl_out else fail)("interface down reported in the link summary")
+    ctrl = read_csv(os.path.join(work, "down.ctrl.csv"))
+    faulted = [r for r in ctrl if int(r["faults"]) & FAULT_BIT_BUS]
+    nonzero = [r for r in faulted if any(float(r[k]) != 0.0 for k in r if re.fullmatch(r"i\d+_a", k))]
+    (ok if faulted and not nonzero else fail)(
+        f"after the bus fault {len(faulted)} cycles, {len(nonzero)} with a non-zero current command")
+    done()
+
+
+def main():
+    case, args = sys.argv[1], sys.argv[2:]
+    if case == "tracking":
+        case_tracking(*args)
+    elif case == "dbc":
+        case_dbc(*args)
+    elif case == "kill":
+        case_kill(*args)
+    elif case == "heartbeat":
+        case_heartbeat(args[0], args[1], args[2], int(args[3]))
+    elif case == "faults":
+        case_faults(*args)
+    elif case == "bad_input":
+        case_bad_input(*args)
+    else:
+        sys.exit(f"unknown case {case}")
+
+
+if __name__ == "__main__":
+    main()

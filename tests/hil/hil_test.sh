@@ -1,0 +1,136 @@
+#!/usr/bin/env bash
+# Host-in-the-loop tests: ema-controller and ema-bench-sim as separate processes over vcan0.
+#
+#   bash tests/hil/hil_test.sh CASE BUILD_DIR        CASE: tracking | dbc | kill | heartbeat | faults | bad_input
+#
+# Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
+# both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
+# are slow inside UML) and copied to BUILD_DIR/tests/hil/CASE/ for inspection; tests/hil/hil_check.py
+# judges them. Exit status: the test's own (0 pass).
+set -u -o pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)
+root=$(cd "$here/../.." && pwd -P)
+case_name=${1:?case}
+build=${2:?build dir}
+
+if [[ ${3:-} != --inside ]]; then
+	exec "$root/scripts/vcan-run" --interfaces vcan0 --timeout "${HIL_TIMEOUT:-240}" \
+		-- bash "$here/hil_test.sh" "$case_name" "$build" --inside
+fi
+
+controller="$build/firmware/ema-controller"
+bench="$build/firmware/can/ema-bench-sim"
+scenario="$root/config/hil_feasible_eq29_1d.toml"
+py=/usr/bin/python3
+check=("$py" "$here/hil_check.py")
+out="$build/tests/hil/$case_name"
+mkdir -p "$out"
+rm -f "$out"/*
+if [[ -d /dev/shm && -w /dev/shm ]]; then work=$(mktemp -d /dev/shm/hil.XXXXXX); else work=$(mktemp -d); fi
+pids=()
+cleanup() {
+	for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
+	cp -f "$work"/* "$out"/ 2>/dev/null
+	rm -rf -- "$work"
+}
+trap cleanup EXIT
+
+# run_pair NAME [--kill-at S] [--down-at S] -- [bench options]: candump, the bench, then the controller
+# (the bench's nodes must be up when the controller sends NMT start). Waits for the controller, then stops
+# the bench (SIGINT: it prints its counters) and candump.
+run_pair() {
+	local name=$1 kill_at= down_at=
+	shift
+	while [[ $# -gt 0 && $1 != -- ]]; do
+		case $1 in
+		--kill-at) kill_at=$2; shift 2 ;;
+		--down-at) down_at=$2; shift 2 ;;
+		--scenario) scenario=$2; shift 2 ;;
+		*) echo "run_pair: unknown $1" >&2; return 2 ;;
+		esac
+	done
+	[[ ${1:-} == -- ]] && shift
+	candump -L -r 8388608 vcan0 >"$work/$name.dump" 2>/dev/null &
+	local dump=$!
+	pids+=("$dump")
+	sleep 0.2
+	"$bench" --scenario "$scenario" --truth "$work/$name.truth.csv" --duration 0 "$@" \
+		>"$work/$name.bench.out" 2>&1 &
+	local b=$!
+	pids+=("$b")
+	sleep 0.3
+	"$controller" --scenario "$scenario" --log "$work/$name.ctrl.csv" >"$work/$name.ctrl.out" 2>&1 &
+	local c=$!
+	if [[ -n $kill_at ]]; then
+		sleep "$kill_at"
+		kill -KILL "$c"
+		echo "killed the controller (SIGKILL) after $kill_at s" >>"$work/$name.ctrl.out"
+		sleep 1.5  # the drivers' watchdogs act; the bench keeps running and reporting
+	elif [[ -n $down_at ]]; then
+		sleep "$down_at"
+		ip link set vcan0 down
+		echo "vcan0 set down after $down_at s" >>"$work/$name.events"
+	fi
+	wait "$c"
+	echo "exit $?" >"$work/$name.ctrl.rc"
+	[[ -n $down_at ]] && ip link set vcan0 up
+	sleep 0.2
+	kill -INT "$b"
+	wait "$b"
+	echo "exit $?" >"$work/$name.bench.rc"
+	kill "$dump" 2>/dev/null
+	wait "$dump" 2>/dev/null
+	pids=()
+}
+
+# A scenario derived from the HIL one (absolute include), for in-process runs and variants.
+variant() {
+	local file=$work/$1.toml
+	shift
+	printf 'include = "%s"\n%s\n' "$scenario" "$*" >"$file"
+	echo "$file"
+}
+
+case $case_name in
+tracking)
+	# The same scenario in process (simulated HAL, virtual time) for the reference accuracy.
+	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 6')
+	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; exit 1; }
+	run_pair bus --
+	"${check[@]}" tracking "$work" bus "$work/sim.csv"
+	;;
+dbc)
+	run_pair bus --
+	"${check[@]}" dbc "$work" bus "$root/drivers/can/ema_coils.dbc"
+	;;
+kill)
+	run_pair bus --kill-at 3 --
+	"${check[@]}" kill "$work" bus "$scenario"
+	;;
+heartbeat)
+	# Node 2 stops its heartbeat 3 s after the bench started (about 2.5 s into the controller's run).
+	run_pair bus -- --heartbeat-stop 2:3.0
+	"${check[@]}" heartbeat "$work" bus "$scenario" 2
+	;;
+faults)
+	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 6')
+	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; exit 1; }
+	# 1 % corrupted and 1 % repeated, both directions: below the controller's E2E fault threshold.
+	run_pair bus -- --seed 7 --rx-corrupt 0.01 --rx-repeat 0.01 --tx-corrupt 0.01 --tx-repeat 0.01
+	"${check[@]}" faults "$work" bus "$work/sim.csv"
+	;;
+bad_input)
+	# An interface that does not exist: a clear error naming it, non-zero exit, nothing sent.
+	missing=$(variant missing $'[can]\ninterface = "vcan9"')
+	"$controller" --scenario "$missing" >"$work/missing.out" 2>&1
+	echo "exit $?" >"$work/missing.rc"
+	# The interface goes down mid-run: safe state, no crash, a clean exit.
+	run_pair down --down-at 3 --
+	"${check[@]}" bad_input "$work"
+	;;
+*)
+	echo "unknown case $case_name" >&2
+	exit 2
+	;;
+esac
