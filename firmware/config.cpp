@@ -106,7 +106,8 @@ void read_estimator(Section s, ControllerConfig& c) {
   k.measurement_rate_hz = s.number_or("measurement_rate_hz", 100.0, Range{20.0, 200.0, false, false});
   k.measurement_sigma_m = s.number_or("measurement_sigma_m", 10e-6, Range{1e-7, 1e-3, false, false});
   k.max_latency_s = s.number_or("max_latency_s", 0.030, Range{0.0, 0.1, false, false});
-  k.heart_rate_hz = s.number_or("heart_rate_hz", 1.0, Range{0.2, 5.0, false, false});
+  k.heart_rate_hz = s.number_or("heart_rate_hz", 1.0, Range{0.3, 4.0, false, false});
+  k.flow_axis = s.integer_or("flow_axis", -1, -1, c.axes - 1);
   const std::string model = s.choice_or("flow_model", "periodic", {"periodic", "random_walk"});
   k.flow_model = c.flow_knowledge == FlowKnowledge::kZero ? control::estimation::FlowModel::kZero
                  : model == "periodic"                   ? control::estimation::FlowModel::kPeriodic
@@ -115,6 +116,12 @@ void read_estimator(Section s, ControllerConfig& c) {
   k.history_capacity = std::min(control::estimation::kMaxHistory,
                                 static_cast<int>(std::ceil((k.max_latency_s + 2.0 / k.measurement_rate_hz) * c.rate_hz)) + 4);
   k.starvation_periods = starvation_s * k.measurement_rate_hz;
+  // Process noise of the filter (one-sided PSDs) and its gates, for benches whose plant departs from the model.
+  k.accel_noise_psd = s.number_or("accel_noise_psd", k.accel_noise_psd, Range{1e-14, 1.0, false, false});
+  k.flow_mean_noise_psd = s.number_or("flow_mean_noise_psd", k.flow_mean_noise_psd, Range{1e-16, 1.0, false, false});
+  k.flow_pulse_noise_psd = s.number_or("flow_pulse_noise_psd", k.flow_pulse_noise_psd, Range{1e-16, 1.0, false, false});
+  k.gate_nis = s.number_or("gate_nis", k.gate_nis, Range{0.0, 1e3, false, false});
+  k.max_position_sigma_m = s.number_or("max_position_sigma_m", k.max_position_sigma_m, Range{1e-6, 1.0, false, false});
   if (c.estimator == EstimatorKind::kKalman) {
     if (auto err = k.validate()) s.fail("kind", "= \"kalman\": " + err->message());
   }

@@ -5,7 +5,7 @@
 
 namespace ema::control::estimation {
 
-AxisModel make_axis_model(const EstimatorConfig& cfg) {
+AxisModel make_axis_model(const EstimatorConfig& cfg, int axis) {
   AxisModel m;
   m.plant = cfg.plant;
   m.omega_rad_s = 2.0 * std::numbers::pi * cfg.heart_rate_hz;
@@ -14,11 +14,12 @@ AxisModel make_axis_model(const EstimatorConfig& cfg) {
   m.q_pulse = cfg.flow_pulse_noise_psd;
   m.max_step_s = 1.0 / cfg.loop_rate_hz;
   m.active = AxisStateVector::Ones();
-  if (cfg.flow_model != FlowModel::kPeriodic) {
+  const FlowModel model = (cfg.flow_axis < 0 || cfg.flow_axis == axis) ? cfg.flow_model : FlowModel::kZero;
+  if (model != FlowModel::kPeriodic) {
     m.active(kH1) = 0.0;
     m.active(kH2) = 0.0;
   }
-  if (cfg.flow_model == FlowModel::kZero) m.active(kMean) = 0.0;
+  if (model == FlowModel::kZero) m.active(kMean) = 0.0;
   return m;
 }
 

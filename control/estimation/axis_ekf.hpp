@@ -37,7 +37,9 @@ struct AxisModel {
 };
 
 /// Builds the model constants; cfg must have passed validate().
-AxisModel make_axis_model(const EstimatorConfig& cfg);
+/// The model of one axis: the configured flow model on the vessel axis (or every axis when
+/// cfg.flow_axis < 0), no flow states elsewhere.
+AxisModel make_axis_model(const EstimatorConfig& cfg, int axis);
 
 /// Mean and covariance of one axis at reset: measured position, at rest, flow at its prior.
 void initial_axis(const EstimatorConfig& cfg, const AxisModel& model, double position_m,

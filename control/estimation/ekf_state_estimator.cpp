@@ -15,7 +15,7 @@ constexpr std::int64_t kMaxSubsteps = 1000;
 
 EkfStateEstimator::EkfStateEstimator(const EstimatorConfig& cfg)
     : cfg_(cfg),
-      model_(make_axis_model(cfg)),
+      models_{make_axis_model(cfg, 0), make_axis_model(cfg, 1), make_axis_model(cfg, 2)},
       r_m2_(cfg.measurement_sigma_m * cfg.measurement_sigma_m),
       gate_nis_(cfg.effective_gate_nis()),
       starvation_ns_(std::llround(cfg.starvation_periods / cfg.measurement_rate_hz * kNsPerS)),
@@ -49,7 +49,7 @@ void EkfStateEstimator::reset(const PositionMeasurement& first) {
   for (int a = 0; a < kMaxAxes; ++a) {
     const auto i = static_cast<std::size_t>(a);
     if (a < cfg_.axes) {
-      initial_axis(cfg_, model_, first.position_m(a), s.x[i], s.p[i]);
+      initial_axis(cfg_, models_[i], first.position_m(a), s.x[i], s.p[i]);
     } else {
       s.x[i].setZero();
       s.p[i].setZero();
@@ -69,12 +69,13 @@ void EkfStateEstimator::predict_all(States& x, Covariances& p, const AxisVector&
   if (span_ns <= 0) return;
   const double span_s = to_seconds(span_ns);
   const auto steps = std::clamp<std::int64_t>(
-      static_cast<std::int64_t>(std::ceil(span_s / model_.max_step_s - 1e-9)), 1, kMaxSubsteps);
-  const StepTrig trig = make_step_trig(model_, span_s / static_cast<double>(steps));
+      static_cast<std::int64_t>(std::ceil(span_s / models_[0].max_step_s - 1e-9)), 1, kMaxSubsteps);
+  // The step's trigonometry depends only on the heart rate and the step, the same on every axis.
+  const StepTrig trig = make_step_trig(models_[0], span_s / static_cast<double>(steps));
   for (std::int64_t k = 0; k < steps; ++k) {
     for (int a = 0; a < cfg_.axes; ++a) {
       const auto i = static_cast<std::size_t>(a);
-      predict_axis(model_, trig, u(a), x[i], p[i]);
+      predict_axis(models_[i], trig, u(a), x[i], p[i]);
     }
   }
 }
@@ -82,7 +83,7 @@ void EkfStateEstimator::predict_all(States& x, Covariances& p, const AxisVector&
 void EkfStateEstimator::update_all(States& x, Covariances& p, const AxisVector& z) const {
   for (int a = 0; a < cfg_.axes; ++a) {
     const auto i = static_cast<std::size_t>(a);
-    update_axis(model_, z(a), r_m2_, x[i], p[i]);
+    update_axis(models_[i], z(a), r_m2_, x[i], p[i]);
   }
 }
 

@@ -93,7 +93,7 @@ class EkfStateEstimator final : public StateEstimator {
   MeasurementResult reject(MeasurementResult why);
 
   EstimatorConfig cfg_;
-  AxisModel model_;
+  std::array<AxisModel, kMaxAxes> models_;  ///< per axis: only the vessel axis carries flow states
   double r_m2_ = 0.0;
   double gate_nis_ = 0.0;
   std::int64_t starvation_ns_ = 0;

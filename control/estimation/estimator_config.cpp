@@ -49,6 +49,7 @@ std::optional<ConfigError> EstimatorConfig::validate() const {
       {"history_capacity", static_cast<double>(history_capacity), min_history,
        static_cast<double>(kMaxHistory)},
       {"heart_rate_hz", heart_rate_hz, 0.3, 4.0},
+      {"flow_axis", static_cast<double>(flow_axis), -1.0, static_cast<double>(axes - 1)},
       {"accel_noise_psd", accel_noise_psd, 0.0, 1e2},
       {"flow_mean_noise_psd", flow_mean_noise_psd, 0.0, 1e-2},
       {"flow_pulse_noise_psd", flow_pulse_noise_psd, 0.0, 1e-2},

@@ -41,6 +41,9 @@ struct EstimatorConfig {
   int history_capacity = 64;         ///< [cycles] latency history; must cover max_latency_s + 1 cycle
 
   FlowModel flow_model = FlowModel::kPeriodic;
+  /// The vessel axis: blood flows along it only, so the other axes carry no flow states. -1: every axis
+  /// has the flow model (a vessel not aligned with an axis).
+  int flow_axis = -1;
   double heart_rate_hz = 1.0;        ///< [Hz] cardiac frequency of the periodic flow model
 
   double accel_noise_psd = 1e-6;       ///< [m^2/s^3] white acceleration: drag and gain model error
