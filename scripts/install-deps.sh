@@ -10,6 +10,7 @@ packages=(
   python3 python3-matplotlib python3-numpy       # the plot script (/usr/bin/python3)
   python3-can python3-canmatrix                  # independent DBC readers for the CAN cross-check
   user-mode-linux kmod iproute2 can-utils        # a real vcan where the host kernel has no CAN
+  rt-tests                                       # cyclictest, the reference of scripts/loop-timing.sh
 )
 
 missing=()
