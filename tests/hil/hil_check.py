@@ -158,6 +158,19 @@ def check_tracking(work, name, sim_csv):
         fail(f"bus RMS {bus * 1e6:.2f} um > {TRACKING_FACTOR} x {ref * 1e6:.2f} um")
 
 
+def explain_fault(work, name):
+    """Where the first fault of the controller's log came from in time, with the largest gap between its
+    cycles just before: a stalled host shows as a gap of many periods."""
+    rows = read_csv(os.path.join(work, name + ".ctrl.csv"))
+    for k, r in enumerate(rows):
+        if r["faults"] != "0":
+            ts = [float(x["t_s"]) for x in rows[max(0, k - 200):k + 1]]
+            gap = max((b - a for a, b in zip(ts, ts[1:])), default=0.0)
+            print(f"  first fault 0x{int(r['faults']):x} at t = {r['t_s']} s (cycle {k}); largest gap between "
+                  f"the 200 cycles before it: {gap * 1e3:.1f} ms")
+            return
+
+
 def latched_faults(work, name):
     v = summary_value(os.path.join(work, name + ".ctrl.out"), "faults latched")
     return int(v.split()[0], 16) if v else None
@@ -170,6 +183,7 @@ def case_tracking(work, name, sim_csv):
     f = latched_faults(work, name)
     if f != 0:
         fail(f"faults latched 0x{f:x}" if f is not None else "no summary from the controller")
+        explain_fault(work, name)
     done()
 
 
@@ -285,6 +299,7 @@ def case_heartbeat(work, name, scenario_path, node):
                       and any(c != 0 for c in setpoint_counts(d))]
     if not nonzero_before:
         fail("the controller was not commanding current before the heartbeat stopped (nothing to test)")
+        explain_fault(work, name)
     if not zeros:
         fail("no all-zero setpoint after the heartbeat timeout")
         done()
@@ -360,6 +375,8 @@ def case_faults(work, name, sim_csv):
     (ok if c_rej >= c_crc + c_rep else fail)(f"controller: e2e_rejected {c_rej} counts both")
     f = latched_faults(work, name)
     (ok if f == 0 else fail)(f"no fault latched (0x{f if f is not None else -1:x}): below the E2E fault threshold")
+    if f != 0:
+        explain_fault(work, name)
     check_tracking(work, name, sim_csv)
     done()
 
