@@ -132,6 +132,18 @@ void EkfStateEstimator::propagate(std::int64_t now_ns, const AxisVector& applied
   p_now_ = next.p;
 }
 
+void EkfStateEstimator::reopen_flow(Slot& s) const {
+  const double mean_var = cfg_.flow_prior_sigma_mps * cfg_.flow_prior_sigma_mps;
+  const double pulse_var = cfg_.pulse_prior_sigma_mps * cfg_.pulse_prior_sigma_mps;
+  for (int a = 0; a < cfg_.axes; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    const AxisStateVector& active = models_[i].active;
+    s.p[i](kMean, kMean) += mean_var * active(kMean);
+    s.p[i](kH1, kH1) += pulse_var * active(kH1);
+    s.p[i](kH2, kH2) += pulse_var * active(kH2);
+  }
+}
+
 MeasurementResult EkfStateEstimator::reject(MeasurementResult why) {
   if (why == MeasurementResult::kRejectedTooOld) {
     ++rejected_too_old_;
@@ -176,7 +188,22 @@ MeasurementResult EkfStateEstimator::add_measurement(const PositionMeasurement& 
   }
   if (!(nis <= gate_nis_)) {
     ++consecutive_outliers_;
-    return reject(MeasurementResult::kRejectedOutlier);
+    // A run of gated frames on a healthy tracker is what a step in the flow looks like (eq. 30 halves it):
+    // the flow states are far more certain than they should be. Re-open their covariance to the prior at
+    // the frame's time and gate the frame once more; a real outlier still fails and counts on toward
+    // divergence.
+    if (consecutive_outliers_ != kReopenAfterOutliers) return reject(MeasurementResult::kRejectedOutlier);
+    reopen_flow(s);
+    replay_from(age);
+    run_slot(s, m.timestamp_ns, x, p);
+    nis = 0.0;
+    for (int a = 0; a < cfg_.axes; ++a) {
+      const auto i = static_cast<std::size_t>(a);
+      const Innovation inn = innovation(x[i], p[i], m.position_m(a), r_m2_);
+      nis += inn.residual_m * inn.residual_m / inn.variance_m2;
+    }
+    ++flow_reopened_;
+    if (!(nis <= gate_nis_)) return reject(MeasurementResult::kRejectedOutlier);
   }
 
   // Insert in time order (after equal timestamps), then replay to the present.

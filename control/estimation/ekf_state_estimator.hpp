@@ -90,6 +90,8 @@ class EkfStateEstimator final : public StateEstimator {
   void run_slot(const Slot& s, std::int64_t until_ns, States& x, Covariances& p) const;
   bool finite_on_axes(const AxisVector& v) const;
   void replay_from(int age);
+  /// Adds the prior variance back to the flow states of slot s (after a run of gated frames).
+  void reopen_flow(Slot& s) const;
   MeasurementResult reject(MeasurementResult why);
 
   EstimatorConfig cfg_;
@@ -109,6 +111,10 @@ class EkfStateEstimator final : public StateEstimator {
   std::int64_t newest_meas_ns_ = 0;      ///< timestamp of the newest accepted measurement
   double last_nis_ = 0.0;
   int consecutive_outliers_ = 0;
+  std::uint32_t flow_reopened_ = 0;  ///< times a run of gated frames re-opened the flow covariance
+  /// Gated frames in a row that re-open the flow covariance (fewer than max_consecutive_outliers, 5 by
+  /// default, so a flow step is followed before the filter would call itself diverged).
+  static constexpr int kReopenAfterOutliers = 2;
   std::uint32_t accepted_ = 0;
   std::uint32_t rejected_too_old_ = 0;
   std::uint32_t rejected_other_ = 0;

@@ -3,6 +3,7 @@ ema_add_gtest(ema_estimation_tests
   SOURCES
     test_estimator_config.cpp
     test_estimator_convergence.cpp
+    test_estimator_flow_step.cpp
     test_estimator_consistency.cpp
     test_estimator_health.cpp
     test_estimator_accuracy.cpp
