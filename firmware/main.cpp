@@ -1,6 +1,7 @@
 // ema-controller: the controller executable. On the simulated HAL (the default) it runs a scenario in
 // virtual time and prints its summary.
 #include "control/tuning.hpp"
+#include "drivers/can/bus_load.hpp"
 #include "firmware/config.hpp"
 #include "firmware/can/can_session.hpp"
 #include "firmware/config_reader.hpp"
@@ -53,6 +54,17 @@ void print_derived(const ema::firmware::ControllerConfig& c) {
               "acceleration\n", c.max_relative_speed_mps, c.plant.a5 * c.cap_tpm);
   std::printf("reference limits        %.6g m/s, %.6g m/s^2\n", c.shaper.max_speed_mps, c.shaper.max_accel_mps2);
   std::printf("coils                   %d coils for %d axes\n", static_cast<int>(c.actuation.cols()), c.axes);
+  std::printf("supervisor              position timeout %.3g s, joystick timeout %.3g s, workspace",
+              c.supervisor.position_timeout_s, c.supervisor.joystick_timeout_s);
+  for (int k = 0; k < c.axes; ++k)
+    std::printf(" [%.4g, %.4g]", c.supervisor.workspace_min_m[k], c.supervisor.workspace_max_m[k]);
+  std::printf(" m\n");
+  if (c.can.present) {
+    const auto in = c.can.link.bus_load_input();
+    std::printf("CAN link                %s, worst-case bus load (bit stuffing included):\n%s",
+                c.can.link.interface_name.c_str(),
+                ema::drivers::can::format_bus_load(in, ema::drivers::can::compute_bus_load(in)).c_str());
+  }
 }
 
 }  // namespace
