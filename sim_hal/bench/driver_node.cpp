@@ -90,9 +90,22 @@ void DriverNode::on_frame(const Frame& f, std::int64_t t_ns) {
     }
     case MessageKind::kHeartbeat: {
       if (k.node_id != c_.controller_node_id) break;
+      // The controller's heartbeat is E2E-protected too; its rejections count with the setpoints'.
       const Decoded<Heartbeat> d = decode_heartbeat(f);
-      if (!d.ok()) break;
-      if (controller_hb_rx_.check(true, d.message.counter) == E2eStatus::kOk) last_controller_heartbeat_ns_ = t_ns;
+      if (d.error == DecodeError::kWrongCrc) {
+        ++n_.e2e_wrong_crc;
+        break;
+      }
+      if (!d.ok()) {
+        ++n_.wrong_length;
+        break;
+      }
+      switch (controller_hb_rx_.check(true, d.message.counter)) {
+        case E2eStatus::kOk: last_controller_heartbeat_ns_ = t_ns; break;
+        case E2eStatus::kRepeated: ++n_.e2e_repeated; break;
+        case E2eStatus::kWrongSequence: ++n_.e2e_wrong_sequence; break;
+        default: break;
+      }
       break;
     }
     default: break;  // other nodes' traffic
@@ -108,7 +121,9 @@ void DriverNode::on_nmt(const Nmt& m, std::int64_t t_ns) {
       if (latched_ || state_ == NodeState::kOperational) break;
       state_ = NodeState::kOperational;
       flags_ = static_cast<std::uint16_t>(flags_ & ~error_flag::kDeEnergized);
-      last_applied_ns_ = t_ns;  // the watchdog runs from the start
+      // The setpoint watchdog is armed by the first applied setpoint: until then the outputs are at zero
+      // anyway, and a controller slow to send its first cycle is not a fault.
+      watchdog_armed_ = false;
       last_controller_heartbeat_ns_ = t_ns;
       failed_syncs_ = 0;
       break;
@@ -168,6 +183,7 @@ void DriverNode::on_sync(std::uint8_t counter, std::int64_t t_ns) {
     }
     ++n_.syncs_applied;
     last_applied_ns_ = t_ns;
+    watchdog_armed_ = true;
     failed_syncs_ = 0;
     flags_ = static_cast<std::uint16_t>(flags_ & ~error_flag::kE2eFailure);
   } else {
@@ -212,7 +228,7 @@ void DriverNode::tick(std::int64_t t_ns) {
                 static_cast<std::uint16_t>(kOverTemperatureC));
   }
   if (state_ == NodeState::kOperational) {
-    if (t_ns - last_applied_ns_ > static_cast<std::int64_t>(c_.watchdog_cycles) * c_.cycle_ns) {
+    if (watchdog_armed_ && t_ns - last_applied_ns_ > static_cast<std::int64_t>(c_.watchdog_cycles) * c_.cycle_ns) {
       ++n_.watchdog_expiries;
       de_energize(error_flag::kWatchdogExpired, emcy_code::kWatchdogExpired, error_register::kCommunication,
                   static_cast<std::uint16_t>(c_.watchdog_cycles));

@@ -48,7 +48,8 @@ struct NodeFaults {
 
 struct NodeCounters {
   std::uint64_t setpoint_frames = 0;    ///< setpoint frames holding one of this node's coils
-  std::uint64_t e2e_ok = 0;
+  std::uint64_t e2e_ok = 0;             ///< setpoint frames passing their E2E check
+  // E2E rejections of every protected frame the node reads (setpoints and the controller's heartbeat):
   std::uint64_t e2e_wrong_crc = 0;
   std::uint64_t e2e_repeated = 0;
   std::uint64_t e2e_wrong_sequence = 0;
@@ -128,6 +129,7 @@ class DriverNode {
   std::vector<double> current_a_;
   std::int64_t t_ns_ = 0;
   std::int64_t last_applied_ns_ = 0;
+  bool watchdog_armed_ = false;  ///< a setpoint was applied since NMT start
   std::int64_t last_controller_heartbeat_ns_ = 0;
   drivers::can::E2eReceiver controller_hb_rx_{2};
   int failed_syncs_ = 0;

@@ -6,6 +6,7 @@
   hil_check.py kill      WORK NAME SCENARIO
   hil_check.py heartbeat WORK NAME SCENARIO NODE
   hil_check.py faults    WORK NAME SIM_CSV
+  hil_check.py bench_faults WORK SCENARIO
   hil_check.py bad_input WORK
 
 WORK/NAME.dump is the candump -L capture, NAME.ctrl.csv / NAME.ctrl.out the controller's log and summary,
@@ -255,6 +256,13 @@ def case_kill(work, name, scenario_path):
     decay = tau * math.log(limit / (0.5 * scale))
     emcy_bound = watchdog + allowance
     status_bound = watchdog + decay + status_period + allowance
+    # Precondition: the drivers were operational (heartbeat state 0x05) when the controller died; a
+    # controller already in its safe state has stopped them (NMT stop), and no watchdog is involved.
+    for node in can["node_ids"]:
+        states = [d[0] for t, i, d in frames if i == 0x700 + node and t <= last_sync and len(d) == 5]
+        if not states or states[-1] != 0x05:
+            fail(f"node {node} was not operational before the kill (state {states[-1] if states else None})")
+            explain_fault(work, name)
     print(f"last SYNC at {last_sync:.6f}; watchdog {watchdog * 1e3:.1f} ms, status period {status_period * 1e3:.0f} "
           f"ms, decay to < 0.5 count {decay * 1e3:.1f} ms, scheduling allowance (largest SYNC gap) "
           f"{allowance * 1e3:.1f} ms")
@@ -335,8 +343,9 @@ def case_faults(work, name, sim_csv):
           f"{tx_rep} repeated")
     if min(rx_rep, rx_cor, tx_rep, tx_cor) == 0:
         fail("a fault kind was never injected (run too short?)")
-    # Bench side: every node sees every setpoint frame (one group holds both coils), so each injected
-    # corruption is one wrong CRC and each repeat one REPEATED per node.
+    # Bench side: every node reads every protected frame on the bus (the one setpoint group holds both
+    # coils, and the controller's heartbeat), so each injected corruption is one wrong CRC and each repeat
+    # one REPEATED per node.
     node_lines = "\n".join(re.findall(r"^bench node .*$", bench_out, re.M))
     nodes = len(node_lines.splitlines())
     # A flipped bit can also make a current slot -2048, which the decoder refuses as a bad value: those
@@ -381,6 +390,48 @@ def case_faults(work, name, sim_csv):
     done()
 
 
+def first_all_zero_after(frames, t0):
+    zeros = [t for t, i, d in frames if 0x201 <= i <= 0x204 and t > t0 and len(d) == 8
+             and all(c == 0 for c in setpoint_counts(d))]
+    return zeros[0] if zeros else None
+
+
+def case_bench_faults(work, scenario_path):
+    sc = scenario(scenario_path)
+    period = 1.0 / sc["loop"]["rate_hz"]
+    bits = {"overtemp": 1 << 4, "busoff": FAULT_BIT_HEARTBEAT, "stale": (1 << 5) | (1 << 3)}
+    # Over-temperature: node 1's EMCY 0x4210, then zero current within 2 cycles of its arrival.
+    frames = read_dump(os.path.join(work, "overtemp.dump"))
+    emcy = [t for t, i, d in frames if i == 0x081 and len(d) == 8 and int.from_bytes(d[0:2], "little") == 0x4210]
+    if not emcy:
+        fail("over-temperature: no EMCY 0x4210 from node 1")
+    else:
+        z = first_all_zero_after(frames, emcy[0])
+        cycles = sum(1 for t, i, _ in frames if i == 0x080 and z is not None and emcy[0] < t < z)
+        (ok if z is not None and cycles <= 2 else fail)(
+            f"over-temperature: EMCY 0x4210, zero current {cycles} cycle(s) later (bound 2)")
+    # Bus-off burst: the bench falls silent; the heartbeat timeout latches a fault, zero current follows.
+    frames = read_dump(os.path.join(work, "busoff.dump"))
+    node_ids = [i for t, i, _ in frames if 0x701 <= i <= 0x77E]
+    hb = sorted(t for t, i, _ in frames if i in set(node_ids))
+    silent = max((b - a for a, b in zip(hb, hb[1:])), default=0.0)
+    (ok if silent >= 0.5 else fail)(f"bus-off burst: longest silence of the nodes' heartbeats {silent * 1e3:.0f} ms")
+    # Stale position: the position stops; the controller faults (position stale or estimator starved).
+    for name in ("overtemp", "busoff", "stale"):
+        f = latched_faults(work, name)
+        (ok if f is not None and f & bits[name] else fail)(
+            f"{name}: faults latched {summary_value(os.path.join(work, name + '.ctrl.out'), 'faults latched')}")
+    frames = read_dump(os.path.join(work, "stale.dump"))
+    rows = read_csv(os.path.join(work, "stale.ctrl.csv"))
+    fault_rows = [r for r in rows if int(r["faults"]) & bits["stale"]]
+    if fault_rows:
+        t_fault = float(fault_rows[0]["t_s"])
+        timeout = sc["supervisor"]["position_timeout_s"]
+        print(f"stale position: fault at loop time {t_fault:.3f} s (position timeout {timeout} s, period "
+              f"{period * 1e3:.0f} ms)")
+    done()
+
+
 def case_bad_input(work):
     out = open(os.path.join(work, "missing.out")).read()
     rc = open(os.path.join(work, "missing.rc")).read().split()[1]
@@ -414,6 +465,8 @@ def main():
         case_heartbeat(args[0], args[1], args[2], int(args[3]))
     elif case == "faults":
         case_faults(*args)
+    elif case == "bench_faults":
+        case_bench_faults(*args)
     elif case == "bad_input":
         case_bad_input(*args)
     else:

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Host-in-the-loop tests: ema-controller and ema-bench-sim as separate processes over vcan0.
 #
-#   bash tests/hil/hil_test.sh CASE BUILD_DIR        CASE: tracking | dbc | kill | heartbeat | faults | bad_input
+#   bash tests/hil/hil_test.sh CASE BUILD_DIR        CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | bad_input
 #
 # Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
 # both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
@@ -119,6 +119,14 @@ faults)
 	# 1 % corrupted and 1 % repeated, both directions: below the controller's E2E fault threshold.
 	run_pair bus -- --seed 7 --rx-corrupt 0.01 --rx-repeat 0.01 --tx-corrupt 0.01 --tx-repeat 0.01
 	"${check[@]}" faults "$work" bus "$work/sim.csv"
+	;;
+bench_faults)
+	# The bench's own fault injection, one 3 s run each: over-temperature, a bus-off burst, a stale position.
+	short=$(variant short $'[can]\nrun_duration_s = 3')
+	run_pair overtemp --scenario "$short" -- --over-temperature 1:2.0
+	run_pair busoff --scenario "$short" -- --bus-off 2.0:0.6
+	run_pair stale --scenario "$short" -- --position-stop 2.0
+	"${check[@]}" bench_faults "$work" "$root/config/hil_feasible_eq29_1d.toml"
 	;;
 bad_input)
 	# An interface that does not exist: a clear error naming it, non-zero exit, nothing sent.

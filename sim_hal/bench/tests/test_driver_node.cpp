@@ -129,6 +129,21 @@ TEST(sim_bench_DriverNode, RepeatedSetpointIsCountedAndTheOriginalStillApplies) 
   EXPECT_DOUBLE_EQ(n.target_a(0), 1.5);
 }
 
+TEST(sim_bench_DriverNode, CorruptedAndRepeatedControllerHeartbeatsAreCounted) {
+  DriverNode n = started_node();
+  Heartbeat h;
+  h.node_id = 0x7F;
+  h.state = NodeState::kOperational;
+  const Frame good = encode(h);
+  Frame bad = good;
+  bad.data[1] ^= 0x04;
+  n.on_frame(good, 0);
+  n.on_frame(good, 0);  // same counter: REPEATED
+  n.on_frame(bad, 0);   // WRONGCRC
+  EXPECT_EQ(n.counters().e2e_repeated, 1U);
+  EXPECT_EQ(n.counters().e2e_wrong_crc, 1U);
+}
+
 TEST(sim_bench_DriverNode, SetpointAboveTheCurrentLimitIsReducedToTheLimit) {
   DriverNode n = started_node();
   Bus b;
@@ -160,8 +175,19 @@ TEST(sim_bench_DriverNode, WatchdogExpiresAfterItsCyclesDeEnergizesAndLatches) {
   EXPECT_EQ(n.target_a(0), 0.0);
 }
 
+TEST(sim_bench_DriverNode, WatchdogIsArmedByTheFirstAppliedSetpoint) {
+  DriverNode n = started_node();
+  n.tick(100 * kMs);  // no setpoint yet: outputs at zero, nothing to guard
+  EXPECT_EQ(n.state(), NodeState::kOperational);
+  Bus b;
+  b.cycle(n, 100 * kMs, 1.0, 1.0);
+  n.tick(103 * kMs + 1);  // armed now: 3 cycles later it expires
+  EXPECT_TRUE(n.latched());
+}
+
 TEST(sim_bench_DriverNode, NmtResetClearsTheLatchAndStartResumes) {
   DriverNode n = started_node();
+  Bus{}.cycle(n, 0, 1.0, 1.0);
   n.tick(10 * kMs);
   ASSERT_TRUE(n.latched());
   n.take_outbox();
