@@ -6,6 +6,7 @@
 // Outer loop (eq. 22): v = tau2 y_d'' + tau1 y_d' + y_d + Kc e + Ki integral(e),  e = y_d - y.
 #pragma once
 
+#include "control/conditional_integrator.hpp"
 #include "control/gradient_cap.hpp"
 #include "control/plant.hpp"
 #include "control/state_estimator.hpp"
@@ -25,10 +26,10 @@ struct GlcStep {
 class GlcController {
  public:
   GlcController(const PlantCoefficients& plant, const GlcGains& gains, int axes, bool anti_windup)
-      : plant_(plant), gains_(gains), axes_(axes), anti_windup_(anti_windup) {}
+      : plant_(plant), gains_(gains), axes_(axes), integral_(axes, anti_windup) {}
 
   /// Forgets the integral (bumpless start from a fresh reference).
-  void reset() { integral_m_s_.setZero(); }
+  void reset() { integral_.reset(); }
 
   /// The request for this cycle. y_m is the position the law acts on (the estimator's, at this cycle's
   /// time). Called every cycle from the real-time thread; must not block or allocate.
@@ -41,7 +42,7 @@ class GlcController {
       const double x2 = est.velocity_mps[k];
       const double e = ref.position_m[k] - y;
       const double v = tau2 * ref.accel_mps2[k] + tau1 * ref.velocity_mps[k] + ref.position_m[k] +
-                       gains_.kc * e + gains_.ki_per_s * integral_m_s_[k];
+                       gains_.kc * e + gains_.ki_per_s * integral_.value()[k];
       const double w = x2 - est.flow_mps[k];
       s.error_m[k] = e;
       s.outer_v_m[k] = v;
@@ -54,27 +55,17 @@ class GlcController {
   /// the cap clipped does not integrate in the clipped direction; a non-finite error is discarded.
   /// Called every cycle from the real-time thread; must not block or allocate.
   void commit(const GlcStep& step, const CapResult& cap, double dt_s) {
-    for (int k = 0; k < axes_; ++k) {
-      const double e = step.error_m[k];
-      if (!std::isfinite(e)) continue;
-      // The integral enters u with a positive factor Ki / (tau2 a5), so error of the clipped sign
-      // would push u further past the cap.
-      const int dir = cap.clipped_direction[k];
-      if (anti_windup_ && ((dir > 0 && e > 0.0) || (dir < 0 && e < 0.0))) continue;
-      if (anti_windup_ && cap.non_finite) continue;
-      integral_m_s_[k] += e * dt_s;
-    }
+    integral_.integrate(step.error_m, cap, dt_s);
   }
 
-  const AxisVector& integral_m_s() const { return integral_m_s_; }
+  const AxisVector& integral_m_s() const { return integral_.value(); }
   const GlcGains& gains() const { return gains_; }
 
  private:
   PlantCoefficients plant_;
   GlcGains gains_;
   int axes_;
-  bool anti_windup_;
-  AxisVector integral_m_s_ = AxisVector::Zero();  ///< [m s] integral of e
+  ConditionalIntegrator integral_;  ///< [m s] integral of e, with anti-windup
 };
 
 }  // namespace ema::control

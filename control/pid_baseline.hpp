@@ -38,6 +38,7 @@
 #pragma once
 
 #include "control/glc.hpp"
+#include "control/conditional_integrator.hpp"
 #include "control/gradient_cap.hpp"
 #include "control/plant.hpp"
 #include "control/state_estimator.hpp"
@@ -129,10 +130,10 @@ inline std::optional<PidGains> derive_pid_gains(const PlantCoefficients& p, cons
 class PidBaseline {
  public:
   PidBaseline(const PidGains& gains, int axes, bool anti_windup)
-      : gains_(gains), axes_(axes), anti_windup_(anti_windup) {}
+      : gains_(gains), axes_(axes), integral_(axes, anti_windup) {}
 
   /// Forgets the integral (bumpless start from a fresh reference).
-  void reset() { integral_m_s_.setZero(); }
+  void reset() { integral_.reset(); }
 
   /// The request for this cycle, from the estimator's position and velocity (never its flow).
   /// Called every cycle from the real-time thread; must not block or allocate.
@@ -142,7 +143,7 @@ class PidBaseline {
       const double e = ref.position_m[k] - est.position_m[k];
       const double e_rate = ref.velocity_mps[k] - est.velocity_mps[k];
       s.error_m[k] = e;
-      s.request_tpm[k] = gains_.kp_tpm_per_m * e + gains_.ki_tpm_per_m_s * integral_m_s_[k] +
+      s.request_tpm[k] = gains_.kp_tpm_per_m * e + gains_.ki_tpm_per_m_s * integral_.value()[k] +
                          gains_.kd_tpm_per_mps * e_rate;
     }
     return s;
@@ -153,25 +154,16 @@ class PidBaseline {
   /// request. A non-finite error is always discarded.
   /// Called every cycle from the real-time thread; must not block or allocate.
   void commit(const GlcStep& step, const CapResult& cap, double dt_s) {
-    for (int k = 0; k < axes_; ++k) {
-      const double e = step.error_m[k];
-      if (!std::isfinite(e)) continue;
-      // Ki > 0: error of the clipped sign would push u further past the cap.
-      const int dir = cap.clipped_direction[k];
-      if (anti_windup_ && ((dir > 0 && e > 0.0) || (dir < 0 && e < 0.0))) continue;
-      if (anti_windup_ && cap.non_finite) continue;
-      integral_m_s_[k] += e * dt_s;
-    }
+    integral_.integrate(step.error_m, cap, dt_s);
   }
 
-  const AxisVector& integral_m_s() const { return integral_m_s_; }
+  const AxisVector& integral_m_s() const { return integral_.value(); }
   const PidGains& gains() const { return gains_; }
 
  private:
   PidGains gains_;
   int axes_;
-  bool anti_windup_;
-  AxisVector integral_m_s_ = AxisVector::Zero();  ///< [m s] integral of e
+  ConditionalIntegrator integral_;  ///< [m s] integral of e, with anti-windup
 };
 
 }  // namespace ema::control
