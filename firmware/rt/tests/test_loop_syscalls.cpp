@@ -151,6 +151,9 @@ int in_child(F child) {
 
 TEST(rt_LoopSyscalls, TheFilterCatchesASystemCallOutsideTheAllowedSet) {
   // The harness is not vacuous: a getppid() on the filtered thread traps and is named.
+  if (kSanitized)
+    GTEST_SKIP() << "sanitizer runtimes make system calls of their own on the filtered thread before the "
+                    "probe; the plain build (the dev preset CI runs) checks this";
   const int status = in_child([] {
     if (!restrict_this_thread_to_the_loops_syscalls()) return kExitNoSeccomp;
     (void)::syscall(SYS_getppid);
