@@ -421,14 +421,28 @@ def case_bench_faults(work, scenario_path):
         f = latched_faults(work, name)
         (ok if f is not None and f & bits[name] else fail)(
             f"{name}: faults latched {summary_value(os.path.join(work, name + '.ctrl.out'), 'faults latched')}")
-    frames = read_dump(os.path.join(work, "stale.dump"))
+    # The stale-position fault must come from the stop, not before it: the stop is at bench time 2.0 s,
+    # which is 2.0 - (controller epoch - bench epoch) on the loop's clock. Bound: the position timeout
+    # plus two periods plus the largest gap between cycles before the fault (a stalled host).
     rows = read_csv(os.path.join(work, "stale.ctrl.csv"))
-    fault_rows = [r for r in rows if int(r["faults"]) & bits["stale"]]
-    if fault_rows:
-        t_fault = float(fault_rows[0]["t_s"])
-        timeout = sc["supervisor"]["position_timeout_s"]
-        print(f"stale position: fault at loop time {t_fault:.3f} s (position timeout {timeout} s, period "
-              f"{period * 1e3:.0f} ms)")
+    ctrl_epoch = int(summary_value(os.path.join(work, "stale.ctrl.out"), "loop epoch").split()[0])
+    bench_epoch = int(re.search(r"epoch (\d+) ns", open(os.path.join(work, "stale.bench.out")).read()).group(1))
+    t_stop = 2.0 - (ctrl_epoch - bench_epoch) * 1e-9
+    timeout = sc["supervisor"]["position_timeout_s"]
+    first = next((k for k, r in enumerate(rows) if int(r["faults"]) & bits["stale"]), None)
+    if first is None:
+        fail("stale position: no stale-position or estimator fault in the log")
+    else:
+        t_fault = float(rows[first]["t_s"])
+        ts = [float(r["t_s"]) for r in rows[max(0, first - 200):first + 1]]
+        gap = max((b - a for a, b in zip(ts, ts[1:])), default=period)
+        bound = timeout + 2 * period + gap
+        (ok if t_stop <= t_fault <= t_stop + bound else fail)(
+            f"stale position: stream stopped at loop time {t_stop:.3f} s, fault 0x{int(rows[first]['faults']):x} "
+            f"{(t_fault - t_stop) * 1e3:.1f} ms later (bound {bound * 1e3:.1f} ms: timeout {timeout * 1e3:.0f} ms "
+            f"+ 2 periods + largest cycle gap {gap * 1e3:.1f} ms)")
+        if t_fault < t_stop:
+            explain_fault(work, "stale")
     done()
 
 
