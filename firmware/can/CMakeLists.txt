@@ -16,5 +16,6 @@ install(TARGETS ema-bench-sim RUNTIME DESTINATION bin)
 
 if(EMA_BUILD_TESTS)
   ema_add_gtest(firmware_can_config_test SOURCES tests/test_can_config.cpp LIBS ema_firmware)
+  ema_add_gtest(firmware_can_pacer_test SOURCES tests/test_pacer.cpp LIBS ema_firmware_can)
   target_compile_definitions(firmware_can_config_test PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()

@@ -254,6 +254,14 @@ def case_kill(work, name, scenario_path):
     limit = max(sc["coils"]["current_limit_a"])
     scale = can.get("current_scale_a_per_count", 0.01)
     decay = tau * math.log(limit / (0.5 * scale))
+    # The bench forgives its own stalls to the watchdog (its firmware would not have stalled), so a stall of
+    # the bench after the kill delays the expiry by its length: that stall shows in the capture as the
+    # largest gap between the nodes' own frames (status every few ms) after the last SYNC.
+    node_ids = set(can["node_ids"])
+    own = sorted(t for t, i, _ in frames if t >= last_sync and ((i - 0x280) in node_ids or (i - 0x700) in node_ids))
+    own = own[:200]
+    bench_gap = max((b - a for a, b in zip([last_sync] + own, own)), default=0.0)
+    allowance = max(allowance, bench_gap)
     emcy_bound = watchdog + allowance
     status_bound = watchdog + decay + status_period + allowance
     # Precondition: the drivers were operational (heartbeat state 0x05) when the controller died; a
@@ -264,8 +272,8 @@ def case_kill(work, name, scenario_path):
             fail(f"node {node} was not operational before the kill (state {states[-1] if states else None})")
             explain_fault(work, name)
     print(f"last SYNC at {last_sync:.6f}; watchdog {watchdog * 1e3:.1f} ms, status period {status_period * 1e3:.0f} "
-          f"ms, decay to < 0.5 count {decay * 1e3:.1f} ms, scheduling allowance (largest SYNC gap) "
-          f"{allowance * 1e3:.1f} ms")
+          f"ms, decay to < 0.5 count {decay * 1e3:.1f} ms, scheduling allowance (largest SYNC gap before, or "
+          f"the bench's largest own-frame gap after the kill) {allowance * 1e3:.1f} ms")
     for node in can["node_ids"]:
         emcy = [(t, d) for t, i, d in frames if i == 0x080 + node and t > last_sync and len(d) == 8
                 and int.from_bytes(d[0:2], "little") == 0xFF02]
