@@ -10,6 +10,7 @@ add_library(ema_firmware STATIC
   sim_session.cpp
   supervisor.cpp
   supervisor_config.cpp
+  wiring.cpp
 )
 target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_sim_hal PkgConfig::TOMLPLUSPLUS
                       PRIVATE ema_warnings)

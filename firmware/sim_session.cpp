@@ -1,9 +1,8 @@
 #include "firmware/sim_session.hpp"
 
 #include "control/control_stack.hpp"
-#include "control/estimation/ekf_state_estimator.hpp"
-#include "control/model_observer.hpp"
 #include "firmware/controller_loop.hpp"
+#include "firmware/wiring.hpp"
 #include "sim_hal/scripted_joystick.hpp"
 #include "sim_hal/sim_coil_drivers.hpp"
 #include "sim_hal/sim_plant.hpp"
@@ -42,7 +41,7 @@ class SimTelemetry final : public hal::TelemetrySink {
 }  // namespace
 
 RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& on_cycle) {
-  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / cfg.rate_hz));
+  const std::int64_t period_ns = loop_period_ns(cfg);
 
   sim::SimPlantConfig pc;
   pc.plant = cfg.plant;
@@ -63,46 +62,18 @@ RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& o
   hal::Watchdog watchdog;
 
   std::unique_ptr<control::StateEstimator> estimator;
-  if (cfg.estimator == EstimatorKind::kTruth) {
+  if (cfg.estimator == EstimatorKind::kTruth)
     estimator = std::make_unique<sim::TruthEstimator>(plant, cfg.flow_knowledge == FlowKnowledge::kKnown);
-  } else if (cfg.estimator == EstimatorKind::kKalman) {
-    estimator = std::make_unique<control::estimation::EkfStateEstimator>(cfg.kalman);
-  } else {
-    estimator = std::make_unique<control::ModelObserver>(cfg.observer);
-  }
+  else
+    estimator = make_measurement_estimator(cfg);
 
-  control::ControlStackConfig sc;
-  sc.plant = cfg.plant;
-  sc.gains = cfg.gains;
-  sc.law = cfg.law.law == ControlLaw::kPid ? control::ControlLawKind::kPid : control::ControlLawKind::kGlc;
-  sc.pid = cfg.law.pid;
-  sc.axes = cfg.axes;
-  sc.anti_windup = cfg.anti_windup;
-  sc.cap_tpm = cfg.cap_tpm;
-  sc.dt_s = cfg.period_s();
-  sc.actuation = cfg.actuation;
-  sc.current_limit_a = cfg.current_limit_a;
-  control::ControlStack stack(sc);
+  control::ControlStack stack(make_stack_config(cfg));
   control::ReferenceShaper shaper(cfg.shaper, cfg.axes, cfg.period_s());
-
-  LoopConfig lc;
-  lc.axes = cfg.axes;
-  lc.period_ns = period_ns;
-  lc.reference_mode = cfg.reference_mode;
-  lc.waypoint_count = cfg.waypoints.size();
-  for (std::size_t i = 0; i < cfg.waypoints.size(); ++i) lc.waypoints[i] = cfg.waypoints[i];
-  lc.estimator_faults = cfg.estimator != EstimatorKind::kTruth;
-  lc.position_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.position_timeout_s * 1e9);
-  lc.workspace_min_m = cfg.supervisor.workspace_min_m;
-  lc.workspace_max_m = cfg.supervisor.workspace_max_m;
-  lc.joystick_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.joystick_timeout_s * 1e9);
-  lc.e2e_fault_count = cfg.supervisor.e2e_fault_count;
-  lc.e2e_window_s = cfg.supervisor.e2e_window_s;
 
   SummaryAccumulator summary(cfg.max_relative_speed_mps);
   SimTelemetry telemetry(plant, summary, on_cycle);
-  ControllerLoop loop(lc, LoopPorts{clock, sensor, joystick, drivers, drivers, telemetry, watchdog}, *estimator,
-                      stack, shaper);
+  ControllerLoop loop(make_loop_config(cfg), LoopPorts{clock, sensor, joystick, drivers, drivers, telemetry, watchdog},
+                      *estimator, stack, shaper);
 
   const auto cycles = static_cast<std::int64_t>(std::llround(cfg.sim.duration_s * cfg.rate_hz));
   const std::int64_t frame_ns = sensor.period_ns();

@@ -7,6 +7,7 @@
 #include "drivers/udp/udp_position_source.hpp"
 #include "firmware/can/pacer.hpp"
 #include "firmware/controller_loop.hpp"
+#include "firmware/wiring.hpp"
 #include "firmware/csv_log.hpp"
 #include "firmware/run_summary.hpp"
 #include "sim_hal/scripted_joystick.hpp"
@@ -58,44 +59,6 @@ class CanTelemetry final : public hal::TelemetrySink {
   SimSample sample_;
   hal::TelemetryRecord last_;
 };
-
-std::unique_ptr<control::StateEstimator> make_estimator(const ControllerConfig& cfg) {
-  if (cfg.estimator == EstimatorKind::kKalman)
-    return std::make_unique<control::estimation::EkfStateEstimator>(cfg.kalman);
-  return std::make_unique<control::ModelObserver>(cfg.observer);
-}
-
-control::ControlStackConfig stack_config(const ControllerConfig& cfg) {
-  control::ControlStackConfig sc;
-  sc.plant = cfg.plant;
-  sc.gains = cfg.gains;
-  sc.law = cfg.law.law == ControlLaw::kPid ? control::ControlLawKind::kPid : control::ControlLawKind::kGlc;
-  sc.pid = cfg.law.pid;
-  sc.axes = cfg.axes;
-  sc.anti_windup = cfg.anti_windup;
-  sc.cap_tpm = cfg.cap_tpm;
-  sc.dt_s = cfg.period_s();
-  sc.actuation = cfg.actuation;
-  sc.current_limit_a = cfg.current_limit_a;
-  return sc;
-}
-
-LoopConfig loop_config(const ControllerConfig& cfg, std::int64_t period_ns) {
-  LoopConfig lc;
-  lc.axes = cfg.axes;
-  lc.period_ns = period_ns;
-  lc.reference_mode = cfg.reference_mode;
-  lc.waypoint_count = cfg.waypoints.size();
-  for (std::size_t i = 0; i < cfg.waypoints.size(); ++i) lc.waypoints[i] = cfg.waypoints[i];
-  lc.estimator_faults = cfg.estimator != EstimatorKind::kTruth;
-  lc.position_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.position_timeout_s * 1e9);
-  lc.workspace_min_m = cfg.supervisor.workspace_min_m;
-  lc.workspace_max_m = cfg.supervisor.workspace_max_m;
-  lc.joystick_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.joystick_timeout_s * 1e9);
-  lc.e2e_fault_count = cfg.supervisor.e2e_fault_count;
-  lc.e2e_window_s = cfg.supervisor.e2e_window_s;
-  return lc;
-}
 
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
                         const drivers::udp::UdpPositionSource& pos, const Pacer& pacer, std::int64_t epoch_ns,
@@ -149,7 +112,7 @@ int run_on_can(const ControllerConfig& cfg, const CanRunOptions& options) {
 namespace {
 
 int run(const ControllerConfig& cfg, const CanRunOptions& options) {
-  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / cfg.rate_hz));
+  const std::int64_t period_ns = loop_period_ns(cfg);
   const std::int64_t epoch_ns = monotonic_ns();
   MonotonicClock clock(epoch_ns);
 
@@ -179,12 +142,12 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const std::vector<sim::JoystickKeyframe>& script = cfg.sim.joystick;
   sim::ScriptedJoystick joystick(clock, script.data(), script.size(), cfg.sim.joystick_disconnect_after_s);
   hal::Watchdog watchdog;
-  std::unique_ptr<control::StateEstimator> estimator = make_estimator(cfg);
-  control::ControlStack stack(stack_config(cfg));
+  std::unique_ptr<control::StateEstimator> estimator = make_measurement_estimator(cfg);
+  control::ControlStack stack(make_stack_config(cfg));
   control::ReferenceShaper shaper(cfg.shaper, cfg.axes, cfg.period_s());
   SummaryAccumulator summary(cfg.max_relative_speed_mps);
   CanTelemetry telemetry(summary, log ? &*log : nullptr);
-  ControllerLoop loop(loop_config(cfg, period_ns), LoopPorts{clock, position, joystick, bus, bus, telemetry, watchdog},
+  ControllerLoop loop(make_loop_config(cfg), LoopPorts{clock, position, joystick, bus, bus, telemetry, watchdog},
                       *estimator, stack, shaper);
 
   const std::int64_t end_ns =
