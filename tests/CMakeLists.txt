@@ -2,7 +2,7 @@
 ema_add_gtest(ema_closed_loop_tests
   SOURCES closed_loop/test_exact_linearization.cpp closed_loop/test_tracking.cpp
           closed_loop/test_scenarios.cpp closed_loop/test_tuning_refusal.cpp closed_loop/test_anti_windup.cpp
-          closed_loop/test_faults.cpp
+          closed_loop/test_faults.cpp closed_loop/test_loop_no_alloc.cpp
   LIBS ema_firmware)
 target_compile_definitions(ema_closed_loop_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_include_directories(ema_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
