@@ -19,6 +19,8 @@ import sys
 import can
 import canmatrix
 import canmatrix.formats
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from e2e_reference import e2e_crc  # noqa: E402
 
 CRC_SIGNAL = "E2E_CRC"
 failures = []
@@ -27,20 +29,6 @@ failures = []
 def fail(msg):
     failures.append(msg)
     print("FAIL:", msg)
-
-
-def crc8_sae_j1850(data):
-    reg = 0xFF
-    for b in data:
-        reg ^= b
-        for _ in range(8):
-            reg = ((reg << 1) ^ 0x1D) & 0xFF if reg & 0x80 else (reg << 1) & 0xFF
-    return reg ^ 0xFF
-
-
-def e2e_crc(can_id, payload):
-    data_id = 0xE000 + can_id
-    return crc8_sae_j1850(bytes([data_id & 0xFF, data_id >> 8]) + bytes(payload[:-1]))
 
 
 def has_crc(frame):

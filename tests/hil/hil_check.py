@@ -20,6 +20,8 @@ import os
 import re
 import sys
 import tomllib
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'drivers', 'tests'))
+from e2e_reference import e2e_ok  # noqa: E402
 
 TRACKING = "3"        # SupervisorState::kTracking in the CSV's state column
 FAULT_BIT_HEARTBEAT = 1 << 1
@@ -96,20 +98,6 @@ def scenario(path):
         else:
             base[k] = v
     return base
-
-
-def crc8_sae_j1850(data):
-    reg = 0xFF
-    for b in data:
-        reg ^= b
-        for _ in range(8):
-            reg = ((reg << 1) ^ 0x1D) & 0xFF if reg & 0x80 else (reg << 1) & 0xFF
-    return reg ^ 0xFF
-
-
-def e2e_ok(can_id, payload):
-    data_id = 0xE000 + can_id
-    return crc8_sae_j1850(bytes([data_id & 0xFF, data_id >> 8]) + payload[:-1]) == payload[-1]
 
 
 def s12(raw):
