@@ -7,6 +7,7 @@ add_library(ema_firmware STATIC
   csv_log.cpp
   law_config.cpp
   run_summary.cpp
+  runtime_config.cpp
   sim_session.cpp
   supervisor.cpp
   supervisor_config.cpp

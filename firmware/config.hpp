@@ -14,6 +14,7 @@
 #include "firmware/can_config.hpp"
 #include "firmware/controller_loop.hpp"
 #include "firmware/law_config.hpp"
+#include "firmware/runtime_config.hpp"
 #include "firmware/supervisor_config.hpp"
 #include "sim_hal/scripted_joystick.hpp"
 #include "sim_hal/sim_coil_drivers.hpp"
@@ -73,6 +74,7 @@ struct ControllerConfig {
   LawConfig law;          ///< [control]   (firmware/law_config.cpp)
   CanConfig can;          ///< [can]       (firmware/can_config.cpp)
   SupervisorConfig supervisor;  ///< [supervisor] (firmware/supervisor_config.cpp)
+  RuntimeConfig runtime;        ///< [runtime]    (firmware/runtime_config.cpp)
 
   double period_s() const { return 1.0 / rate_hz; }
 };

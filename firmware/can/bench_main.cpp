@@ -8,7 +8,7 @@
 #include "drivers/can/protocol.hpp"
 #include "drivers/can/socketcan.hpp"
 #include "drivers/udp/udp_position_sender.hpp"
-#include "firmware/can/pacer.hpp"
+#include "firmware/rt/fixed_rate_runner.hpp"
 #include "firmware/config.hpp"
 #include "sim_hal/bench/driver_node.hpp"
 #include "sim_hal/bench/frame_faults.hpp"
@@ -287,7 +287,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
 
-  const std::int64_t epoch_ns = firmware::can::monotonic_ns();
+  const std::int64_t epoch_ns = firmware::rt::monotonic_now_ns();
   const double duration_s = o.duration_s.value_or(cfg.sim.duration_s);
   const std::int64_t end_ns = duration_s > 0 ? static_cast<std::int64_t>(duration_s * 1e9) : -1;
   const auto bus_off_from = static_cast<std::int64_t>(std::min(o.bus_off_at_s, 1e6) * 1e9);
@@ -320,14 +320,14 @@ int main(int argc, char** argv) {
   const std::int64_t frame_ns = tracker.period_ns();
   drivers::can::Received in;
   while (!g_stop.load()) {
-    std::int64_t t = firmware::can::monotonic_ns() - epoch_ns;
+    std::int64_t t = firmware::rt::monotonic_now_ns() - epoch_ns;
     if (end_ns >= 0 && t >= end_ns) break;
     if (t < next_tick) {
       const std::int64_t wait = next_tick - t;
       pollfd p{sock.native_handle(), POLLIN, 0};
       const timespec ts{0, static_cast<long>(wait)};
       ppoll(&p, 1, &ts, nullptr);
-      t = firmware::can::monotonic_ns() - epoch_ns;
+      t = firmware::rt::monotonic_now_ns() - epoch_ns;
     }
     const bool off = t >= bus_off_from && t < bus_off_to;
     for (;;) {

@@ -5,15 +5,16 @@
 #include "control/model_observer.hpp"
 #include "drivers/can/can_coil_bus.hpp"
 #include "drivers/udp/udp_position_source.hpp"
-#include "firmware/can/pacer.hpp"
 #include "firmware/controller_loop.hpp"
 #include "firmware/wiring.hpp"
 #include "firmware/csv_log.hpp"
 #include "firmware/run_summary.hpp"
+#include "firmware/rt/fixed_rate_runner.hpp"
+#include "firmware/rt/loop_summary.hpp"
+#include "firmware/rt/stop_signal.hpp"
 #include "sim_hal/scripted_joystick.hpp"
 
 #include <atomic>
-#include <csignal>
 #include <exception>
 #include <cmath>
 #include <cstdio>
@@ -22,15 +23,13 @@
 namespace ema::firmware::can {
 namespace {
 
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
+std::atomic<bool> g_stop{false};  ///< set by SIGINT/SIGTERM (rt::StopSignals) or by the run's own end
 
 /// CLOCK_MONOTONIC relative to the run's epoch, so that scripted inputs start at t = 0.
 class MonotonicClock final : public hal::Clock {
  public:
   explicit MonotonicClock(std::int64_t epoch_ns) : epoch_ns_(epoch_ns) {}
-  std::int64_t now_ns() const override { return monotonic_ns() - epoch_ns_; }
+  std::int64_t now_ns() const override { return rt::monotonic_now_ns() - epoch_ns_; }
 
  private:
   std::int64_t epoch_ns_;
@@ -61,7 +60,7 @@ class CanTelemetry final : public hal::TelemetrySink {
 };
 
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
-                        const drivers::udp::UdpPositionSource& pos, const Pacer& pacer, std::int64_t epoch_ns,
+                        const drivers::udp::UdpPositionSource& pos, const rt::LoopStats& timing, std::int64_t epoch_ns,
                         std::uint32_t fault_flags, SupervisorState state) {
   const auto& rx = bus.supervisor().counters();
   const auto& sock = bus.socket().counters();
@@ -70,8 +69,9 @@ void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverRe
   std::printf("hal                     can %s\n", bus.socket().interface_name().c_str());
   std::printf("loop epoch              %lld ns CLOCK_MONOTONIC\n", static_cast<long long>(epoch_ns));
   std::printf("loop state              %s, fault flags 0x%x\n", to_string(state), fault_flags);
-  std::printf("loop overruns           %llu, slips %llu\n", static_cast<unsigned long long>(pacer.overruns()),
-              static_cast<unsigned long long>(pacer.slips()));
+  std::printf("loop overruns           %llu, slips %llu\n",
+              static_cast<unsigned long long>(timing.overruns.load()),
+              static_cast<unsigned long long>(timing.slips.load()));
   std::printf("can e2e_rejected        %llu (wrong crc %llu, repeated %llu, wrong sequence %llu, lost %llu)\n",
               static_cast<unsigned long long>(r.e2e_rejected), static_cast<unsigned long long>(rx.e2e_wrong_crc),
               static_cast<unsigned long long>(rx.e2e_repeated),
@@ -113,7 +113,7 @@ namespace {
 
 int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const std::int64_t period_ns = loop_period_ns(cfg);
-  const std::int64_t epoch_ns = monotonic_ns();
+  const std::int64_t epoch_ns = rt::monotonic_now_ns();
   MonotonicClock clock(epoch_ns);
 
   drivers::udp::UdpSourceOptions uo;
@@ -134,8 +134,7 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   drivers::udp::UdpPositionSource& position = *pr.source;
   drivers::can::CanCoilBus& bus = *br.bus;
 
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
+  rt::StopSignals signals(g_stop);
 
   std::optional<CsvLog> log;
   if (options.log_path) log.emplace(*options.log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
@@ -153,23 +152,48 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const std::int64_t end_ns =
       cfg.can.run_duration_s > 0 ? clock.now_ns() + static_cast<std::int64_t>(cfg.can.run_duration_s * 1e9) : -1;
   const std::int64_t wait_ns = static_cast<std::int64_t>(cfg.can.driver_wait_s * 1e9);
-  Pacer pacer(monotonic_ns(), period_ns);
   int status = 0;
-  while (!g_stop.load() && (end_ns < 0 || clock.now_ns() < end_ns)) {
+  bool drivers_missing = false;
+  // One cycle of the fixed-rate runner: the loop, the run's own end, and the start-up limit on drivers
+  // that never answer (a clear error, not an endless wait). Runs on the real-time thread.
+  auto step = [&]() {
     loop.cycle();
-    // Start-up: a driver that never answers is a clear error, not an endless wait.
+    if (end_ns >= 0 && clock.now_ns() >= end_ns) g_stop.store(true);
     if (loop.state() == SupervisorState::kWaitingForDrivers && clock.now_ns() > wait_ns) {
-      const hal::DriverReport& r = bus.poll(clock.now_ns());
-      std::fprintf(stderr, "ema-controller: drivers did not all answer within %.3g s ([can] driver_wait_s):",
-                   cfg.can.driver_wait_s);
-      for (int i = 0; i < r.node_count; ++i)
-        if (!r.nodes[static_cast<unsigned>(i)].heartbeat_ok)
-          std::fprintf(stderr, " node %u silent;", r.nodes[static_cast<unsigned>(i)].node_id);
-      std::fprintf(stderr, "%s\n", r.interface_down ? " interface down" : "");
-      status = 1;
-      break;
+      drivers_missing = true;
+      g_stop.store(true);
     }
-    pacer.wait_next();
+  };
+  using Step = decltype(step);
+  struct Task final : rt::CycleTask {
+    Task(Step& s, ControllerLoop& l) : body(s), loop(l) {}
+    void cycle(const rt::CycleInfo&) override { body(); }
+    void on_overrun_fault(const rt::CycleInfo&) override { loop.report_overrun_fault(); }
+    Step& body;
+    ControllerLoop& loop;
+  } task(step, loop);
+  rt::RunnerConfig rc;
+  rc.period_ns = period_ns;
+  rc.overrun_fault_count = cfg.supervisor.overrun_fault_count;
+  rc.rt.priority = cfg.runtime.priority;
+  rc.rt.lock_memory = cfg.runtime.lock_memory;
+  rc.rt.cpu = cfg.runtime.cpu;
+  rc.rt.hold_cpu_dma_latency = cfg.runtime.hold_cpu_dma_latency;
+  if (auto err = rc.validate()) {
+    std::fprintf(stderr, "ema-controller: %s: [runtime] %s\n", cfg.file.c_str(), err->c_str());
+    return 1;
+  }
+  rt::FixedRateRunner runner(rc, task);
+  runner.run(g_stop);
+  if (drivers_missing) {
+    const hal::DriverReport& r = bus.poll(clock.now_ns());
+    std::fprintf(stderr, "ema-controller: drivers did not all answer within %.3g s ([can] driver_wait_s):",
+                 cfg.can.driver_wait_s);
+    for (int i = 0; i < r.node_count; ++i)
+      if (!r.nodes[static_cast<unsigned>(i)].heartbeat_ok)
+        std::fprintf(stderr, " node %u silent;", r.nodes[static_cast<unsigned>(i)].node_id);
+    std::fprintf(stderr, "%s\n", r.interface_down ? " interface down" : "");
+    status = 1;
   }
   // Shutdown: the supervisor's shutdown state sends zero current and NMT stop in one last cycle.
   loop.request_shutdown();
@@ -177,7 +201,8 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const hal::DriverReport& final_report = bus.poll(clock.now_ns());
   if (log) log->close();
   std::printf("%s", format_summary(summary.finish()).c_str());
-  print_link_summary(bus, final_report, position, pacer, epoch_ns, loop.fault_flags(), loop.state());
+  print_link_summary(bus, final_report, position, runner.stats(), epoch_ns, loop.fault_flags(), loop.state());
+  std::printf("%s", rt::format_summary(rt::snapshot(runner.stats()), 0).c_str());
   if (options.log_path) std::printf("log                     %s\n", options.log_path->c_str());
   std::fflush(stdout);
   return status;
