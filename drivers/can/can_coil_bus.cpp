@@ -92,6 +92,7 @@ hal::WriteResult CanCoilBus::write_currents(const control::CoilVector& current_a
 hal::WriteResult CanCoilBus::write_safe_state() {
   packer_.pack_zero(cycle_);
   controller_state_ = NodeState::kStopped;
+  supervisor_.cancel_start();
   const hal::WriteResult zero = send_cycle(cycle_);
   const hal::WriteResult stop = send_nmt(NmtCommand::kStop, kNmtAllNodes);
   return zero != hal::WriteResult::kOk ? zero : stop;
@@ -102,10 +103,14 @@ hal::WriteResult CanCoilBus::send_nmt(NmtCommand command, std::uint8_t node_id) 
   return note(socket_.send(encode(Nmt{command, node_id})));
 }
 
-hal::WriteResult CanCoilBus::start_nodes() { return send_nmt(NmtCommand::kStart, kNmtAllNodes); }
+hal::WriteResult CanCoilBus::start_nodes() {
+  supervisor_.expect_start();
+  return send_nmt(NmtCommand::kStart, kNmtAllNodes);
+}
 
 void CanCoilBus::request_reset() {
   supervisor_.expect_restart();
+  supervisor_.expect_start();
   send_nmt(NmtCommand::kResetNode, kNmtAllNodes);
 }
 

@@ -92,6 +92,11 @@ void DriverSupervisor::on_heartbeat(const Decoded<Heartbeat>& d, std::int64_t rx
     }
   }
   if (!accept(n.heartbeat, d.message.counter)) return;
+  if (n.start_pending) {
+    if (d.message.state == NodeState::kOperational) n.start_pending = false;
+    else if (d.message.state == NodeState::kBootUp || d.message.state == NodeState::kPreOperational)
+      nodes_to_start_ |= 1U << i;
+  }
   hal::DriverNodeStatus& s = report_.nodes[i];
   n.seen = true;
   s.last_heartbeat_ns = rx_ns;
@@ -142,6 +147,15 @@ const hal::DriverReport& DriverSupervisor::update(std::int64_t now_ns) {
 
 void DriverSupervisor::expect_restart() {
   for (int i = 0; i < report_.node_count; ++i) nodes_[static_cast<std::size_t>(i)].restart_expected = true;
+}
+
+void DriverSupervisor::expect_start() {
+  for (int i = 0; i < report_.node_count; ++i) nodes_[static_cast<std::size_t>(i)].start_pending = true;
+}
+
+void DriverSupervisor::cancel_start() {
+  for (int i = 0; i < report_.node_count; ++i) nodes_[static_cast<std::size_t>(i)].start_pending = false;
+  nodes_to_start_ = 0;
 }
 
 std::uint32_t DriverSupervisor::take_nodes_to_start() {

@@ -56,7 +56,14 @@ class DriverSupervisor {
 
   /// Marks every node so that its next boot-up heartbeat asks for an NMT start (after a requested reset).
   void expect_restart();
-  /// Bit i set: node at index i booted after expect_restart() and should be started. Clears the bits.
+  /// Marks every node as being started: until it reports operational, each boot-up or pre-operational
+  /// heartbeat asks for an NMT start again (a node that boots after the controller's first NMT start would
+  /// otherwise stay pre-operational). A node that reboots later, unasked, is reported, not restarted.
+  void expect_start();
+  /// Ends start-up for every node (the controller stopped them: safe state).
+  void cancel_start();
+  /// Bit i set: node at index i booted after expect_restart(), or is still pre-operational after
+  /// expect_start(), and should be started. Clears the bits.
   std::uint32_t take_nodes_to_start();
 
   hal::DriverReport& report() { return report_; }
@@ -74,6 +81,7 @@ class DriverSupervisor {
     E2eReceiver emcy;
     bool seen = false;
     bool restart_expected = false;
+    bool start_pending = false;  ///< started by the controller, not yet seen operational
     std::array<ChannelTelemetry, 16> channels{};
   };
 

@@ -158,5 +158,28 @@ TEST(drivers_DriverSupervisor, UnexpectedBootUpIsReportedButNotStarted) {
   EXPECT_EQ(sup.report().nodes[0].state, static_cast<std::uint8_t>(NodeState::kBootUp));
 }
 
+TEST(drivers_DriverSupervisor, NodeStillPreOperationalAfterStartIsStartedAgainUntilOperational) {
+  // A node that boots after the controller's NMT start reports pre-operational: ask again, on each of its
+  // heartbeats, until it reports operational; from then on it is no longer being started.
+  DriverSupervisor sup(two_nodes());
+  sup.expect_start();
+  sup.on_frame(heartbeat(3, 0, NodeState::kBootUp), 0);
+  EXPECT_EQ(sup.take_nodes_to_start(), 1U << 0);
+  sup.on_frame(heartbeat(3, 1, NodeState::kPreOperational), 1);
+  EXPECT_EQ(sup.take_nodes_to_start(), 1U << 0);
+  sup.on_frame(heartbeat(3, 2, NodeState::kOperational), 2);
+  EXPECT_EQ(sup.take_nodes_to_start(), 0U);
+  sup.on_frame(heartbeat(3, 3, NodeState::kPreOperational), 3);  // later, unasked: reported, not started
+  EXPECT_EQ(sup.take_nodes_to_start(), 0U);
+}
+
+TEST(drivers_DriverSupervisor, SafeStateEndsStartUp) {
+  DriverSupervisor sup(two_nodes());
+  sup.expect_start();
+  sup.cancel_start();
+  sup.on_frame(heartbeat(3, 0, NodeState::kPreOperational), 0);
+  EXPECT_EQ(sup.take_nodes_to_start(), 0U);
+}
+
 }  // namespace
 }  // namespace ema::drivers::can
