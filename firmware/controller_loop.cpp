@@ -19,7 +19,8 @@ const control::AxisVector& ControllerLoop::waypoint_target(double t_s) {
   return cfg_.waypoints[waypoint_index_].position_m;
 }
 
-std::uint32_t ControllerLoop::detect_faults(std::int64_t now, const hal::DriverReport& drivers, bool closed_loop) {
+std::uint32_t ControllerLoop::detect_faults(std::int64_t now, const hal::DriverReport& drivers, bool closed_loop,
+                                            bool estimator_unhealthy) {
   std::uint32_t bits = 0;
   const SupervisorState s = supervisor_.state();
   const bool drivers_expected = s != SupervisorState::kBoot && s != SupervisorState::kWaitingForDrivers;
@@ -46,8 +47,7 @@ std::uint32_t ControllerLoop::detect_faults(std::int64_t now, const hal::DriverR
   }
   if (closed_loop) {
     if (now - last_measurement_arrival_ns_ > cfg_.position_timeout_ns) bits |= kFaultPositionStale;
-    const control::EstimatorHealth h = estimator_.health();
-    if (cfg_.estimator_faults && (h.starved || h.diverged)) bits |= kFaultEstimator;
+    if (estimator_unhealthy) bits |= kFaultEstimator;
   }
   return bits;
 }
@@ -94,11 +94,12 @@ void ControllerLoop::cycle() {
 
   const SupervisorState before = supervisor_.state();
   const bool was_closed = before == SupervisorState::kTracking || before == SupervisorState::kHold;
-  SupervisorInputs in;
-  in.faults = detect_faults(now, drivers, was_closed);
-  in.drivers_ready = drivers.all_healthy();
   const control::EstimatorHealth health = estimator_.health();
-  in.estimator_ready = estimator_started_ && !(cfg_.estimator_faults && (health.starved || health.diverged));
+  const bool estimator_unhealthy = cfg_.estimator_faults && (health.starved || health.diverged);
+  SupervisorInputs in;
+  in.faults = detect_faults(now, drivers, was_closed, estimator_unhealthy);
+  in.drivers_ready = drivers.all_healthy();
+  in.estimator_ready = estimator_started_ && !estimator_unhealthy;
   in.position_valid = estimator_started_ && now - last_measurement_arrival_ns_ <= cfg_.position_timeout_ns &&
                       last_position_finite_ && last_position_inside_;
   in.deadman = js.deadman && js.connected && now - js.timestamp_ns <= cfg_.joystick_timeout_ns;

@@ -76,7 +76,8 @@ class ControllerLoop {
   std::uint64_t cycles() const { return cycles_; }
 
  private:
-  std::uint32_t detect_faults(std::int64_t now, const hal::DriverReport& drivers, bool closed_loop);
+  std::uint32_t detect_faults(std::int64_t now, const hal::DriverReport& drivers, bool closed_loop,
+                              bool estimator_unhealthy);
   const control::AxisVector& waypoint_target(double t_s);
   void command_zero(bool safe_state);
 
