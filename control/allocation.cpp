@@ -56,11 +56,6 @@ Allocator::Allocator(const ActuationMatrix& a, const CoilVector& limits_a) : a_(
   const Eigen::MatrixXd pinv =
       svd.matrixV() * s.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
   pinv_ = pinv;
-  // Reach: |i_i| = |row_i(A+) . g| <= |row_i| |g| (Cauchy-Schwarz), so every coil stays within its limit
-  // for any direction while |g| <= min_i limit_i / |row_i|.
-  double worst = 0.0;
-  for (int i = 0; i < pinv_.rows(); ++i) worst = std::max(worst, pinv_.row(i).norm() / limits_a_[i]);
-  reach_tpm_ = worst > 0.0 ? 1.0 / worst : 0.0;
 }
 
 AllocationResult Allocator::allocate(const AxisVector& gradient_tpm) const {

@@ -37,14 +37,11 @@ class Allocator {
   int axes() const { return static_cast<int>(a_.rows()); }
   const ActuationMatrix& actuation() const { return a_; }
   const AllocationMatrix& pseudo_inverse() const { return pinv_; }
-  /// [T/m] Largest gradient magnitude that every direction can reach within the current limits.
-  double isotropic_reach_tpm() const { return reach_tpm_; }
 
  private:
   ActuationMatrix a_;
   AllocationMatrix pinv_;
   CoilVector limits_a_;
-  double reach_tpm_ = 0.0;
 };
 
 }  // namespace ema::control
