@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <time.h>
 
 namespace ema::firmware::can {
 namespace {
@@ -59,15 +60,24 @@ class CanTelemetry final : public hal::TelemetrySink {
   hal::TelemetryRecord last_;
 };
 
+std::int64_t realtime_now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
                         const drivers::udp::UdpPositionSource& pos, const rt::LoopStats& timing, std::int64_t epoch_ns,
+                        std::int64_t epoch_realtime_ns,
                         std::uint32_t fault_flags, SupervisorState state) {
   const auto& rx = bus.supervisor().counters();
   const auto& sock = bus.socket().counters();
   const hal::PositionSourceStats ps = pos.stats();
   const auto& pc = pos.counters();
   std::printf("hal                     can %s\n", bus.socket().interface_name().c_str());
-  std::printf("loop epoch              %lld ns CLOCK_MONOTONIC\n", static_cast<long long>(epoch_ns));
+  // Both clocks at the epoch, so a capture stamped on CLOCK_REALTIME (candump) joins the log's loop time.
+  std::printf("loop epoch              %lld ns CLOCK_MONOTONIC, %lld ns CLOCK_REALTIME\n",
+              static_cast<long long>(epoch_ns), static_cast<long long>(epoch_realtime_ns));
   std::printf("loop state              %s, fault flags 0x%x\n", to_string(state), fault_flags);
   std::printf("loop overruns           %llu, slips %llu\n",
               static_cast<unsigned long long>(timing.overruns.load()),
@@ -114,6 +124,7 @@ namespace {
 int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const std::int64_t period_ns = loop_period_ns(cfg);
   const std::int64_t epoch_ns = rt::monotonic_now_ns();
+  const std::int64_t epoch_realtime_ns = realtime_now_ns() - (rt::monotonic_now_ns() - epoch_ns);
   MonotonicClock clock(epoch_ns);
 
   drivers::udp::UdpSourceOptions uo;
@@ -201,7 +212,7 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const hal::DriverReport& final_report = bus.poll(clock.now_ns());
   if (log) log->close();
   std::printf("%s", format_summary(summary.finish()).c_str());
-  print_link_summary(bus, final_report, position, runner.stats(), epoch_ns, loop.fault_flags(), loop.state());
+  print_link_summary(bus, final_report, position, runner.stats(), epoch_ns, epoch_realtime_ns, loop.fault_flags(), loop.state());
   std::printf("%s", rt::format_summary(rt::snapshot(runner.stats()), 0).c_str());
   if (options.log_path) std::printf("log                     %s\n", options.log_path->c_str());
   std::fflush(stdout);
