@@ -5,6 +5,7 @@ add_library(ema_firmware STATIC
   config_reader.cpp
   controller_loop.cpp
   csv_log.cpp
+  joystick_setup.cpp
   law_config.cpp
   run_summary.cpp
   runtime_config.cpp
@@ -13,7 +14,7 @@ add_library(ema_firmware STATIC
   supervisor_config.cpp
   wiring.cpp
 )
-target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_sim_hal PkgConfig::TOMLPLUSPLUS
+target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_sim_hal ema_input_decode PkgConfig::TOMLPLUSPLUS
                       PRIVATE ema_warnings)
 
 add_executable(ema-controller main.cpp)

@@ -265,6 +265,10 @@ ControllerConfig load_config(const std::string& path, const ConfigOverrides& ove
   read_can(root.optional_table("can"), c);
   if (c.hal == HalKind::kCan && !c.can.present)
     root.fail("can", "missing: hal.kind = \"can\" needs a [can] section");
+  read_joystick(root.optional_table("joystick"), c);
+  if (c.hal == HalKind::kCan && !c.joystick.present)
+    root.fail("joystick", "missing: hal.kind = \"can\" needs a [joystick] section (source = \"evdev\" for the "
+                          "operator's device, or \"scripted\" to play [sim.joystick] on a test bench)");
   root.finish();
   return c;
 }

@@ -13,6 +13,7 @@
 #include "control/types.hpp"
 #include "firmware/can_config.hpp"
 #include "firmware/controller_loop.hpp"
+#include "firmware/joystick_setup.hpp"
 #include "firmware/law_config.hpp"
 #include "firmware/runtime_config.hpp"
 #include "firmware/supervisor_config.hpp"
@@ -75,6 +76,7 @@ struct ControllerConfig {
   CanConfig can;          ///< [can]       (firmware/can_config.cpp)
   SupervisorConfig supervisor;  ///< [supervisor] (firmware/supervisor_config.cpp)
   RuntimeConfig runtime;        ///< [runtime]    (firmware/runtime_config.cpp)
+  JoystickSetup joystick;       ///< [joystick]   (firmware/joystick_setup.cpp)
 
   double period_s() const { return 1.0 / rate_hz; }
 };

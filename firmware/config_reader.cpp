@@ -247,6 +247,20 @@ std::optional<Section> Section::optional_table(const std::string& key) {
   return table(key);
 }
 
+std::vector<Section> Section::tables(const std::string& key, std::size_t min_len, std::size_t max_len) {
+  const toml::node& n = require(key);
+  const auto* a = n.as_array();
+  if (!a || !a->is_array_of_tables())
+    fail(key, "= " + show(n) + ": wrong type, expected an array of tables [[" + key_path(key) + "]]");
+  if (a->size() < min_len || a->size() > max_len)
+    fail(key, "has " + std::to_string(a->size()) + " entries, allowed " + std::to_string(min_len) + ".." +
+                  std::to_string(max_len));
+  std::vector<Section> out;
+  for (std::size_t i = 0; i < a->size(); ++i)
+    out.emplace_back(*a->get(i)->as_table(), key_path(key) + "[" + std::to_string(i) + "]", file_);
+  return out;
+}
+
 void Section::finish() const {
   for (auto&& [k, v] : *table_) {
     const std::string key(k.str());

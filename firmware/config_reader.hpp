@@ -63,6 +63,8 @@ class Section {
   std::vector<std::vector<double>> rows(const std::string& key, std::size_t min_rows, std::size_t max_rows);
   Section table(const std::string& key);
   std::optional<Section> optional_table(const std::string& key);
+  /// An array of tables ([[key]] in TOML) of min_len..max_len entries; entry i is named key[i].
+  std::vector<Section> tables(const std::string& key, std::size_t min_len, std::size_t max_len);
 
   /// Fails on any key of this table that was not read. Call once the section is fully read.
   void finish() const;

@@ -20,7 +20,8 @@ class TempScenario {
   explicit TempScenario(const std::string& can_section) {
     path_ = ::testing::TempDir() + "test_can_" + std::to_string(::getpid()) + ".toml";
     std::ofstream f(path_);
-    f << "include = \"" << EMA_CONFIG_DIR << "/feasible_eq29_1d.toml\"\n[hal]\nkind = \"can\"\n" << can_section;
+    f << "include = \"" << EMA_CONFIG_DIR << "/feasible_eq29_1d.toml\"\n[hal]\nkind = \"can\"\n"
+      << "[joystick]\nsource = \"scripted\"\n\n" << can_section;
   }
   ~TempScenario() { std::remove(path_.c_str()); }
   const std::string& path() const { return path_; }

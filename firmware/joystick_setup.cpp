@@ -1,0 +1,69 @@
+#include "firmware/joystick_setup.hpp"
+
+#include "firmware/config.hpp"
+
+#include <linux/input.h>
+
+namespace ema::firmware {
+namespace {
+
+// Default evdev codes of the controlled axes x, y, z: ABS_X, ABS_Y, ABS_Z.
+constexpr std::array<int, 3> kDefaultAxisCodes{ABS_X, ABS_Y, ABS_Z};
+
+void read_axis(Section a, drivers::input::AxisConfig& out) {
+  out.code = a.integer_or("code", out.code, 0, ABS_MAX);
+  if (a.has("min") || a.has("max")) {
+    out.min = a.integer("min", INT32_MIN, INT32_MAX);
+    out.max = a.integer("max", INT32_MIN, INT32_MAX);
+  }
+  if (a.has("center")) out.center = a.integer("center", INT32_MIN, INT32_MAX);
+  out.dead_zone = a.number_or("dead_zone", out.dead_zone, Range::closed(0.0, 0.9));
+  out.invert = a.boolean_or("invert", out.invert);
+  a.finish();
+}
+
+}  // namespace
+
+void read_joystick(std::optional<Section> s, ControllerConfig& c) {
+  JoystickSetup& j = c.joystick;
+  j = JoystickSetup{};
+  if (!s) return;
+  j.present = true;
+  const std::string source = s->choice_or("source", "evdev", {"evdev", "scripted"});
+  j.source = source == "evdev" ? JoystickSource::kEvdev : JoystickSource::kScripted;
+  if (j.source == JoystickSource::kScripted) {
+    if (c.sim.joystick.empty())
+      s->fail("source", "= \"scripted\": needs a [sim.joystick] script to play the operator");
+    s->finish();
+    return;
+  }
+  if (c.hal == HalKind::kSim)
+    s->fail("source", "= \"evdev\": the simulated HAL runs in virtual time and takes its operator from "
+                      "[sim.joystick]; an evdev joystick needs hal.kind = \"can\"");
+  drivers::input::JoystickConfig& e = j.evdev;
+  e.device = s->string_or("device", e.device);
+  // One [[joystick.axes]] entry per controlled axis, in order x, y, z; by default ABS_X, ABS_Y, ABS_Z with
+  // the device's own calibration.
+  for (std::size_t k = 0; k < e.axes.size(); ++k) {
+    e.axes[k] = drivers::input::AxisConfig{};
+    e.axes[k].code = static_cast<int>(k) < c.axes ? kDefaultAxisCodes[k] : -1;
+  }
+  if (s->has("axes")) {
+    const auto n = static_cast<std::size_t>(c.axes);
+    std::vector<Section> axes = s->tables("axes", n, n);
+    for (std::size_t k = 0; k < axes.size(); ++k) read_axis(axes[k], e.axes[k]);
+  }
+  e.deadman_code = s->integer_or("deadman_code", e.deadman_code, 0, KEY_MAX);
+  e.reset_code = s->integer_or("reset_code", e.reset_code, -1, KEY_MAX);
+  e.use_device_calibration = s->boolean_or("use_device_calibration", e.use_device_calibration);
+  const double silence_s = s->number_or("silence_timeout_s", 0.0, Range::closed(0.0, 10.0));
+  e.silence_timeout_ns = static_cast<std::int64_t>(silence_s * 1e9);
+  if (auto err = e.validate()) {
+    // JoystickConfig names its fields as this section does (joystick.device, joystick.axes[k].min, ...).
+    const std::string field = err->field.rfind("joystick.", 0) == 0 ? err->field.substr(9) : err->field;
+    throw ConfigError(s->file_of(field.substr(0, field.find_first_of(".["))) + ": " + err->message());
+  }
+  s->finish();
+}
+
+}  // namespace ema::firmware
