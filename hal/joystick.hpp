@@ -12,7 +12,10 @@ struct JoystickState {
   bool deadman = false;     ///< enabling button held
   bool reset = false;       ///< fault-reset button held
   bool connected = false;   ///< device present and delivering events
-  std::int64_t timestamp_ns = 0;  ///< [ns] time of the newest event
+  /// [ns] on the loop's clock: when this state was last confirmed current (a live evdev device: the read
+  /// itself; a periodic source: its newest report). The loop holds when it is older than the joystick
+  /// timeout.
+  std::int64_t timestamp_ns = 0;
 };
 
 /// A joystick device.

@@ -163,6 +163,10 @@ hal::JoystickState EvdevJoystick::read() {
 
   hal::JoystickState s = decoder_.state();
   s.connected = reason_ == Disconnect::kNone;
+  // On the loop's clock, as hal::JoystickState asks: an open device without error is live now (evdev is
+  // silent while nothing changes, and its event times are on another clock). The loss of a device shows as
+  // connected = false: at once on unplug, end of stream or error, after silence_timeout_ns when enabled.
+  if (s.connected) s.timestamp_ns = clock_.now_ns();
   if (!s.connected) {
     s.deflection = {};
     s.deadman = false;

@@ -6,7 +6,7 @@ target_link_libraries(ema_firmware PUBLIC ema_can_protocol)
 # The controller's wiring to CanCoilBus and the UDP position source; ema-controller dispatches to it for
 # hal.kind = "can".
 add_library(ema_firmware_can STATIC can_session.cpp)
-target_link_libraries(ema_firmware_can PUBLIC ema_firmware ema_can_socket ema_udp ema_rt PRIVATE ema_warnings)
+target_link_libraries(ema_firmware_can PUBLIC ema_firmware ema_can_socket ema_udp ema_rt ema_input PRIVATE ema_warnings)
 target_link_libraries(ema-controller PRIVATE ema_firmware_can)
 
 # The emulated bench: driver nodes, field stage, plant and tracker over a real CAN interface.

@@ -9,7 +9,11 @@
 #include "firmware/wiring.hpp"
 #include "firmware/csv_log.hpp"
 #include "firmware/run_summary.hpp"
+#include "drivers/input/evdev_joystick.hpp"
+#include "firmware/rt/csv_record_writer.hpp"
 #include "firmware/rt/fixed_rate_runner.hpp"
+#include "firmware/rt/ring_telemetry_sink.hpp"
+#include "firmware/rt/telemetry_logger.hpp"
 #include "firmware/rt/loop_summary.hpp"
 #include "firmware/rt/stop_signal.hpp"
 #include "sim_hal/scripted_joystick.hpp"
@@ -36,29 +40,39 @@ class MonotonicClock final : public hal::Clock {
   std::int64_t epoch_ns_;
 };
 
-/// Summary and CSV. On the board there is no truth: the summary's error is against the estimate, and the
-/// log's "true" columns hold the estimate (ema-bench-sim logs the truth of an emulated bench).
-class CanTelemetry final : public hal::TelemetrySink {
+/// The logger thread's end of the telemetry ring: the exit summary and the CSV. On the board there is no
+/// truth: the summary's error is against the estimate, and the log's "true" columns hold the estimate
+/// (rt::CsvRecordWriter; ema-bench-sim logs the truth of an emulated bench).
+class SummaryAndLogWriter final : public rt::RecordWriter<hal::TelemetryRecord> {
  public:
-  CanTelemetry(SummaryAccumulator& summary, CsvLog* log) : summary_(summary), log_(log) {}
-  void record(const hal::TelemetryRecord& r) override {
-    summary_.add(r, r.y_m);
-    last_ = r;
-    if (!log_) return;
-    sample_.record = r;
-    sample_.y_true_m = r.y_m;
-    sample_.v_true_mps = r.vhat_mps;
-    sample_.vf_true_mps = r.vfhat_mps;
-    log_->write(sample_);  // stdio-buffered; the real-time runner moves this to a logger thread
+  SummaryAndLogWriter(SummaryAccumulator& summary, CsvLog* log) : summary_(summary) {
+    if (log) csv_.emplace(*log);
   }
-  const hal::TelemetryRecord& last() const { return last_; }
+  void write(const hal::TelemetryRecord& r) override {
+    summary_.add(r, r.y_m);
+    if (csv_) csv_->write(r);
+  }
 
  private:
   SummaryAccumulator& summary_;
-  CsvLog* log_;
-  SimSample sample_;
-  hal::TelemetryRecord last_;
+  std::optional<rt::CsvRecordWriter> csv_;
 };
+
+/// The operator's joystick as [joystick] configures it: the evdev device, or the [sim.joystick] script.
+std::unique_ptr<hal::Joystick> make_joystick(const ControllerConfig& cfg, const hal::Clock& clock,
+                                             drivers::input::EvdevJoystick*& evdev) {
+  evdev = nullptr;
+  if (cfg.joystick.source == JoystickSource::kEvdev) {
+    auto js = std::make_unique<drivers::input::EvdevJoystick>(cfg.joystick.evdev, clock);
+    evdev = js.get();
+    return js;
+  }
+  std::fprintf(stderr,
+               "ema-controller: warning: joystick.source = \"scripted\": [sim.joystick] plays the operator; the "
+               "coils arm without a person at the stick (bench tests only)\n");
+  return std::make_unique<sim::ScriptedJoystick>(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(),
+                                                 cfg.sim.joystick_disconnect_after_s);
+}
 
 std::int64_t realtime_now_ns() {
   timespec ts{};
@@ -68,7 +82,8 @@ std::int64_t realtime_now_ns() {
 
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
                         const drivers::udp::UdpPositionSource& pos, const rt::LoopStats& timing, std::int64_t epoch_ns,
-                        std::int64_t epoch_realtime_ns,
+                        std::int64_t epoch_realtime_ns, const drivers::input::EvdevJoystick* evdev,
+                        std::uint64_t telemetry_written, std::uint64_t telemetry_dropped,
                         std::uint32_t fault_flags, SupervisorState state) {
   const auto& rx = bus.supervisor().counters();
   const auto& sock = bus.socket().counters();
@@ -104,6 +119,19 @@ void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverRe
               static_cast<unsigned long long>(ps.rejected_non_finite),
               static_cast<unsigned long long>(ps.rejected_duplicate),
               static_cast<unsigned long long>(ps.rejected_reordered), static_cast<unsigned long long>(pc.superseded));
+  if (evdev) {
+    const drivers::input::InputCounters ic = evdev->counters();
+    std::printf("joystick                evdev, %s, %llu events, %llu frames, %llu drops, %llu resyncs\n",
+                evdev->disconnect_reason() == drivers::input::Disconnect::kNone
+                    ? "connected"
+                    : drivers::input::to_string(evdev->disconnect_reason()),
+                static_cast<unsigned long long>(ic.events), static_cast<unsigned long long>(ic.frames),
+                static_cast<unsigned long long>(ic.drops), static_cast<unsigned long long>(ic.resyncs));
+  } else {
+    std::printf("joystick                scripted ([sim.joystick])\n");
+  }
+  std::printf("telemetry               %llu records written, %llu dropped (ring full)\n",
+              static_cast<unsigned long long>(telemetry_written), static_cast<unsigned long long>(telemetry_dropped));
 }
 
 int run(const ControllerConfig& cfg, const CanRunOptions& options);
@@ -149,15 +177,20 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
 
   std::optional<CsvLog> log;
   if (options.log_path) log.emplace(*options.log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
-  const std::vector<sim::JoystickKeyframe>& script = cfg.sim.joystick;
-  sim::ScriptedJoystick joystick(clock, script.data(), script.size(), cfg.sim.joystick_disconnect_after_s);
+  drivers::input::EvdevJoystick* evdev = nullptr;
+  std::unique_ptr<hal::Joystick> joystick = make_joystick(cfg, clock, evdev);
   hal::Watchdog watchdog;
   std::unique_ptr<control::StateEstimator> estimator = make_measurement_estimator(cfg);
   control::ControlStack stack(make_stack_config(cfg));
   control::ReferenceShaper shaper(cfg.shaper, cfg.axes, cfg.period_s());
+  // Telemetry leaves the loop thread through a lock-free ring; the logger thread (SCHED_OTHER) feeds the
+  // summary and the CSV. The loop never waits for it: a full ring drops the record and counts it.
   SummaryAccumulator summary(cfg.max_relative_speed_mps);
-  CanTelemetry telemetry(summary, log ? &*log : nullptr);
-  ControllerLoop loop(make_loop_config(cfg), LoopPorts{clock, position, joystick, bus, bus, telemetry, watchdog},
+  auto ring = std::make_unique<rt::TelemetryRing>();
+  rt::RingTelemetrySink<rt::kTelemetryRingCapacity> telemetry(*ring);
+  SummaryAndLogWriter writer(summary, log ? &*log : nullptr);
+  rt::TelemetryLogger<hal::TelemetryRecord, rt::kTelemetryRingCapacity> logger(*ring, writer);
+  ControllerLoop loop(make_loop_config(cfg), LoopPorts{clock, position, *joystick, bus, bus, telemetry, watchdog},
                       *estimator, stack, shaper);
 
   const std::int64_t end_ns =
@@ -195,6 +228,7 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
     return 1;
   }
   rt::FixedRateRunner runner(rc, task);
+  logger.start();
   runner.run(g_stop);
   if (drivers_missing) {
     const hal::DriverReport& r = bus.poll(clock.now_ns());
@@ -210,9 +244,11 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   loop.request_shutdown();
   loop.cycle();
   const hal::DriverReport& final_report = bus.poll(clock.now_ns());
+  logger.stop();  // drains what is left, then flushes
   if (log) log->close();
   std::printf("%s", format_summary(summary.finish()).c_str());
-  print_link_summary(bus, final_report, position, runner.stats(), epoch_ns, epoch_realtime_ns, loop.fault_flags(), loop.state());
+  print_link_summary(bus, final_report, position, runner.stats(), epoch_ns, epoch_realtime_ns, evdev,
+                     logger.written(), ring->dropped(), loop.fault_flags(), loop.state());
   std::printf("%s", rt::format_summary(rt::snapshot(runner.stats()), 0).c_str());
   if (options.log_path) std::printf("log                     %s\n", options.log_path->c_str());
   std::fflush(stdout);

@@ -1,6 +1,6 @@
-// Wiring of the loop to the board's drivers: CLOCK_MONOTONIC, the UDP position source, the scripted
-// joystick of [sim.joystick] (until the evdev driver exists), CanCoilBus and the CSV telemetry, paced at
-// the configured rate. The loop code is the same as in simulation; only this wiring differs.
+// Wiring of the loop to the board's drivers: CLOCK_MONOTONIC, the UDP position source, the joystick of
+// [joystick] (the evdev device, or the [sim.joystick] script on a test bench), CanCoilBus, and telemetry
+// through a lock-free ring to a logger thread (summary and CSV), paced by the fixed-rate runner. The loop code is the same as in simulation; only this wiring differs.
 #pragma once
 
 #include "firmware/config.hpp"

@@ -103,13 +103,12 @@ TEST(input_EvdevJoystickPipe, ReplaysARecordedSessionFrameByFrame) {
   struct Expect {
     double x, y;
     bool deadman, reset;
-    std::int64_t t_ns;
   };
-  const Expect want[] = {{0, 0, false, false, 0},
-                         {0, 0, true, false, 100'000'000},
-                         {1, 1, true, false, 200'000'000},
-                         {(256.0 / 511.0 - 0.05) / 0.95, 1, true, false, 300'000'000},
-                         {(256.0 / 511.0 - 0.05) / 0.95, 1, false, true, 400'000'000}};
+  const Expect want[] = {{0, 0, false, false},
+                         {0, 0, true, false},
+                         {1, 1, true, false},
+                         {(256.0 / 511.0 - 0.05) / 0.95, 1, true, false},
+                         {(256.0 / 511.0 - 0.05) / 0.95, 1, false, true}};
   std::size_t from = 0;
   std::size_t frame = 0;
   for (std::size_t i = 0; i < rec.size(); ++i) {
@@ -125,7 +124,7 @@ TEST(input_EvdevJoystickPipe, ReplaysARecordedSessionFrameByFrame) {
     EXPECT_DOUBLE_EQ(s.deflection[2], 0.0);
     EXPECT_EQ(s.deadman, w.deadman) << "frame " << frame;
     EXPECT_EQ(s.reset, w.reset) << "frame " << frame;
-    EXPECT_EQ(s.timestamp_ns, w.t_ns) << "frame " << frame;
+    EXPECT_EQ(s.timestamp_ns, clock.t) << "frame " << frame;  // confirmed live at this read (loop clock)
     ++frame;
   }
   EXPECT_EQ(frame, 5u);
