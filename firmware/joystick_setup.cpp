@@ -48,9 +48,10 @@ void read_joystick(std::optional<Section> s, ControllerConfig& c) {
     e.axes[k] = drivers::input::AxisConfig{};
     e.axes[k].code = static_cast<int>(k) < c.axes ? kDefaultAxisCodes[k] : -1;
   }
+  std::vector<Section> axes;
   if (s->has("axes")) {
     const auto n = static_cast<std::size_t>(c.axes);
-    std::vector<Section> axes = s->tables("axes", n, n);
+    axes = s->tables("axes", n, n);
     for (std::size_t k = 0; k < axes.size(); ++k) read_axis(axes[k], e.axes[k]);
   }
   e.deadman_code = s->integer_or("deadman_code", e.deadman_code, 0, KEY_MAX);
@@ -60,8 +61,14 @@ void read_joystick(std::optional<Section> s, ControllerConfig& c) {
   e.silence_timeout_ns = static_cast<std::int64_t>(silence_s * 1e9);
   if (auto err = e.validate()) {
     // JoystickConfig names its fields as this section does (joystick.device, joystick.axes[k].min, ...).
+    // The line of the offending key: joystick.axes[k].<key> lives in the k-th [[joystick.axes]] table.
     const std::string field = err->field.rfind("joystick.", 0) == 0 ? err->field.substr(9) : err->field;
-    throw ConfigError(s->file_of(field.substr(0, field.find_first_of(".["))) + ": " + err->message());
+    std::string where = s->file_of(field.substr(0, field.find_first_of(".[")));
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      const std::string prefix = "axes[" + std::to_string(k) + "].";
+      if (field.rfind(prefix, 0) == 0) where = axes[k].file_of(field.substr(prefix.size()));
+    }
+    throw ConfigError(where + ": " + err->message());
   }
   s->finish();
 }

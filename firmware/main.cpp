@@ -59,6 +59,21 @@ void print_derived(const ema::firmware::ControllerConfig& c) {
   for (int k = 0; k < c.axes; ++k)
     std::printf(" [%.4g, %.4g]", c.supervisor.workspace_min_m[k], c.supervisor.workspace_max_m[k]);
   std::printf(" m\n");
+  if (c.joystick.present && c.joystick.source == ema::firmware::JoystickSource::kEvdev) {
+    const auto& j = c.joystick.evdev;
+    std::printf("joystick                evdev %s:", j.device.c_str());
+    for (int k = 0; k < c.axes; ++k) {
+      const auto& a = j.axes[static_cast<std::size_t>(k)];
+      std::printf(" axis %d <- ABS code %d", k, a.code);
+      if (a.min) std::printf(" [%d, %d]", *a.min, *a.max);
+      else std::printf(" (device calibration)");
+      std::printf(" dead zone %.3g%s;", a.dead_zone, a.invert ? " inverted" : "");
+    }
+    std::printf(" deadman key %d, reset key %d, silence timeout %s\n", j.deadman_code, j.reset_code,
+                j.silence_timeout_ns > 0 ? (std::to_string(j.silence_timeout_ns / 1'000'000) + " ms").c_str() : "off");
+  } else if (c.joystick.present || c.hal == ema::firmware::HalKind::kSim) {
+    std::printf("joystick                scripted ([sim.joystick], %zu keyframes)\n", c.sim.joystick.size());
+  }
   if (c.can.present) {
     const auto in = c.can.link.bus_load_input();
     std::printf("CAN link                %s, worst-case bus load (bit stuffing included):\n%s",

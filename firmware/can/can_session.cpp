@@ -165,6 +165,9 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
     std::fprintf(stderr, "ema-controller: %s\n", pr.error.c_str());
     return 1;
   }
+  // The operator's device before the bus: without it nothing may be started.
+  drivers::input::EvdevJoystick* evdev = nullptr;
+  std::unique_ptr<hal::Joystick> joystick = make_joystick(cfg, clock, evdev);
   auto br = drivers::can::CanCoilBus::create(cfg.can.link);
   if (!br.bus) {
     std::fprintf(stderr, "ema-controller: CAN link refused: %s\n", br.error.c_str());
@@ -177,8 +180,6 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
 
   std::optional<CsvLog> log;
   if (options.log_path) log.emplace(*options.log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
-  drivers::input::EvdevJoystick* evdev = nullptr;
-  std::unique_ptr<hal::Joystick> joystick = make_joystick(cfg, clock, evdev);
   hal::Watchdog watchdog;
   std::unique_ptr<control::StateEstimator> estimator = make_measurement_estimator(cfg);
   control::ControlStack stack(make_stack_config(cfg));

@@ -41,8 +41,8 @@ class ConfigErrors : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   /// A complete, valid scenario (the shipped feasible one, includes resolved), edited by `edit`.
-  std::string write(const std::function<void(toml::table&)>& edit) {
-    toml::table t = firmware::load_toml_with_includes(std::string(EMA_CONFIG_DIR) + "/feasible_eq29_1d.toml");
+  std::string write(const std::function<void(toml::table&)>& edit, const char* base = "feasible_eq29_1d.toml") {
+    toml::table t = firmware::load_toml_with_includes(std::string(EMA_CONFIG_DIR) + "/" + base);
     edit(t);
     const fs::path p = dir_ / "scenario.toml";
     std::ofstream(p) << t << "\n";
@@ -139,6 +139,48 @@ TEST_F(ConfigErrors, JoystickDeflectionOutOfRangeIsNamedWithItsRow) {
   });
   const std::string e = load_error(path);
   EXPECT_NE(e.find("sim.joystick.script [1] deflection 0 = 1.5: out of range, allowed [-1, 1]"), std::string::npos) << e;
+}
+
+TEST_F(ConfigErrors, TheCanHalWithoutAJoystickSectionIsRefused) {
+  // On the board a missing [joystick] must not fall back to the scenario's script (coils armed by a file).
+  const std::string path = write([](toml::table& t) { t.erase("joystick"); }, "hil_feasible_eq29_1d.toml");
+  const std::string e = load_error(path);
+  EXPECT_NE(e.find("joystick missing: hal.kind = \"can\" needs a [joystick] section"), std::string::npos) << e;
+}
+
+TEST_F(ConfigErrors, AnEvdevJoystickOnTheSimulatedHalIsRefused) {
+  const std::string path = write([](toml::table& t) { t.insert_or_assign("joystick", toml::table{{"source", "evdev"}}); });
+  const std::string e = load_error(path);
+  EXPECT_NE(e.find("joystick.source = \"evdev\": the simulated HAL runs in virtual time"), std::string::npos) << e;
+}
+
+TEST_F(ConfigErrors, AJoystickCalibrationWithMaxBelowMinIsNamedAtItsLine) {
+  const fs::path p = dir_ / "stick.toml";
+  std::ofstream(p) << "include = \"" << EMA_CONFIG_DIR << "/hil_feasible_eq29_1d.toml\"\n"
+                   << "[joystick]\nsource = \"evdev\"\ndevice = \"/dev/input/event7\"\n"
+                   << "[[joystick.axes]]\ncode = 0\nmin = 100\nmax = 50\n";
+  const std::string e = load_error(p.string());
+  // Line 8 of the file above is "max = 50".
+  EXPECT_NE(e.find("stick.toml:8: joystick.axes[0].max = 50: allowed greater than joystick.axes[0].min = 100"),
+            std::string::npos) << e;
+}
+
+TEST_F(ConfigErrors, AJoystickDeviceThatCannotBeOpenedStopsTheControllerBeforeTheBus) {
+  // Valid configuration, absent device: ema-controller exits 1 naming it, before any CAN interface or log
+  // is opened (so this needs no vcan).
+  const fs::path dev = dir_ / "no-such-event-node";
+  const std::string path = write(
+      [&](toml::table& t) {
+        t.insert_or_assign("joystick", toml::table{{"source", "evdev"}, {"device", dev.string()}});
+        t["can"].as_table()->insert_or_assign("interface", "emacan9");
+      },
+      "hil_feasible_eq29_1d.toml");
+  const Outcome o = run_exe(path);
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("cannot open joystick " + dev.string() + ": No such file or directory"), std::string::npos)
+      << o.output;
+  EXPECT_EQ(o.output.find("CAN link refused"), std::string::npos) << o.output;  // emacan9 was never opened
+  EXPECT_FALSE(o.log_written);
 }
 
 TEST_F(ConfigErrors, SingularActuationMatrixIsRefused) {
