@@ -4,26 +4,31 @@
 #include "control/estimation/ekf_state_estimator.hpp"
 #include "control/model_observer.hpp"
 #include "drivers/can/can_coil_bus.hpp"
+#include "drivers/input/evdev_joystick.hpp"
 #include "drivers/udp/udp_position_source.hpp"
 #include "firmware/controller_loop.hpp"
-#include "firmware/wiring.hpp"
 #include "firmware/csv_log.hpp"
-#include "firmware/run_summary.hpp"
-#include "drivers/input/evdev_joystick.hpp"
 #include "firmware/rt/csv_record_writer.hpp"
 #include "firmware/rt/fixed_rate_runner.hpp"
-#include "firmware/rt/ring_telemetry_sink.hpp"
-#include "firmware/rt/telemetry_logger.hpp"
 #include "firmware/rt/loop_summary.hpp"
+#include "firmware/rt/ring_telemetry_sink.hpp"
 #include "firmware/rt/stop_signal.hpp"
+#include "firmware/rt/telemetry_logger.hpp"
+#include "firmware/run_summary.hpp"
+#include "firmware/wiring.hpp"
 #include "sim_hal/scripted_joystick.hpp"
 
+#include <time.h>
+
 #include <atomic>
-#include <exception>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <exception>
 #include <memory>
-#include <time.h>
+#include <stdexcept>
+#include <string>
 
 namespace ema::firmware::can {
 namespace {
@@ -57,6 +62,57 @@ class SummaryAndLogWriter final : public rt::RecordWriter<hal::TelemetryRecord> 
   SummaryAccumulator& summary_;
   std::optional<rt::CsvRecordWriter> csv_;
 };
+
+/// The loop's timing as telemetry: one CSV row per second (and one at the end) with the counters and the
+/// percentiles of wake-up latency and compute time since start. Written on the logger thread, from the
+/// runner's statistics (atomics and histograms that any thread may read).
+class TimingLog {
+ public:
+  TimingLog(const std::string& path, std::int64_t epoch_ns) : path_(path), epoch_ns_(epoch_ns) {
+    f_ = std::fopen(path.c_str(), "w");
+    if (!f_) throw std::runtime_error("cannot open timing log " + path + ": " + std::strerror(errno));
+    std::fputs("t_s,cycles,overruns,slips,skipped,overrun_faults,telemetry_dropped,"
+               "wake_p50_us,wake_p99_us,wake_p999_us,wake_max_us,compute_p50_us,compute_p99_us,compute_p999_us,"
+               "compute_max_us\n",
+               f_);
+  }
+  ~TimingLog() {
+    if (f_) std::fclose(f_);
+  }
+  TimingLog(const TimingLog&) = delete;
+  TimingLog& operator=(const TimingLog&) = delete;
+
+  /// A row if a second has passed since the last one (or always, with force).
+  void maybe_write(const rt::LoopStats& stats, std::uint64_t telemetry_dropped, bool force = false) {
+    const std::int64_t now = rt::monotonic_now_ns();
+    if (!force && now - last_ns_ < 1'000'000'000) return;
+    last_ns_ = now;
+    const rt::TimingSnapshot t = rt::snapshot(stats);
+    const auto us = [](std::int64_t ns) { return static_cast<double>(ns) * 1e-3; };
+    std::fprintf(f_, "%.3f,%llu,%llu,%llu,%llu,%llu,%llu,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f\n",
+                 control::to_seconds(now - epoch_ns_), static_cast<unsigned long long>(t.cycles),
+                 static_cast<unsigned long long>(t.overruns), static_cast<unsigned long long>(t.slips),
+                 static_cast<unsigned long long>(t.skipped), static_cast<unsigned long long>(t.overrun_faults),
+                 static_cast<unsigned long long>(telemetry_dropped), us(t.wake_latency.p50_ns),
+                 us(t.wake_latency.p99_ns), us(t.wake_latency.p999_ns), us(t.wake_latency.max_ns),
+                 us(t.compute.p50_ns), us(t.compute.p99_ns), us(t.compute.p999_ns), us(t.compute.max_ns));
+    std::fflush(f_);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::int64_t epoch_ns_;
+  std::int64_t last_ns_ = 0;
+  std::FILE* f_ = nullptr;
+};
+
+/// run.csv -> run.timing.csv
+std::string timing_path(const std::string& log_path) {
+  const std::string ext = ".csv";
+  const bool has_ext = log_path.size() > ext.size() && log_path.compare(log_path.size() - ext.size(), ext.size(), ext) == 0;
+  return (has_ext ? log_path.substr(0, log_path.size() - ext.size()) : log_path) + ".timing.csv";
+}
 
 /// The operator's joystick as [joystick] configures it: the evdev device, or the [sim.joystick] script.
 std::unique_ptr<hal::Joystick> make_joystick(const ControllerConfig& cfg, const hal::Clock& clock,
@@ -165,9 +221,15 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
     std::fprintf(stderr, "ema-controller: %s\n", pr.error.c_str());
     return 1;
   }
-  // The operator's device before the bus: without it nothing may be started.
+  // The operator's device and the log files before the bus: without them nothing may be started.
   drivers::input::EvdevJoystick* evdev = nullptr;
   std::unique_ptr<hal::Joystick> joystick = make_joystick(cfg, clock, evdev);
+  std::optional<CsvLog> log;
+  std::optional<TimingLog> timing;
+  if (options.log_path) {
+    log.emplace(*options.log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
+    timing.emplace(timing_path(*options.log_path), epoch_ns);
+  }
   auto br = drivers::can::CanCoilBus::create(cfg.can.link);
   if (!br.bus) {
     std::fprintf(stderr, "ema-controller: CAN link refused: %s\n", br.error.c_str());
@@ -178,8 +240,6 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
 
   rt::StopSignals signals(g_stop);
 
-  std::optional<CsvLog> log;
-  if (options.log_path) log.emplace(*options.log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
   hal::Watchdog watchdog;
   std::unique_ptr<control::StateEstimator> estimator = make_measurement_estimator(cfg);
   control::ControlStack stack(make_stack_config(cfg));
@@ -229,6 +289,7 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
     return 1;
   }
   rt::FixedRateRunner runner(rc, task);
+  if (timing) logger.set_on_poll([&timing, &ring, &runner] { timing->maybe_write(runner.stats(), ring->dropped()); });
   logger.start();
   runner.run(g_stop);
   if (drivers_missing) {
@@ -247,11 +308,13 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const hal::DriverReport& final_report = bus.poll(clock.now_ns());
   logger.stop();  // drains what is left, then flushes
   if (log) log->close();
+  if (timing) timing->maybe_write(runner.stats(), ring->dropped(), true);
   std::printf("%s", format_summary(summary.finish()).c_str());
   print_link_summary(bus, final_report, position, runner.stats(), epoch_ns, epoch_realtime_ns, evdev,
                      logger.written(), ring->dropped(), loop.fault_flags(), loop.state());
   std::printf("%s", rt::format_summary(rt::snapshot(runner.stats()), 0).c_str());
   if (options.log_path) std::printf("log                     %s\n", options.log_path->c_str());
+  if (timing) std::printf("timing log              %s\n", timing->path().c_str());
   std::fflush(stdout);
   return status;
 }

@@ -71,6 +71,15 @@ def main():
     (ok if written == len(rows) and dropped == 0 else fail)(
         f"log flushed at shutdown: {len(rows)} rows, summary {written} written, {dropped} dropped")
 
+    # The loop's timing as telemetry: a row per second, the last one at the end matching the summary.
+    timing = read_csv(p("ctrl.timing.csv")) if os.path.exists(p("ctrl.timing.csv")) else []
+    m = re.search(r"^loop: (\d+) cycles", ctrl_out, re.M)
+    run_s = t[-1] - t[0] if t else 0.0
+    (ok if timing and m and int(timing[-1]["cycles"]) == int(m.group(1)) and len(timing) >= int(run_s) else fail)(
+        f"timing log: {len(timing)} rows over {run_s:.1f} s, last cycles "
+        f"{timing[-1]['cycles'] if timing else '?'} (summary {m.group(1) if m else '?'}), wake p99 "
+        f"{timing[-1]['wake_p99_us'] if timing else '?'} us")
+
     # 1. The sequence of states, runs collapsed: [waiting,] idle, tracking, hold, tracking, hold, shutdown.
     seq = [s for k, s in enumerate(state) if k == 0 or s != state[k - 1]]
     want = [IDLE, TRACKING, HOLD, TRACKING, HOLD, SHUTDOWN]
