@@ -12,4 +12,6 @@ target_link_libraries(ema_udp PUBLIC ema_udp_datagram ema_hal Eigen3::Eigen PRIV
 if(EMA_BUILD_TESTS)
   ema_add_gtest(drivers_udp_test SOURCES tests/test_position_datagram.cpp tests/test_udp_loopback.cpp
                 LIBS ema_udp)
+  # Its own executable: the counting operator new replaces the global one for the whole program.
+  ema_add_gtest(drivers_udp_no_allocation_test SOURCES tests/test_udp_no_allocation.cpp LIBS ema_udp)
 endif()

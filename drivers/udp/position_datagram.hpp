@@ -39,6 +39,8 @@ enum class DatagramError : std::uint8_t {
 
 const char* to_string(DatagramError e);
 
+/// The fields are decoded when error is kNone or kNonFinite (a well-formed datagram carrying NaN or
+/// infinity, which the receiver still hands to the loop); after any other error they are unspecified.
 struct DecodedDatagram {
   DatagramError error = DatagramError::kNone;
   PositionDatagram datagram{};

@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <cerrno>
 #include <cstring>
+#include <limits>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -54,6 +55,7 @@ void UdpPositionSource::reject(DatagramError e) {
 
 std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
   std::optional<control::PositionMeasurement> newest;
+  bool newest_non_finite = false;
   // One byte more than a datagram, and MSG_TRUNC reporting the true size, so long datagrams are seen.
   std::array<std::uint8_t, kDatagramLen + 1> buf{};
   for (int i = 0; i < 64; ++i) {  // bounded: a flood waits for the next cycle
@@ -66,11 +68,10 @@ std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
     const auto size = static_cast<std::size_t>(n);
     const DecodedDatagram d =
         decode(std::span<const std::uint8_t>(buf.data(), size > buf.size() ? buf.size() : size));
-    if (d.error == DatagramError::kNonFinite) {
-      ++stats_.rejected_non_finite;
-      continue;
-    }
-    if (!d.ok()) {
+    // The decoder reports non-finite values only after the length, magic, version, CRC and layout checks
+    // passed: such a datagram is the tracker's own output, not a transport error.
+    const bool non_finite = d.error == DatagramError::kNonFinite;
+    if (!d.ok() && !non_finite) {
       reject(d.error);
       continue;
     }
@@ -91,15 +92,27 @@ std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
     }
     has_last_ = true;
     last_sequence_ = d.datagram.sequence;
-    if (newest) ++counters_.superseded;
+    if (non_finite) ++stats_.rejected_non_finite;
+    // A non-finite measurement is sticky for this poll: a finite one after it must not hide it from the
+    // loop's finite check.
+    if (newest_non_finite && !non_finite) {
+      ++counters_.superseded;
+      continue;
+    }
+    if (newest && !newest_non_finite) ++counters_.superseded;
     control::PositionMeasurement m;
     m.timestamp_ns = d.datagram.timestamp_ns - offset_ns_;
     for (int k = 0; k < axes_; ++k) m.position_m[k] = d.datagram.position_m[static_cast<std::size_t>(k)];
     m.sequence = d.datagram.sequence;
     m.quality = d.datagram.quality;
+    // The loop checks the position only: where the non-finite value is the quality (or an unused axis
+    // slot), the whole measurement is untrustworthy and goes over with a NaN position.
+    if (non_finite && m.position_m.allFinite())
+      m.position_m.head(axes_).setConstant(std::numeric_limits<double>::quiet_NaN());
     newest = m;
+    newest_non_finite = non_finite;
   }
-  if (newest) ++stats_.received;
+  if (newest && !newest_non_finite) ++stats_.received;
   return newest;
 }
 

@@ -1,5 +1,8 @@
 // The controller's end of the position stream: a non-blocking UDP socket that implements
-// hal::PositionSource. Rejected datagrams are counted by reason, never fatal to the loop.
+// hal::PositionSource. Rejected datagrams are counted by reason, never fatal to the loop. A well-formed
+// datagram carrying a non-finite position or quality is the exception: it is counted as non-finite and
+// still handed to the loop, whose finite check turns it into a fault in that cycle (a tracker that lost
+// the robot must not look like a merely late one).
 #pragma once
 
 #include "drivers/udp/position_datagram.hpp"
@@ -28,7 +31,7 @@ struct UdpSourceCounters {
   std::uint64_t wrong_version = 0;
   std::uint64_t wrong_crc = 0;
   std::uint64_t bad_value = 0;     ///< field out of range or axis count mismatch
-  std::uint64_t superseded = 0;    ///< accepted but replaced by a newer one before the loop polled
+  std::uint64_t superseded = 0;    ///< accepted, not handed over: a newer or non-finite one came in that poll
   std::uint64_t socket_errors = 0;
 };
 
@@ -47,6 +50,14 @@ class UdpPositionSource final : public hal::PositionSource {
 
   /// Drains the socket and returns the newest accepted measurement. A datagram whose sequence number is
   /// not newer than the last accepted one is a duplicate (equal) or reordered (older, modulo 2^32).
+  ///
+  /// Non-finite datagrams (CRC, version, layout and axis count right, sequence newer, but a position or
+  /// the quality NaN or infinite) count in stats().rejected_non_finite, not in received, and are returned:
+  /// one such datagram makes this poll's result non-finite whatever finite ones came with it (the newest
+  /// non-finite one is returned; finite ones count as superseded). Where only the quality (or an unused
+  /// axis slot) is non-finite, the position is returned as NaN, so that the loop's check of the position
+  /// catches it. The loop must not
+  /// feed such a measurement to the estimator.
   /// Called every cycle from the real-time thread; does not block or allocate.
   std::optional<control::PositionMeasurement> poll() override;
 

@@ -92,7 +92,7 @@ TEST(drivers_udp_Datagram, EverySingleBitFlipOfThePayloadIsCaught) {
   }
 }
 
-TEST(drivers_udp_Datagram, NonFinitePositionOrQualityIsRejected) {
+TEST(drivers_udp_Datagram, NonFinitePositionOrQualityIsReportedAsNonFinite) {
   PositionDatagram d = sample();
   d.position_m[1] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(decode(bytes_of(d)).error, DatagramError::kNonFinite);
@@ -102,6 +102,19 @@ TEST(drivers_udp_Datagram, NonFinitePositionOrQualityIsRejected) {
   d = sample();
   d.quality = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(decode(bytes_of(d)).error, DatagramError::kNonFinite);
+}
+
+TEST(drivers_udp_Datagram, NonFiniteDatagramStillCarriesItsFields) {
+  // The receiver hands a non-finite datagram to the loop (docs/position-datagram.md), so its sequence,
+  // timestamp and axes must be decoded like those of an accepted one.
+  PositionDatagram d = sample();
+  d.position_m[0] = std::numeric_limits<double>::quiet_NaN();
+  const DecodedDatagram r = decode(bytes_of(d));
+  ASSERT_EQ(r.error, DatagramError::kNonFinite);
+  EXPECT_EQ(r.datagram.sequence, d.sequence);
+  EXPECT_EQ(r.datagram.timestamp_ns, d.timestamp_ns);
+  EXPECT_EQ(r.datagram.axes, d.axes);
+  EXPECT_TRUE(std::isnan(r.datagram.position_m[0]));
 }
 
 TEST(drivers_udp_Datagram, OutOfRangeFieldsAreBadValues) {

@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <thread>
 
 namespace {
@@ -94,7 +96,7 @@ TEST_F(drivers_udp_Loopback, NewestOfSeveralPendingIsHandedOver) {
   EXPECT_EQ(source_->counters().superseded, 2U);
 }
 
-TEST_F(drivers_udp_Loopback, ShortLongCorruptedWrongVersionAndNonFiniteAreCountedByReason) {
+TEST_F(drivers_udp_Loopback, ShortLongCorruptedWrongVersionAndWrongAxesAreCountedByReason) {
   std::array<std::uint8_t, kDatagramLen> b{};
   PositionDatagram d;
   d.axes = 1;
@@ -110,9 +112,6 @@ TEST_F(drivers_udp_Loopback, ShortLongCorruptedWrongVersionAndNonFiniteAreCounte
   bad = b;
   bad[4] = 9;
   ASSERT_TRUE(sender_->send_raw(bad.data(), bad.size()));  // wrong version
-  d.position_m[0] = std::nan("");
-  encode(d, bad);
-  ASSERT_TRUE(sender_->send_raw(bad.data(), bad.size()));  // non-finite
   PositionDatagram two_axes;
   two_axes.axes = 2;
   encode(two_axes, bad);
@@ -120,13 +119,129 @@ TEST_F(drivers_udp_Loopback, ShortLongCorruptedWrongVersionAndNonFiniteAreCounte
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   EXPECT_FALSE(source_->poll());
   const UdpSourceCounters& c = source_->counters();
-  EXPECT_EQ(c.datagrams, 6U);
+  EXPECT_EQ(c.datagrams, 5U);
   EXPECT_EQ(c.wrong_length, 2U);
   EXPECT_EQ(c.wrong_crc, 1U);
   EXPECT_EQ(c.wrong_version, 1U);
   EXPECT_EQ(c.bad_value, 1U);
-  EXPECT_EQ(source_->stats().rejected_non_finite, 1U);
   EXPECT_EQ(source_->stats().rejected_malformed, 5U);
+  EXPECT_EQ(source_->stats().received, 0U);
+}
+
+TEST_F(drivers_udp_Loopback, NonFinitePositionIsHandedToTheLoopAndCountedAsNonFinite) {
+  send(4, std::nan(""));
+  const auto m = poll_after_send();
+  ASSERT_TRUE(m);  // the loop's finite check latches the fault in this cycle, not the staleness later
+  EXPECT_TRUE(std::isnan(m->position_m[0]));
+  EXPECT_EQ(m->sequence, 4U);
+  EXPECT_EQ(source_->stats().rejected_non_finite, 1U);
+  EXPECT_EQ(source_->stats().received, 0U);
+}
+
+TEST_F(drivers_udp_Loopback, InfinitePositionIsHandedOverLikeNan) {
+  send(4, std::numeric_limits<double>::infinity());
+  const auto m = poll_after_send();
+  ASSERT_TRUE(m);
+  EXPECT_FALSE(m->position_m.allFinite());
+  EXPECT_EQ(source_->stats().rejected_non_finite, 1U);
+}
+
+TEST_F(drivers_udp_Loopback, NonFiniteQualityComesWithANanPosition) {
+  PositionDatagram d;
+  d.axes = 1;
+  d.sequence = 5;
+  d.position_m[0] = 1e-3;
+  d.quality = std::numeric_limits<float>::quiet_NaN();
+  ASSERT_TRUE(sender_->send(d));
+  const auto m = poll_after_send();
+  ASSERT_TRUE(m);
+  // The loop checks the position for finiteness: the finite position of an untrustworthy frame must not
+  // pass that check.
+  EXPECT_TRUE(std::isnan(m->position_m[0]));
+  EXPECT_EQ(source_->stats().rejected_non_finite, 1U);
+  EXPECT_EQ(source_->stats().received, 0U);
+}
+
+TEST_F(drivers_udp_Loopback, NanInAnUnusedAxisSlotComesWithANanPosition) {
+  // The encoder zeroes unused slots, so write the datagram by hand: one axis, NaN in slot 2 (bytes 36..43).
+  std::array<std::uint8_t, kDatagramLen> b{};
+  PositionDatagram d;
+  d.axes = 1;
+  d.sequence = 6;
+  d.position_m[0] = 1e-3;
+  encode(d, b);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::memcpy(b.data() + 36, &nan, sizeof nan);
+  const std::uint32_t crc = crc32_ieee(std::span<const std::uint8_t>(b.data(), 52));
+  std::memcpy(b.data() + 52, &crc, sizeof crc);
+  ASSERT_TRUE(sender_->send_raw(b.data(), b.size()));
+  const auto m = poll_after_send();
+  ASSERT_TRUE(m);
+  EXPECT_TRUE(std::isnan(m->position_m[0]));
+  EXPECT_EQ(source_->stats().rejected_non_finite, 1U);
+}
+
+TEST_F(drivers_udp_Loopback, NonFiniteWinsOverALaterFiniteOneInTheSamePoll) {
+  send(1, std::nan(""));
+  send(2, 1e-3);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto m = source_->poll();
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->sequence, 1U);
+  EXPECT_TRUE(std::isnan(m->position_m[0]));
+  EXPECT_EQ(source_->counters().superseded, 1U);  // the finite one, accepted but not handed over
+  EXPECT_EQ(source_->stats().received, 0U);
+  // Sticky for that poll only: the next finite datagram is handed over as usual.
+  send(3, 2e-3);
+  const auto next = poll_after_send();
+  ASSERT_TRUE(next);
+  EXPECT_EQ(next->position_m[0], 2e-3);
+  EXPECT_EQ(source_->stats().received, 1U);
+}
+
+TEST_F(drivers_udp_Loopback, NonFiniteWinsOverAnEarlierFiniteOneInTheSamePoll) {
+  send(1, 1e-3);
+  send(2, std::nan(""));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto m = source_->poll();
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->sequence, 2U);
+  EXPECT_TRUE(std::isnan(m->position_m[0]));
+  EXPECT_EQ(source_->counters().superseded, 1U);
+  EXPECT_EQ(source_->stats().received, 0U);
+}
+
+TEST_F(drivers_udp_Loopback, NonFiniteDatagramAdvancesTheSequence) {
+  send(1, std::nan(""));
+  ASSERT_TRUE(poll_after_send());
+  send(1, 1e-3);  // same sequence as the non-finite one: a duplicate
+  EXPECT_FALSE(poll_after_send());
+  EXPECT_EQ(source_->stats().rejected_duplicate, 1U);
+}
+
+TEST_F(drivers_udp_Loopback, NonFiniteButOutOfOrderCorruptedOrWrongAxesIsNotHandedOver) {
+  send(10);
+  ASSERT_TRUE(poll_after_send());
+  send(9, std::nan(""));  // older than the last accepted: reordered, whatever it carries
+  EXPECT_FALSE(poll_after_send());
+  EXPECT_EQ(source_->stats().rejected_reordered, 1U);
+  std::array<std::uint8_t, kDatagramLen> b{};
+  PositionDatagram d;
+  d.axes = 1;
+  d.sequence = 11;
+  d.position_m[0] = std::nan("");
+  encode(d, b);
+  b[9] ^= 0x01;  // sequence bit flipped on the way: the CRC fails before the value is looked at
+  ASSERT_TRUE(sender_->send_raw(b.data(), b.size()));
+  EXPECT_FALSE(poll_after_send());
+  d.axes = 2;  // the configured source has one axis
+  d.position_m[1] = 0.0;
+  encode(d, b);
+  ASSERT_TRUE(sender_->send_raw(b.data(), b.size()));
+  EXPECT_FALSE(poll_after_send());
+  EXPECT_EQ(source_->counters().wrong_crc, 1U);
+  EXPECT_EQ(source_->counters().bad_value, 1U);
+  EXPECT_EQ(source_->stats().rejected_non_finite, 0U);
 }
 
 TEST(drivers_udp_SourceCreate, BadAddressAndBusyPortNameTheProblem) {
