@@ -12,6 +12,7 @@
 #include "firmware/config.hpp"
 #include "sim_hal/bench/driver_node.hpp"
 #include "sim_hal/bench/frame_faults.hpp"
+#include "sim_hal/bench/tracker_faults.hpp"
 #include "sim_hal/sim_plant.hpp"
 #include "sim_hal/sim_position_sensor.hpp"
 
@@ -56,10 +57,15 @@ void usage(std::FILE* out) {
       "  --delay-ms MS          hold-back of delayed frames (default 2)\n"
       "  --heartbeat-stop NODE:T      node NODE stops its heartbeat at T seconds\n"
       "  --over-temperature NODE:T    node NODE reports over-temperature (EMCY 0x4210) at T\n"
+      "  --tx-corrupt-burst T:D from T for D seconds every heartbeat/status/EMCY frame the nodes send has\n"
+      "                         its E2E CRC inverted\n"
       "  --bus-off T:D          from T for D seconds the bench neither sends nor receives (vcan cannot go\n"
       "                         bus-off; this is what the controller sees of a bench whose bus is off)\n"
       "  --position-freeze T    tracker repeats the last position (fresh timestamps) from T\n"
-      "  --position-stop T      tracker stops sending from T (stale stream)\n",
+      "  --position-stop T      tracker stops sending from T (stale stream)\n"
+      "  --position-offset T:DX from T every datagram's position on axis 0 is shifted by DX metres\n"
+      "  --position-nan T       from T every datagram carries NaN positions (CRC and sequence still valid)\n"
+      "times T are seconds after the bench started; D > 0 seconds\n",
       out);
 }
 
@@ -77,7 +83,10 @@ struct Options {
   int overtemp_node = -1;
   double overtemp_at_s = kInf;
   double bus_off_at_s = kInf, bus_off_for_s = 0.0;
+  double burst_at_s = kInf, burst_for_s = 0.0;
   std::optional<double> freeze_at_s, stop_at_s;
+  double offset_at_s = kInf, offset_m = 0.0;
+  double nan_at_s = kInf;
   bool quiet = false;
 };
 
@@ -87,19 +96,52 @@ struct Options {
   std::exit(2);
 }
 
-double parse_number(const std::string& opt, const std::string& v, double lo, double hi) {
+std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+/// What a number given on the command line may be.
+struct Allowed {
+  double lo, hi;
+  bool nonzero = false;  ///< 0 would inject nothing
+  bool whole = false;
+};
+constexpr Allowed kTime{0, 1e6};                 // [s] after the bench started
+constexpr Allowed kDuration{0, 1e6, true};       // [s]
+constexpr Allowed kNode{1, 127, false, true};    // CANopen node ID
+constexpr Allowed kShift{-10, 10, true};         // [m] beyond any workspace box the configuration accepts
+
+std::optional<double> to_number(const std::string& v, const Allowed& r) {
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
-  if (end == v.c_str() || *end != '\0' || !(x >= lo && x <= hi))
-    usage_error(opt + " " + v + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  if (v.empty() || end == v.c_str() || *end != '\0' || !(x >= r.lo && x <= r.hi)) return std::nullopt;
+  if ((r.nonzero && x == 0.0) || (r.whole && x != std::floor(x))) return std::nullopt;
   return x;
 }
 
-void parse_pair(const std::string& opt, const std::string& v, double& a, double& b) {
+double parse_number(const std::string& opt, const std::string& v, double lo, double hi) {
+  const auto x = to_number(v, Allowed{lo, hi});
+  if (!x) usage_error(opt + " " + v + ": expected a number in [" + number_text(lo) + ", " + number_text(hi) + "]");
+  return *x;
+}
+
+double parse_time(const std::string& opt, const std::string& v) {
+  const auto x = to_number(v, kTime);
+  if (!x) usage_error(opt + " " + v + ": expected T (seconds after the bench started, 0..1e6)");
+  return *x;
+}
+
+/// A:B, each part within its Allowed; form names the parts in the error message.
+void parse_pair(const std::string& opt, const std::string& v, const char* form, const Allowed& ra, double& a,
+                const Allowed& rb, double& b) {
   const auto colon = v.find(':');
-  if (colon == std::string::npos) usage_error(opt + " " + v + ": expected A:B");
-  a = parse_number(opt, v.substr(0, colon), 0, 1e6);
-  b = parse_number(opt, v.substr(colon + 1), 0, 1e6);
+  const auto x = colon == std::string::npos ? std::nullopt : to_number(v.substr(0, colon), ra);
+  const auto y = colon == std::string::npos ? std::nullopt : to_number(v.substr(colon + 1), rb);
+  if (!x || !y) usage_error(opt + " " + v + ": expected " + form);
+  a = *x;
+  b = *y;
 }
 
 Options parse(int argc, char** argv) {
@@ -134,15 +176,22 @@ Options parse(int argc, char** argv) {
     else if (a == "--delay-ms") o.delay_ms = parse_number(a, value(), 0, 1000);
     else if (a == "--heartbeat-stop") {
       double n = 0;
-      parse_pair(a, value(), n, o.hb_stop_at_s);
+      parse_pair(a, value(), "NODE:T (NODE 1..127, T seconds >= 0)", kNode, n, kTime, o.hb_stop_at_s);
       o.hb_stop_node = static_cast<int>(n);
     } else if (a == "--over-temperature") {
       double n = 0;
-      parse_pair(a, value(), n, o.overtemp_at_s);
+      parse_pair(a, value(), "NODE:T (NODE 1..127, T seconds >= 0)", kNode, n, kTime, o.overtemp_at_s);
       o.overtemp_node = static_cast<int>(n);
-    } else if (a == "--bus-off") parse_pair(a, value(), o.bus_off_at_s, o.bus_off_for_s);
-    else if (a == "--position-freeze") o.freeze_at_s = parse_number(a, value(), 0, 1e6);
-    else if (a == "--position-stop") o.stop_at_s = parse_number(a, value(), 0, 1e6);
+    } else if (a == "--bus-off")
+      parse_pair(a, value(), "T:D (T seconds >= 0, D seconds > 0)", kTime, o.bus_off_at_s, kDuration, o.bus_off_for_s);
+    else if (a == "--tx-corrupt-burst")
+      parse_pair(a, value(), "T:D (T seconds >= 0, D seconds > 0)", kTime, o.burst_at_s, kDuration, o.burst_for_s);
+    else if (a == "--position-freeze") o.freeze_at_s = parse_time(a, value());
+    else if (a == "--position-stop") o.stop_at_s = parse_time(a, value());
+    else if (a == "--position-offset")
+      parse_pair(a, value(), "T:DX (T seconds >= 0, DX metres, non-zero, -10 <= DX <= 10)", kTime, o.offset_at_s,
+                 kShift, o.offset_m);
+    else if (a == "--position-nan") o.nan_at_s = parse_time(a, value());
     else if (a == "--help" || a == "-h") {
       usage(stdout);
       std::exit(0);
@@ -182,8 +231,8 @@ std::vector<sim::bench::DriverNode> make_nodes(const firmware::ControllerConfig&
 }
 
 void print_counters(const std::vector<sim::bench::DriverNode>& nodes, const sim::bench::FrameFaultInjector& rx,
-                    const sim::bench::FrameFaultInjector& tx, const drivers::udp::UdpPositionSender& udp,
-                    std::uint64_t bus_off_dropped) {
+                    const sim::bench::FrameFaultInjector& tx, const sim::bench::TrackerFaultInjector& tracker,
+                    const drivers::udp::UdpPositionSender& udp, std::uint64_t bus_off_dropped) {
   std::uint64_t rejected = 0;
   for (const auto& n : nodes) {
     const auto& c = n.counters();
@@ -208,9 +257,14 @@ void print_counters(const std::vector<sim::bench::DriverNode>& nodes, const sim:
   };
   faults("rx", rx.counters());
   faults("tx", tx.counters());
+  std::printf("bench tx corrupt burst: %llu frames\n",
+              static_cast<unsigned long long>(tx.counters().burst_corrupted));
   std::printf("bench bus-off frames dropped %llu\n", static_cast<unsigned long long>(bus_off_dropped));
   std::printf("bench tracker: sent %llu errors %llu\n", static_cast<unsigned long long>(udp.counters().sent),
               static_cast<unsigned long long>(udp.counters().errors));
+  std::printf("bench tracker faults: offset %llu nan %llu\n",
+              static_cast<unsigned long long>(tracker.counters().offset),
+              static_cast<unsigned long long>(tracker.counters().nan));
   std::printf("bench e2e_rejected %llu\n", static_cast<unsigned long long>(rejected));
 }
 
@@ -280,7 +334,18 @@ int main(int argc, char** argv) {
   rxc.delay_ns = txc.delay_ns = static_cast<std::int64_t>(o.delay_ms * 1e6);
   rxc.seed = o.seed;
   txc.seed = o.seed + 1;
+  if (o.burst_at_s < kInf) {
+    txc.burst_from_ns = static_cast<std::int64_t>(o.burst_at_s * 1e9);
+    txc.burst_to_ns = txc.burst_from_ns + static_cast<std::int64_t>(o.burst_for_s * 1e9);
+  }
   sim::bench::FrameFaultInjector rx_faults(rxc), tx_faults(txc);
+  sim::bench::TrackerFaultConfig tfc;
+  if (o.offset_at_s < kInf) {
+    tfc.offset_from_ns = static_cast<std::int64_t>(o.offset_at_s * 1e9);
+    tfc.offset_m = o.offset_m;
+  }
+  if (o.nan_at_s < kInf) tfc.nan_from_ns = static_cast<std::int64_t>(o.nan_at_s * 1e9);
+  sim::bench::TrackerFaultInjector tracker_faults(tfc);
   std::vector<sim::bench::DriverNode> nodes = make_nodes(cfg, o);
   const int coils = static_cast<int>(cfg.actuation.cols());
 
@@ -380,6 +445,7 @@ int main(int argc, char** argv) {
       d.timestamp_ns = epoch_ns + m->timestamp_ns;
       for (int k = 0; k < cfg.axes; ++k) d.position_m[static_cast<std::size_t>(k)] = m->position_m[k];
       d.quality = static_cast<float>(m->quality);
+      tracker_faults.apply(t, d);
       udp.send(d);
     }
     send_all(t);
@@ -395,7 +461,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ema-bench-sim: writing %s failed\n", o.truth->c_str());
     return 1;
   }
-  print_counters(nodes, rx_faults, tx_faults, udp, bus_off_dropped);
+  print_counters(nodes, rx_faults, tx_faults, tracker_faults, udp, bus_off_dropped);
   std::printf("bench stalls %llu, %.3f s in total (forgiven to the watchdogs)\n",
               static_cast<unsigned long long>(stalls), static_cast<double>(stalled_ns) * 1e-9);
   return 0;

@@ -25,6 +25,14 @@ void FrameFaultInjector::pass(const Frame& f, std::int64_t now_ns, std::vector<F
     return;
   }
   ++n_.frames;
+  if (now_ns >= c_.burst_from_ns && now_ns < c_.burst_to_ns) {
+    // Only the CRC byte changes (the last one, drivers/can/e2e.hpp): a CRC failure, never a bad value.
+    Frame bad = f;
+    bad.data[static_cast<std::size_t>(f.len - 1)] ^= 0xFFU;
+    ++n_.burst_corrupted;
+    out.push_back(bad);
+    return;
+  }
   // One draw per frame, split into the shares, so the shares are exact and independent of each other.
   const double r = u_(rng_);
   double edge = c_.drop_share;

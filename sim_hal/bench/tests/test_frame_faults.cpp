@@ -67,4 +67,40 @@ TEST(sim_bench_FrameFaults, SyncAndNmtPassUntouched) {
   EXPECT_EQ(inj.counters().frames, 0U);
 }
 
+TEST(sim_bench_FrameFaults, BurstInvertsTheCrcOfEveryProtectedFrameInItsWindowOnly) {
+  FrameFaultConfig c;
+  c.burst_from_ns = 1'000;
+  c.burst_to_ns = 2'000;
+  FrameFaultInjector inj(c);
+  std::vector<Frame> out;
+  const Frame good = status_frame();
+  const Frame hb = encode(Heartbeat{1, NodeState::kOperational, 0, 0});
+  inj.pass(good, 999, out);    // before the window
+  inj.pass(good, 1'000, out);  // its first instant
+  inj.pass(hb, 1'999, out);    // its last
+  inj.pass(good, 2'000, out);  // the window is half-open
+  ASSERT_EQ(out.size(), 4U);
+  EXPECT_TRUE(decode_status(out[0]).ok());
+  EXPECT_EQ(decode_status(out[1]).error, DecodeError::kWrongCrc);
+  EXPECT_EQ(decode_heartbeat(out[2]).error, DecodeError::kWrongCrc);
+  EXPECT_TRUE(decode_status(out[3]).ok());
+  // Only the CRC byte differs: the receiver sees a CRC failure, not a different value.
+  for (std::size_t k = 0; k + 1 < good.len; ++k) EXPECT_EQ(out[1].data[k], good.data[k]) << "byte " << k;
+  EXPECT_EQ(inj.counters().burst_corrupted, 2U);
+  EXPECT_EQ(inj.counters().corrupted, 0U);
+}
+
+TEST(sim_bench_FrameFaults, BurstLeavesSyncAndNmtAlone) {
+  FrameFaultConfig c;
+  c.burst_from_ns = 0;
+  c.burst_to_ns = 1'000;
+  FrameFaultInjector inj(c);
+  std::vector<Frame> out;
+  const Frame sync = encode(Sync{3});
+  inj.pass(sync, 10, out);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].data, sync.data);
+  EXPECT_EQ(inj.counters().burst_corrupted, 0U);
+}
+
 }  // namespace
