@@ -5,7 +5,7 @@ set_tests_properties(hil.vcan_smoke PROPERTIES TIMEOUT 300)
 # ema-controller and ema-bench-sim as separate processes over vcan0 on the feasible scenario
 # (config/hil_feasible_eq29_1d.toml); each case is one vcan-run (one UML boot) and judges its own capture
 # with hil_check.py. About 15-25 s each.
-foreach(case tracking dbc kill heartbeat faults bench_faults bad_input)
+foreach(case tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input)
   add_test(NAME hil.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.sh ${case} ${PROJECT_BINARY_DIR})
   # Natively all cases share the host's vcan0 and UDP port: one at a time.
   set_tests_properties(hil.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Host-in-the-loop tests: ema-controller and ema-bench-sim as separate processes over vcan0.
 #
-#   bash tests/hil/hil_test.sh CASE BUILD_DIR        CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | bad_input
+#   bash tests/hil/hil_test.sh CASE BUILD_DIR
+#   CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | supervisor_faults | bad_input
 #
 # Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
 # both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
@@ -36,17 +37,18 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# run_pair NAME [--kill-at S] [--down-at S] -- [bench options]: candump, the bench, then the controller
-# (the bench's nodes must be up when the controller sends NMT start). Waits for the controller, then stops
-# the bench (SIGINT: it prints its counters) and candump.
+# run_pair NAME [--kill-at S] [--down-at S] [--scenario FILE] -- [bench options]: candump, the bench, then
+# the controller (the bench's nodes must be up when the controller sends NMT start), both on FILE (default
+# the HIL scenario). Waits for the controller, then stops the bench (SIGINT: it prints its counters) and
+# candump. Outputs: WORK/NAME.{dump,ctrl.csv,ctrl.out,ctrl.rc,truth.csv,bench.out,bench.rc}.
 run_pair() {
-	local name=$1 kill_at= down_at=
+	local name=$1 kill_at= down_at= run_scenario=$scenario
 	shift
 	while [[ $# -gt 0 && $1 != -- ]]; do
 		case $1 in
 		--kill-at) kill_at=$2; shift 2 ;;
 		--down-at) down_at=$2; shift 2 ;;
-		--scenario) scenario=$2; shift 2 ;;
+		--scenario) run_scenario=$2; shift 2 ;;
 		*) echo "run_pair: unknown $1" >&2; return 2 ;;
 		esac
 	done
@@ -55,12 +57,12 @@ run_pair() {
 	local dump=$!
 	pids+=("$dump")
 	sleep 0.2
-	"$bench" --scenario "$scenario" --truth "$work/$name.truth.csv" --duration 0 "$@" \
+	"$bench" --scenario "$run_scenario" --truth "$work/$name.truth.csv" --duration 0 "$@" \
 		>"$work/$name.bench.out" 2>&1 &
 	local b=$!
 	pids+=("$b")
 	sleep 0.3
-	"$controller" --scenario "$scenario" --log "$work/$name.ctrl.csv" >"$work/$name.ctrl.out" 2>&1 &
+	"$controller" --scenario "$run_scenario" --log "$work/$name.ctrl.csv" >"$work/$name.ctrl.out" 2>&1 &
 	local c=$!
 	if [[ -n $kill_at ]]; then
 		sleep "$kill_at"
@@ -127,6 +129,22 @@ bench_faults)
 	run_pair busoff --scenario "$short" -- --bus-off 2.0:0.6
 	run_pair stale --scenario "$short" -- --position-stop 2.0
 	"${check[@]}" bench_faults "$work" "$root/config/hil_feasible_eq29_1d.toml"
+	;;
+supervisor_faults)
+	# The supervisor's position and E2E faults injected through the bench, one 3 s run each, at bench time
+	# 2.0 s (1-1.7 s into the controller's run, which starts 0.3 s after the bench and then waits for the
+	# drivers; it tracks with current flowing by then):
+	# - outside: axis 0 shifted by 0.2 m. The scenario leaves the workspace box at its default,
+	#   [-0.05, 0.05] m; twice its width carries any position inside it to at least 0.15 m, outside.
+	# - nan: NaN positions in datagrams that are otherwise valid (CRC, sequence).
+	# - e2e: the CRC of every frame the nodes send corrupted for 0.5 s, longer than the heartbeat timeout
+	#   (3 x 0.1 s): the heartbeat fault comes as well, and the E2E fault must come first.
+	short=$(variant short $'[can]\nrun_duration_s = 3')
+	at=2.0 shift_m=0.2 burst_s=0.5
+	run_pair outside --scenario "$short" -- --position-offset "$at:$shift_m"
+	run_pair nan --scenario "$short" -- --position-nan "$at"
+	run_pair e2e --scenario "$short" -- --tx-corrupt-burst "$at:$burst_s"
+	"${check[@]}" supervisor_faults "$work" "$short" "$at" "$shift_m" "$burst_s"
 	;;
 bad_input)
 	# An interface that does not exist: a clear error naming it, non-zero exit, nothing sent.
