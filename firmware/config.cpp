@@ -216,6 +216,10 @@ void read_sim(Section s, ControllerConfig& c) {
     m.faults.emergency_after_s = ft->number_or("emergency_after_s", INFINITY, Range::at_least(0.0));
     m.faults.bus_off_after_s = ft->number_or("bus_off_after_s", INFINITY, Range::at_least(0.0));
     m.joystick_disconnect_after_s = ft->number_or("joystick_disconnect_after_s", 1e300, Range::at_least(0.0));
+    m.estimate_non_finite_after_s = ft->number_or("estimate_non_finite_after_s", INFINITY, Range::at_least(0.0));
+    m.sensor.non_finite_after_s = ft->number_or("position_non_finite_after_s", INFINITY, Range::at_least(0.0));
+    m.faults.e2e_rejections_per_s = ft->number_or("e2e_rejections_per_s", 0.0, Range{0.0, 1e5, false, false});
+    m.faults.e2e_rejections_after_s = ft->number_or("e2e_rejections_after_s", 0.0, Range::at_least(0.0));
     ft->finish();
   }
   s.finish();

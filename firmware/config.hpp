@@ -42,6 +42,8 @@ struct SimulationConfig {
   std::vector<sim::JoystickKeyframe> joystick;
   sim::SimDriverFaults faults;
   double joystick_disconnect_after_s = 1e300;  ///< fault injection: the joystick goes silent
+  /// [s] fault injection: from then on the estimator's velocity is NaN while it reports itself healthy
+  double estimate_non_finite_after_s = std::numeric_limits<double>::infinity();
   double actuation_error = 0.0;  ///< [1] relative error of the bench's true matrix vs. the calibrated one
 };
 

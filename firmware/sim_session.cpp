@@ -3,6 +3,7 @@
 #include "control/control_stack.hpp"
 #include "firmware/controller_loop.hpp"
 #include "firmware/wiring.hpp"
+#include "sim_hal/faulty_estimator.hpp"
 #include "sim_hal/scripted_joystick.hpp"
 #include "sim_hal/sim_coil_drivers.hpp"
 #include "sim_hal/sim_plant.hpp"
@@ -12,6 +13,7 @@
 
 #include <cmath>
 #include <memory>
+#include <utility>
 
 namespace ema::firmware {
 namespace {
@@ -38,11 +40,7 @@ class SimTelemetry final : public hal::TelemetrySink {
   SimSample sample_;
 };
 
-}  // namespace
-
-RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& on_cycle) {
-  const std::int64_t period_ns = loop_period_ns(cfg);
-
+sim::SimPlantConfig plant_config(const ControllerConfig& cfg) {
   sim::SimPlantConfig pc;
   pc.plant = cfg.plant;
   pc.axes = cfg.axes;
@@ -52,46 +50,86 @@ RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& o
   pc.coil_time_constant_s = cfg.sim.coil_time_constant_s;
   pc.substep_s = cfg.sim.substep_s;
   pc.initial_position_m = cfg.sim.initial_position_m;
-  sim::SimPlant plant(pc);
+  return pc;
+}
 
-  sim::VirtualClock clock;
-  sim::SimPositionSensor sensor(cfg.sim.sensor);
-  sim::ScriptedJoystick joystick(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(),
-                                 cfg.sim.joystick_disconnect_after_s);
-  sim::SimCoilDrivers drivers(plant, static_cast<int>(cfg.actuation.cols()), cfg.sim.faults);
-  hal::Watchdog watchdog;
-
-  std::unique_ptr<control::StateEstimator> estimator;
+std::unique_ptr<control::StateEstimator> make_estimator(const ControllerConfig& cfg, const sim::SimPlant& plant) {
   if (cfg.estimator == EstimatorKind::kTruth)
-    estimator = std::make_unique<sim::TruthEstimator>(plant, cfg.flow_knowledge == FlowKnowledge::kKnown);
-  else
-    estimator = make_measurement_estimator(cfg);
+    return std::make_unique<sim::TruthEstimator>(plant, cfg.flow_knowledge == FlowKnowledge::kKnown);
+  return make_measurement_estimator(cfg);
+}
 
-  control::ControlStack stack(make_stack_config(cfg));
-  control::ReferenceShaper shaper(cfg.shaper, cfg.axes, cfg.period_s());
+}  // namespace
 
-  SummaryAccumulator summary(cfg.max_relative_speed_mps);
-  SimTelemetry telemetry(plant, summary, on_cycle);
-  ControllerLoop loop(make_loop_config(cfg), LoopPorts{clock, sensor, joystick, drivers, drivers, telemetry, watchdog},
-                      *estimator, stack, shaper);
+/// Everything the session owns, in construction order: each part is built from the ones above it.
+struct SimSession::Parts {
+  Parts(const ControllerConfig& cfg, SimCycleObserver on_cycle)
+      : observer(std::move(on_cycle)),
+        period_ns(loop_period_ns(cfg)),
+        plant(plant_config(cfg)),
+        sensor(cfg.sim.sensor),
+        joystick(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(), cfg.sim.joystick_disconnect_after_s),
+        drivers(plant, static_cast<int>(cfg.actuation.cols()), cfg.sim.faults),
+        estimator(make_estimator(cfg, plant)),
+        faulty_estimator(*estimator, cfg.sim.estimate_non_finite_after_s),
+        stack(make_stack_config(cfg)),
+        shaper(cfg.shaper, cfg.axes, cfg.period_s()),
+        summary(cfg.max_relative_speed_mps),
+        telemetry(plant, summary, observer),
+        loop(make_loop_config(cfg), LoopPorts{clock, sensor, joystick, drivers, drivers, telemetry, watchdog},
+             faulty_estimator, stack, shaper),
+        frame_ns(sensor.period_ns()) {}
 
-  const auto cycles = static_cast<std::int64_t>(std::llround(cfg.sim.duration_s * cfg.rate_hz));
-  const std::int64_t frame_ns = sensor.period_ns();
-  std::int64_t next_frame_ns = 0;
-  for (std::int64_t k = 0; k <= cycles; ++k) {
-    const std::int64_t t = k * period_ns;
-    // The tracker images the robot at its own frame instants, between the loop's cycles.
-    while (next_frame_ns <= t) {
-      plant.advance_to(next_frame_ns);
-      sensor.capture(next_frame_ns, plant.position_m());
-      next_frame_ns += frame_ns;
-    }
-    plant.advance_to(t);
-    sensor.set_now(t);
-    clock.set_ns(t);
-    loop.cycle();
+  SimCycleObserver observer;
+  std::int64_t period_ns;
+  sim::SimPlant plant;
+  sim::VirtualClock clock;
+  sim::SimPositionSensor sensor;
+  sim::ScriptedJoystick joystick;
+  sim::SimCoilDrivers drivers;
+  hal::Watchdog watchdog;
+  std::unique_ptr<control::StateEstimator> estimator;
+  sim::FaultyEstimator faulty_estimator;  ///< what the loop sees: the estimator with its injected faults
+  control::ControlStack stack;
+  control::ReferenceShaper shaper;
+  SummaryAccumulator summary;
+  SimTelemetry telemetry;
+  ControllerLoop loop;
+  std::int64_t frame_ns;           ///< [ns] tracker frame period
+  std::int64_t next_frame_ns = 0;  ///< [ns] the tracker's next frame instant
+  std::int64_t cycle = 0;          ///< cycles run so far
+};
+
+SimSession::SimSession(const ControllerConfig& cfg, SimCycleObserver on_cycle)
+    : parts_(std::make_unique<Parts>(cfg, std::move(on_cycle))) {}
+
+SimSession::~SimSession() = default;
+
+void SimSession::step() {
+  Parts& b = *parts_;
+  const std::int64_t t = b.cycle * b.period_ns;
+  // The tracker images the robot at its own frame instants, between the loop's cycles.
+  while (b.next_frame_ns <= t) {
+    b.plant.advance_to(b.next_frame_ns);
+    b.sensor.capture(b.next_frame_ns, b.plant.position_m());
+    b.next_frame_ns += b.frame_ns;
   }
-  return summary.finish();
+  b.plant.advance_to(t);
+  b.sensor.set_now(t);
+  b.clock.set_ns(t);
+  b.loop.cycle();
+  ++b.cycle;
+}
+
+ControllerLoop& SimSession::loop() { return parts_->loop; }
+
+RunSummary SimSession::summary() const { return parts_->summary.finish(); }
+
+RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& on_cycle) {
+  SimSession session(cfg, on_cycle);
+  const auto cycles = static_cast<std::int64_t>(std::llround(cfg.sim.duration_s * cfg.rate_hz));
+  for (std::int64_t k = 0; k <= cycles; ++k) session.step();
+  return session.summary();
 }
 
 }  // namespace ema::firmware

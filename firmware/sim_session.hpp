@@ -2,10 +2,13 @@
 #pragma once
 
 #include "firmware/config.hpp"
+#include "firmware/controller_loop.hpp"
 #include "firmware/run_summary.hpp"
 #include "hal/telemetry.hpp"
 
+#include <cstdint>
 #include <functional>
+#include <memory>
 
 namespace ema::firmware {
 
@@ -18,6 +21,33 @@ struct SimSample {
 };
 
 using SimCycleObserver = std::function<void(const SimSample&)>;
+
+/// The simulated bench (plant, tracker, joystick script, coil drivers, estimator with its injected faults)
+/// and the loop wired to it. Each step() advances the bench by one loop period of virtual time and runs one
+/// cycle of the loop there, so whoever calls step() sets the pace: run_simulation() as fast as the CPU
+/// allows, or a fixed-rate runner in real time.
+class SimSession {
+ public:
+  /// Builds everything cfg names; on_cycle (copied) sees every cycle. Start-up only: allocates.
+  explicit SimSession(const ControllerConfig& cfg, SimCycleObserver on_cycle = {});
+  ~SimSession();
+  SimSession(const SimSession&) = delete;
+  SimSession& operator=(const SimSession&) = delete;
+
+  /// The tracker images the robot up to the next cycle instant (one period after the previous one, the
+  /// first at t = 0), the plant is integrated to it, and the loop runs its cycle. Called every cycle, from
+  /// the real-time thread when a runner drives the session; must not block or allocate.
+  void step();
+
+  /// The loop, for what a runner's wiring forwards to it (overrun reports, shutdown requests).
+  ControllerLoop& loop();
+  /// The summary of the cycles run so far.
+  RunSummary summary() const;
+
+ private:
+  struct Parts;
+  std::unique_ptr<Parts> parts_;
+};
 
 /// Runs the configured scenario for sim.duration_s and returns its summary; on_cycle sees every cycle.
 RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& on_cycle = {});

@@ -1,10 +1,13 @@
 // The coil driver amplifiers in simulation, in process: setpoints reach the simulated coils directly.
-// Faults can be injected: a node whose heartbeat stops, a node in emergency, bus-off.
+// Faults can be injected: a node whose heartbeat stops, a node in emergency, bus-off, a stream of frames
+// failing their end-to-end check.
 #pragma once
 
 #include "hal/coil_bus.hpp"
 #include "sim_hal/sim_plant.hpp"
 
+#include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace ema::sim {
@@ -13,12 +16,19 @@ struct SimDriverFaults {
   double heartbeat_stop_after_s = std::numeric_limits<double>::infinity();  ///< node 0 goes silent
   double emergency_after_s = std::numeric_limits<double>::infinity();       ///< node 0 over-temperature
   double bus_off_after_s = std::numeric_limits<double>::infinity();
+  /// [1/s] received frames failing their end-to-end check (CRC, alive counter), evenly spaced, from
+  /// e2e_rejections_after_s on; 0 = none
+  double e2e_rejections_per_s = 0.0;
+  double e2e_rejections_after_s = 0.0;  ///< [s]
 };
 
 class SimCoilDrivers final : public hal::CoilOutput, public hal::DriverMonitor {
  public:
   SimCoilDrivers(SimPlant& plant, int nodes, const SimDriverFaults& faults)
       : plant_(plant), faults_(faults) {
+    // In integer nanoseconds, so that a whole number of rejections per cycle is counted exactly.
+    if (faults_.e2e_rejections_per_s > 0.0 && std::isfinite(faults_.e2e_rejections_after_s))
+      e2e_from_ns_ = std::llround(faults_.e2e_rejections_after_s * 1e9);
     report_.node_count = nodes;
     for (int i = 0; i < nodes; ++i) report_.nodes[static_cast<unsigned>(i)].node_id = static_cast<std::uint8_t>(i + 1);
     zero_ = control::CoilVector::Zero(plant.config().actuation.cols());
@@ -47,6 +57,10 @@ class SimCoilDrivers final : public hal::CoilOutput, public hal::DriverMonitor {
       if (i == 0 && t_s >= faults_.emergency_after_s) n.emergency = true;
     }
     report_.bus_off = t_s >= faults_.bus_off_after_s;
+    if (now_ns >= e2e_from_ns_) {
+      const double elapsed_ns = static_cast<double>(now_ns - e2e_from_ns_);
+      report_.e2e_rejected = static_cast<std::uint64_t>(std::floor(elapsed_ns * faults_.e2e_rejections_per_s / 1e9));
+    }
     return report_;
   }
 
@@ -55,6 +69,8 @@ class SimCoilDrivers final : public hal::CoilOutput, public hal::DriverMonitor {
   SimDriverFaults faults_;
   hal::DriverReport report_;
   control::CoilVector zero_;
+  /// [ns] start of the injected end-to-end rejections; never when none are injected
+  std::int64_t e2e_from_ns_ = std::numeric_limits<std::int64_t>::max();
 };
 
 }  // namespace ema::sim

@@ -17,6 +17,9 @@ void SimPositionSensor::capture(std::int64_t t_ns, const control::AxisVector& tr
     const double n = c_.noise_sigma_m > 0.0 ? c_.noise_sigma_m * noise_(rng_) : 0.0;
     m.position_m[k] = p[k] + (frozen_ ? 0.0 : n);
   }
+  // A tracker whose image processing has failed: the frame still arrives on time, its position is NaN.
+  if (t_s >= c_.non_finite_after_s)
+    for (int k = 0; k < c_.axes; ++k) m.position_m[k] = std::numeric_limits<double>::quiet_NaN();
   if (tail_ - head_ == kCapacity) ++head_;  // overwrite the oldest undelivered frame
   ring_[tail_ % kCapacity] = {t_ns + static_cast<std::int64_t>(c_.latency_s * control::kNsPerS + 0.5), m};
   ++tail_;

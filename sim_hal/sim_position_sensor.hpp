@@ -1,6 +1,6 @@
 // The imaging/tracking computer in simulation: samples the true position at its frame rate, adds seeded
-// Gaussian noise, and delivers each measurement after its latency. Faults: stop (stale stream) and freeze
-// (same position, fresh timestamps).
+// Gaussian noise, and delivers each measurement after its latency. Faults: stop (stale stream), freeze
+// (same position, fresh timestamps) and non-finite (NaN positions, fresh timestamps).
 #pragma once
 
 #include "control/types.hpp"
@@ -21,6 +21,7 @@ struct SimSensorConfig {
   std::uint64_t seed = 1;
   double stop_after_s = std::numeric_limits<double>::infinity();    ///< fault: no frames after this
   double freeze_after_s = std::numeric_limits<double>::infinity();  ///< fault: position frozen after this
+  double non_finite_after_s = std::numeric_limits<double>::infinity();  ///< fault: frames imaged from then on are NaN
 };
 
 class SimPositionSensor final : public hal::PositionSource {

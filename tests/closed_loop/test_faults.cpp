@@ -1,10 +1,16 @@
 // Every fault source injected through the simulated HAL: detected within its detection time, zero current
-// commanded in the same cycle (within the 2-cycle budget), latched.
+// commanded in the same cycle (within the 2-cycle budget), latched. Loop overruns need real time: they are
+// in test_overrun.cpp.
 #include "closed_loop/sim_fixture.hpp"
 
 #include "firmware/supervisor.hpp"
+#include "firmware/wiring.hpp"
+#include "sim_hal/sim_coil_drivers.hpp"
+#include "sim_hal/sim_plant.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace ema::testing {
 namespace {
@@ -103,6 +109,96 @@ TEST(Faults, PositionOutsideTheWorkspaceLatches) {
   ASSERT_NE(f, nullptr);
   EXPECT_GT(f->record.t_ns, 1'000'000'000);
   EXPECT_LT(f->record.t_ns, 3'000'000'000);
+  expect_safe_from(r, f);
+}
+
+TEST(Faults, NonFiniteControlOutputZeroesCurrentAtOnceAndLatchesNextCycle) {
+  // The estimator blows up numerically at 5 s (NaN velocity) and still reports itself healthy, so only
+  // the law's guard can catch it: the NaN request is refused in the cycle that computes it and the fault
+  // latches in the supervisor's next step, one loop period later.
+  firmware::ControllerConfig cfg = base();
+  cfg.sim.estimate_non_finite_after_s = 5.0;
+  const SimRun r = run(cfg);
+  const std::int64_t period_ns = firmware::loop_period_ns(cfg);
+  for (const auto& s : r.samples) ASSERT_TRUE(s.record.current_a.allFinite()) << s.record.t_ns;
+  const firmware::SimSample* at = nullptr;
+  for (const auto& s : r.samples)
+    if (s.record.t_ns >= kInjectNs) { at = &s; break; }
+  ASSERT_NE(at, nullptr);
+  ASSERT_EQ(at->record.t_ns, kInjectNs);
+  ASSERT_EQ(static_cast<SupervisorState>((at - 1)->record.state), SupervisorState::kTracking);  // was driving
+  EXPECT_EQ(at->record.current_a.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(at->record.u_tpm.norm(), 0.0);
+  const auto* f = first_with(r, firmware::kFaultNonFiniteOutput);
+  ASSERT_NE(f, nullptr);
+  EXPECT_GE(f->record.t_ns, kInjectNs);
+  EXPECT_LE(f->record.t_ns, kInjectNs + period_ns);
+  EXPECT_EQ(r.summary.fault_flags & firmware::kFaultEstimator, 0u);  // the estimator never admitted it
+  expect_safe_from(r, f);
+}
+
+TEST(Faults, NonFinitePositionLatchesWhenTheFirstNaNFrameArrives) {
+  firmware::ControllerConfig cfg = base();
+  cfg.sim.sensor.non_finite_after_s = 5.0;
+  const SimRun r = run(cfg);
+  // The first frame imaged at or after 5 s (frames every 1 / rate_hz from t = 0: 10 ms at 100 Hz, so the
+  // one at 5.000 s) arrives one latency later (10 ms) and is polled by the first cycle at or after its
+  // arrival (1 ms grid): 5.010 s. The finite frame before it (4.990 s) arrives at 5.000 s.
+  const std::int64_t period_ns = firmware::loop_period_ns(cfg);
+  const std::int64_t frame_ns = std::llround(1e9 / cfg.sim.sensor.rate_hz);
+  const std::int64_t first_nan_frame_ns = (kInjectNs + frame_ns - 1) / frame_ns * frame_ns;
+  const std::int64_t arrival_ns = first_nan_frame_ns + std::llround(cfg.sim.sensor.latency_s * 1e9);
+  const std::int64_t detect_ns = (arrival_ns + period_ns - 1) / period_ns * period_ns;
+  const auto* f = first_with(r, firmware::kFaultPositionNonFinite);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->record.t_ns, detect_ns);
+  // Detected from the measurement itself, before the estimator starves or the stream goes stale. (The
+  // loop's workspace check also fails on NaN, so the outside-workspace bit may accompany it.)
+  EXPECT_EQ(f->record.fault_flags & ~(firmware::kFaultPositionNonFinite | firmware::kFaultPositionOutside), 0u);
+  for (const auto& s : r.samples) {
+    if (s.record.t_ns >= detect_ns) break;
+    ASSERT_EQ(s.record.fault_flags, 0u) << s.record.t_ns;
+  }
+  expect_safe_from(r, f);
+}
+
+TEST(Faults, EndToEndRejectionsBelowTheLeakRateNeverFault) {
+  // The bucket drains e2e_fault_count per e2e_window_s (10 per 1 s). A steady 9 rejections/s from t = 0
+  // comes 1/9 s apart, longer than the 0.1 s one rejection takes to drain: the bucket never holds more
+  // than 1, far from more than 10.
+  firmware::ControllerConfig cfg = base();
+  const double leak_per_s = cfg.supervisor.e2e_fault_count / cfg.supervisor.e2e_window_s;
+  cfg.sim.faults.e2e_rejections_per_s = 0.9 * leak_per_s;
+  const SimRun r = run(cfg);
+  EXPECT_EQ(r.summary.fault_flags, 0u);
+  // Not vacuous: the drivers did report the stream, floor(9/s x 6 s) = 54 rejections by the end.
+  sim::SimPlantConfig pc;
+  pc.actuation = cfg.actuation;
+  sim::SimPlant plant(pc);
+  sim::SimCoilDrivers drivers(plant, static_cast<int>(cfg.actuation.cols()), cfg.sim.faults);
+  const auto end_ns = static_cast<std::int64_t>(std::llround(cfg.sim.duration_s * 1e9));
+  EXPECT_EQ(drivers.poll(end_ns).e2e_rejected,
+            static_cast<std::uint64_t>(std::floor(cfg.sim.faults.e2e_rejections_per_s * cfg.sim.duration_s)));
+}
+
+TEST(Faults, EndToEndBurstFaultsAtTheCycleTheBucketOverflows) {
+  // One rejection per cycle from 5 s on. Per cycle the bucket leaks L = count x period / window
+  // = 10 x 1 ms / 1 s = 0.01 and takes f = 1: empty before, it holds b_n = f + (n - 1)(f - L) at the n-th
+  // cycle after 5 s (n >= 1), which first exceeds count = 10 at n = floor((count - f) / (f - L)) + 2
+  // = floor(9 / 0.99) + 2 = 11 (b_10 = 9.91, b_11 = 10.9): the fault is at 5.011 s.
+  firmware::ControllerConfig cfg = base();
+  cfg.sim.faults.e2e_rejections_per_s = cfg.rate_hz;
+  cfg.sim.faults.e2e_rejections_after_s = 5.0;
+  const SimRun r = run(cfg);
+  const std::int64_t period_ns = firmware::loop_period_ns(cfg);
+  const double count = cfg.supervisor.e2e_fault_count;
+  const double f_per_cycle = cfg.sim.faults.e2e_rejections_per_s / cfg.rate_hz;
+  const double leak_per_cycle = count * cfg.period_s() / cfg.supervisor.e2e_window_s;
+  const auto n = static_cast<std::int64_t>(std::floor((count - f_per_cycle) / (f_per_cycle - leak_per_cycle))) + 2;
+  const auto* f = first_with(r, firmware::kFaultE2e);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->record.t_ns, kInjectNs + n * period_ns);
+  EXPECT_EQ(f->record.fault_flags, firmware::kFaultE2e);
   expect_safe_from(r, f);
 }
 

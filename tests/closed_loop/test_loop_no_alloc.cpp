@@ -42,6 +42,19 @@ TEST(LoopNoAlloc, TheFaultPathAllocatesNothing) {
   EXPECT_GT(cycles, 2000u);
 }
 
+TEST(LoopNoAlloc, TheInjectedFaultPathsAllocateNothing) {
+  // A stream of end-to-end rejections below the leak, then the estimator's NaN velocity (refused by the
+  // law's guard, latched), then NaN positions from the tracker while in the fault state.
+  firmware::ControllerConfig cfg = shipped("feasible_eq29_1d.toml");
+  cfg.sim.duration_s = 3.0;
+  cfg.sim.faults.e2e_rejections_per_s = 5.0;
+  cfg.sim.estimate_non_finite_after_s = 1.5;
+  cfg.sim.sensor.non_finite_after_s = 2.0;
+  std::uint64_t cycles = 0;
+  EXPECT_EQ(allocations_during_cycles(cfg, &cycles), 0);
+  EXPECT_GT(cycles, 2000u);
+}
+
 TEST(LoopNoAlloc, TheCounterSeesAnAllocationInACycle) {
   // Not vacuous: an observer that allocates once per cycle is seen.
   firmware::ControllerConfig cfg = shipped("feasible_eq29_1d.toml");
