@@ -43,6 +43,9 @@ struct DriverNodeStatus {
   bool heartbeat_ok = false;       ///< a heartbeat arrived within the consumer timeout
   bool emergency = false;          ///< an emergency message arrived and was not cleared
   std::uint8_t state = 0;          ///< node state the driver reports (protocol-defined)
+  /// The node applies setpoints. CAN: its heartbeat says NMT operational since the controller last started
+  /// or reset it; a driver without such states is operational while alive.
+  bool operational = true;
   std::uint16_t error_flags = 0;   ///< error flags the driver reports (protocol-defined)
   std::uint16_t emergency_code = 0;  ///< error code of the last emergency message
   std::int64_t last_heartbeat_ns = 0;  ///< [ns] arrival time of the newest heartbeat
@@ -59,12 +62,13 @@ struct DriverReport {
   std::uint64_t e2e_rejected = 0;    ///< received frames failing their end-to-end check
   std::uint64_t rx_unknown = 0;      ///< received frames with an unexpected identifier or length
 
-  /// True when every configured node is alive, none reports an emergency and the bus is usable.
+  /// True when every configured node is alive and operational, none reports an emergency and the bus is
+  /// usable: what arming needs.
   bool all_healthy() const {
     if (bus_off || interface_down) return false;
     for (int i = 0; i < node_count; ++i) {
-      if (!nodes[static_cast<unsigned>(i)].heartbeat_ok || nodes[static_cast<unsigned>(i)].emergency)
-        return false;
+      const DriverNodeStatus& n = nodes[static_cast<unsigned>(i)];
+      if (!n.heartbeat_ok || !n.operational || n.emergency) return false;
     }
     return true;
   }

@@ -141,6 +141,10 @@ const hal::DriverReport& DriverSupervisor::update(std::int64_t now_ns) {
     const auto u = static_cast<std::size_t>(i);
     hal::DriverNodeStatus& s = report_.nodes[u];
     s.heartbeat_ok = nodes_[u].seen && now_ns - s.last_heartbeat_ns <= heartbeat_timeout_ns_;
+    // Started or reset by the controller: operational again only once its heartbeat says so (a heartbeat
+    // from before an NMT reset still says operational).
+    s.operational = s.heartbeat_ok && !nodes_[u].start_pending &&
+                    s.state == static_cast<std::uint8_t>(NodeState::kOperational);
   }
   return report_;
 }

@@ -173,6 +173,30 @@ TEST(drivers_DriverSupervisor, NodeStillPreOperationalAfterStartIsStartedAgainUn
   EXPECT_EQ(sup.take_nodes_to_start(), 0U);
 }
 
+TEST(drivers_DriverSupervisor, ArmingNeedsEveryNodeOperationalSinceItsStartOrReset) {
+  // Heartbeats within the timeout are not enough: a node that does not apply setpoints (pre-operational,
+  // or not yet rebooted after an NMT reset) must keep the link from reading healthy.
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(heartbeat(3, 0, NodeState::kPreOperational), 0);
+  sup.on_frame(heartbeat(4, 0), 0);
+  EXPECT_FALSE(sup.update(1).nodes[0].operational);
+  EXPECT_TRUE(sup.update(1).nodes[1].operational);
+  EXPECT_FALSE(sup.update(1).all_healthy());
+  sup.on_frame(heartbeat(3, 1), 2);
+  EXPECT_TRUE(sup.update(3).all_healthy());
+  // The operator's reset restarts every node: the heartbeats from before it still say operational, but
+  // the link is not healthy until each node has said so again.
+  sup.expect_restart();
+  sup.expect_start();
+  EXPECT_FALSE(sup.update(4).all_healthy());
+  sup.on_frame(heartbeat(3, 0, NodeState::kBootUp), 5);
+  sup.on_frame(heartbeat(4, 0, NodeState::kBootUp), 5);
+  sup.on_frame(heartbeat(3, 1), 6);
+  EXPECT_FALSE(sup.update(7).all_healthy());
+  sup.on_frame(heartbeat(4, 1), 8);
+  EXPECT_TRUE(sup.update(9).all_healthy());
+}
+
 TEST(drivers_DriverSupervisor, SafeStateEndsStartUp) {
   DriverSupervisor sup(two_nodes());
   sup.expect_start();

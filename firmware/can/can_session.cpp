@@ -259,12 +259,16 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const std::int64_t wait_ns = static_cast<std::int64_t>(cfg.can.driver_wait_s * 1e9);
   int status = 0;
   bool drivers_missing = false;
+  bool started = false;  ///< the drivers all answered once (the start-up limit no longer applies)
   // One cycle of the fixed-rate runner: the loop, the run's own end, and the start-up limit on drivers
-  // that never answer (a clear error, not an endless wait). Runs on the real-time thread.
+  // that never answer (a clear error, not an endless wait). After an operator reset the loop waits for
+  // the restarted drivers again, with zero current, for as long as they take. Runs on the real-time thread.
   auto step = [&]() {
     loop.cycle();
     if (end_ns >= 0 && clock.now_ns() >= end_ns) g_stop.store(true);
-    if (loop.state() == SupervisorState::kWaitingForDrivers && clock.now_ns() > wait_ns) {
+    const SupervisorState st = loop.state();
+    if (st != SupervisorState::kBoot && st != SupervisorState::kWaitingForDrivers) started = true;
+    if (!started && st == SupervisorState::kWaitingForDrivers && clock.now_ns() > wait_ns) {
       drivers_missing = true;
       g_stop.store(true);
     }
