@@ -8,8 +8,10 @@
 # records (the evdev read path without uinput). The operator: deadman down (idle -> tracking, bumpless),
 # stick deflected for 1 s then centred (the reference moves, then stops), deadman up (hold), down again
 # (tracking), the device goes away (end of stream: hold, not a fault); then SIGINT (shutdown: zero
-# current, NMT stop, log flushed, exit 0). tests/hil/hil_states_check.py judges the capture, the log and
-# the summaries. Re-runs itself through scripts/vcan-run like hil_test.sh.
+# current, NMT stop, log flushed, exit 0). A second run faults (the bench falls silent) and checks the
+# operator reset: refused with the deadman held, accepted released, the drivers restarted, armed again.
+# tests/hil/hil_states_check.py judges the captures, the logs and the summaries. Re-runs itself through
+# scripts/vcan-run like hil_test.sh.
 set -u -o pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)
@@ -38,13 +40,20 @@ cleanup() {
 trap cleanup EXIT
 
 # The HIL scenario with the operator on the FIFO: 1 axis on ABS_X, raw 0..1023 centred at 512 (a FIFO
-# has no EVIOCGABS, so the calibration is configured), deadman BTN_TRIGGER (288); no run time limit.
+# has no EVIOCGABS, so the calibration is configured), deadman BTN_TRIGGER (288), reset BTN_THUMB (289);
+# no run time limit: the operator ends the run with SIGINT. The drivers' setpoint watchdog is 40 cycles
+# (200 ms) instead of the HIL file's 10, and the heartbeat timeout 5 periods (500 ms) instead of 3: these
+# runs are about the operator's states over 9 s each, and a process descheduled for 100-300 ms by a
+# loaded host (seen in User-Mode Linux) would otherwise trip them; hil.kill, hil.heartbeat and
+# hil.bench_faults test those limits themselves.
 mkfifo "$work/js.fifo"
 scenario=$work/states.toml
 cat >"$scenario" <<EOF
 include = "$root/config/hil_feasible_eq29_1d.toml"
 [can]
 run_duration_s = 0
+watchdog_cycles = 40
+heartbeat_timeout_factor = 5
 [joystick]
 source = "evdev"
 device = "$work/js.fifo"
@@ -58,17 +67,51 @@ center = 512
 dead_zone = 0.05
 EOF
 
-candump -L -r 8388608 vcan0 >"$work/states.dump" 2>/dev/null &
-dump=$!
-pids+=("$dump")
-sleep 0.2
-"$bench" --scenario "$scenario" --truth "$work/states.truth.csv" --duration 0 >"$work/states.bench.out" 2>&1 &
-b=$!
-pids+=("$b")
-sleep 0.3
-# Player time: the controller starts once the player holds the FIFO and is idle well before the deadman
-# at 1.5 s.
-"$py" "$here/joystick_player.py" "$work/js.fifo" "$work/states.player.log" \
+# run_operator NAME "BENCH OPTIONS" STEP...: candump; the player (joystick_player.py STEPs, the last of
+# which signals the controller), which holds the FIFO open and waits; the bench; the controller, whose
+# start is the player's time 0 (so the operator's steps and the bench's fault times, bench time = player
+# time + about 0.3 s, land where the script says whatever the start-up delays). Waits for the
+# controller, then stops the bench (SIGINT: it prints its counters) and candump.
+run_operator() {
+	local name=$1 bench_opts=$2
+	shift 2
+	candump -L -r 8388608 vcan0 >"$work/$name.dump" 2>/dev/null &
+	local dump=$!
+	pids+=("$dump")
+	"$py" "$here/joystick_player.py" "$work/js.fifo" "$work/$name.player.log" --wait-for "$work/$name.ctrl.pid" \
+		"$@" >"$work/$name.player.out" 2>&1 &
+	local player=$!
+	pids+=("$player")
+	# The controller must open the FIFO after the player holds it open: a FIFO without a writer reads as
+	# end of stream, which the driver takes for an unplugged device (latched).
+	for _ in $(seq 200); do [[ -s $work/$name.player.log ]] && break; sleep 0.05; done
+	# shellcheck disable=SC2086
+	"$bench" --scenario "$scenario" --truth "$work/$name.truth.csv" --duration 0 $bench_opts \
+		>"$work/$name.bench.out" 2>&1 &
+	local b=$!
+	pids+=("$b")
+	sleep 0.3
+	"$controller" --scenario "$scenario" --log "$work/$name.ctrl.csv" >"$work/$name.ctrl.out" 2>&1 &
+	local c=$!
+	pids+=("$c")
+	echo "$c" >"$work/$name.ctrl.pid.tmp" && mv "$work/$name.ctrl.pid.tmp" "$work/$name.ctrl.pid"
+	wait "$c"
+	echo "exit $?" >"$work/$name.ctrl.rc"
+	wait "$player"
+	echo "exit $?" >"$work/$name.player.rc"
+	sleep 0.2
+	kill -INT "$b"
+	wait "$b"
+	echo "exit $?" >"$work/$name.bench.rc"
+	kill "$dump" 2>/dev/null
+	wait "$dump" 2>/dev/null
+	pids=()
+}
+
+status=0
+# 1. The sequence (player time = the controller's; it is idle well before 1.5 s): arm, stick 1 s,
+#    centre, release (hold), arm again, device gone (hold), SIGINT.
+run_operator states "" \
 	0=ABS:0:512,KEY:288:0 \
 	1.5=KEY:288:1 \
 	2.0=ABS:0:768 \
@@ -76,30 +119,21 @@ sleep 0.3
 	3.5=KEY:288:0 \
 	4.5=KEY:288:1 \
 	5.0=close \
-	>"$work/states.player.out" 2>&1 &
-player=$!
-pids+=("$player")
-# The controller must open the FIFO after the player holds it open: a FIFO without a writer reads as end
-# of stream, which the driver takes for an unplugged device (latched).
-for _ in $(seq 100); do [[ -s $work/states.player.log ]] && break; sleep 0.05; done
-"$controller" --scenario "$scenario" --log "$work/states.ctrl.csv" >"$work/states.ctrl.out" 2>&1 &
-c=$!
-pids+=("$c")
-wait "$player"
-echo "exit $?" >"$work/states.player.rc"
-sleep 1.0  # held after the joystick loss
-# CLOCK_REALTIME just before and just after the signal (bash builtins, no fork between them).
-before=$EPOCHREALTIME
-kill -INT "$c"
-after=$EPOCHREALTIME
-echo "${before/./} ${after/./}" >"$work/states.sigint"  # microseconds
-wait "$c"
-echo "exit $?" >"$work/states.ctrl.rc"
-sleep 0.2
-kill -INT "$b"
-wait "$b"
-echo "exit $?" >"$work/states.bench.rc"
-kill "$dump" 2>/dev/null
-wait "$dump" 2>/dev/null
-pids=()
-"$py" "$here/hil_states_check.py" "$work" "$scenario"
+	6.0=sigint:"$work/states.ctrl.pid"
+"$py" "$here/hil_states_check.py" sequence "$work" "$scenario" || status=1
+
+# 2. Fault and operator reset: the bench falls silent for 0.8 s from its 4.0 s (about 3.7 s player time),
+#    so the drivers' heartbeats are lost: fault. A reset with the deadman held is refused; with it
+#    released the reset restarts the drivers (NMT reset) and the operator arms again.
+run_operator reset "--bus-off 4.0:0.8" \
+	0=ABS:0:512,KEY:288:0 \
+	1.5=KEY:288:1 \
+	5.0=KEY:289:1 \
+	5.1=KEY:289:0 \
+	5.5=KEY:288:0 \
+	6.0=KEY:289:1 \
+	6.1=KEY:289:0 \
+	7.5=KEY:288:1 \
+	8.5=sigint:"$work/reset.ctrl.pid"
+"$py" "$here/hil_states_check.py" reset "$work" "$scenario" || status=1
+exit $status

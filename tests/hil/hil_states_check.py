@@ -1,13 +1,15 @@
 #!/usr/bin/python3
-"""Judges tests/hil/hil_states.sh: the supervisor's state sequence driven by the evdev operator.
+"""Judges tests/hil/hil_states.sh: the supervisor's states driven by the evdev operator.
 
-  hil_states_check.py WORK SCENARIO
+  hil_states_check.py sequence WORK SCENARIO    the run "states": arm, stick, hold, arm, device gone, SIGINT
+  hil_states_check.py reset    WORK SCENARIO    the run "reset": fault, refused and accepted reset, re-arm
 
-WORK holds states.dump (candump -L, CLOCK_REALTIME), states.ctrl.csv / .out / .rc (the controller's log,
-summary, exit status), states.player.log (CLOCK_REALTIME instant of each operator step), states.sigint
-and states.bench.out. Every instant is put on the loop's time axis with the controller's epoch on
-CLOCK_REALTIME (its summary's "loop epoch" line). Bounds come from the scenario's numbers and from the
-largest gap between the loop's cycles around each event (User-Mode Linux on a shared host stalls).
+WORK holds NAME.dump (candump -L, CLOCK_REALTIME), NAME.ctrl.csv / .timing.csv / .out / .rc (the
+controller's log, timing log, summary and exit status), NAME.player.log (the CLOCK_REALTIME instant of each
+operator step, SIGINT included) and NAME.bench.out. Every instant is put on the loop's time axis with the
+controller's epoch on CLOCK_REALTIME (its summary's "loop epoch" line). Bounds come from the scenario's
+numbers and from the largest gap between the loop's cycles around each event (User-Mode Linux on a shared
+host stalls).
 """
 import math
 import os
@@ -18,188 +20,317 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from hil_check import (done, fail, ok, read_csv, read_dump, scenario,  # noqa: E402
                        setpoint_counts, summary_value)
 
-IDLE, TRACKING, HOLD, FAULT, SHUTDOWN = 2, 3, 4, 5, 6
-NMT_STOP = 0x02
+WAITING, IDLE, TRACKING, HOLD, FAULT, SHUTDOWN = 1, 2, 3, 4, 5, 6
+FAULT_BIT_HEARTBEAT = 1 << 1
+NMT_START, NMT_STOP, NMT_RESET = 0x01, 0x02, 0x81
+DEADMAN_DOWN, DEADMAN_UP = "KEY:288:1", "KEY:288:0"
+RESET_DOWN = "KEY:289:1"
 # The player's stick: raw 768 on 0..1023 centred at 512 with dead zone 0.05 (hil_states.sh):
 # (768 - 512) / (1023 - 512) = 256/511 of the half-range, less the dead zone, rescaled to 0..1.
 DEFLECTION = (256.0 / 511.0 - 0.05) / 0.95
+SLACK = 0.002  # [s] the player stamps its log just after the write: a cycle may read the event a moment before
 
 
-def main():
-    work, scenario_path = sys.argv[1], sys.argv[2]
-    sc = scenario(scenario_path)
-    period = 1.0 / sc["loop"]["rate_hz"]
-    vmax = sc["limits"]["max_speed_mps"]
-    p = lambda name: os.path.join(work, "states." + name)  # noqa: E731
+class Run:
+    """One run's log, capture and operator steps on the loop's time axis."""
 
-    ctrl_out = open(p("ctrl.out")).read()
-    rc = open(p("ctrl.rc")).read().split()[1]
-    (ok if rc == "0" else fail)(f"controller exit status {rc} after SIGINT")
-    epoch_line = summary_value(p("ctrl.out"), "loop epoch")
-    if epoch_line is None or "CLOCK_REALTIME" not in epoch_line:
-        fail("no loop epoch on CLOCK_REALTIME in the controller's summary")
-        print(ctrl_out)
-        done()
-    epoch_rt = int(re.search(r"(\d+) ns CLOCK_REALTIME", epoch_line).group(1))
-    loop_t = lambda ns: (ns - epoch_rt) * 1e-9  # noqa: E731
+    def __init__(self, work, name, scenario_path):
+        self.work, self.name = work, name
+        self.sc = scenario(scenario_path)
+        self.period = 1.0 / self.sc["loop"]["rate_hz"]
+        self.vmax = self.sc["limits"]["max_speed_mps"]
+        self.out = open(self.path("ctrl.out")).read()
+        rc = open(self.path("ctrl.rc")).read().split()[1]
+        (ok if rc == "0" else fail)(f"{name}: controller exit status {rc} after SIGINT")
+        epoch = summary_value(self.path("ctrl.out"), "loop epoch")
+        if epoch is None or "CLOCK_REALTIME" not in epoch:
+            fail(f"{name}: no loop epoch on CLOCK_REALTIME in the controller's summary")
+            print(self.out)
+            done()
+        self.epoch_mono = int(epoch.split()[0])
+        self.epoch_rt = int(re.search(r"(\d+) ns CLOCK_REALTIME", epoch).group(1))
+        self.steps = []
+        self.sigint_before = self.sigint_after = None
+        for line in open(self.path("player.log")):
+            parts = line.split()
+            if parts[1] == "sigint":
+                self.sigint_before, self.sigint_after = self.loop_t(int(parts[2])), self.loop_t(int(parts[0]))
+            if parts[1] not in ("start", "go"):
+                self.steps.append((self.loop_t(int(parts[0])), parts[1]))
+        if self.sigint_before is None:
+            fail(f"{name}: the operator's SIGINT was not sent (the controller had already ended)")
+            print(self.out)
+            done()
+        rows = read_csv(self.path("ctrl.csv"))
+        self.rows = rows
+        self.t = [float(r["t_s"]) for r in rows]
+        self.state = [int(r["state"]) for r in rows]
+        self.faults = [int(r["faults"]) for r in rows]
+        self.yd = [float(r["yd0_m"]) for r in rows]
+        self.y = [float(r["y0_m"]) for r in rows]
+        self.current = [[float(r[k]) for k in r if re.fullmatch(r"i\d+_a", k)] for r in rows]
+        cap = [(self.loop_t(int(round(ts * 1e9))), i, d) for ts, i, d in read_dump(self.path("dump"))]
+        self.cap = cap
+        self.sp = [(tt, setpoint_counts(d)) for tt, i, d in cap if 0x201 <= i <= 0x204 and len(d) == 8]
+        self.syncs = [tt for tt, i, _ in cap if i == 0x080]
 
-    steps = []
-    for line in open(p("player.log")):
-        ns, what = line.split(maxsplit=1)
-        steps.append((loop_t(int(ns)), what.strip()))
-    # SIGINT was sent between these two instants (microseconds on CLOCK_REALTIME).
-    sig_before, sig_after = (loop_t(int(v) * 1000) for v in open(p("sigint")).read().split())
-    sigint = sig_before
-    at = {}
-    for t, what in steps:
-        at.setdefault(what, t)  # the first time each step was played
-    t_press1, t_stick, t_centre = at["KEY:288:1"], at["ABS:0:768"], at["ABS:0:512"]
-    t_release = at["KEY:288:0"]
-    t_press2 = [t for t, w in steps if w == "KEY:288:1"][1]
-    t_close = at["close"]
-    print(f"operator on loop time: deadman {t_press1:.3f} s, stick {t_stick:.3f}-{t_centre:.3f} s, release "
-          f"{t_release:.3f} s, deadman {t_press2:.3f} s, device gone {t_close:.3f} s, SIGINT {sigint:.3f} s")
+    def path(self, what):
+        return os.path.join(self.work, f"{self.name}.{what}")
 
-    rows = read_csv(p("ctrl.csv"))
-    t = [float(r["t_s"]) for r in rows]
-    state = [int(r["state"]) for r in rows]
-    faults = [int(r["faults"]) for r in rows]
-    yd = [float(r["yd0_m"]) for r in rows]
-    y = [float(r["y0_m"]) for r in rows]
-    m = re.search(r"telemetry\s+(\d+) records written, (\d+) dropped", ctrl_out)
+    def loop_t(self, realtime_ns):
+        return (realtime_ns - self.epoch_rt) * 1e-9
+
+    def step_times(self, what):
+        return [t for t, w in self.steps if w == what]
+
+    def first(self, cond, after):
+        return next((k for k in range(len(self.rows)) if self.t[k] >= after - SLACK and cond(k)), None)
+
+    def gap_before(self, k, span=0.5):
+        """The largest gap between the cycles in the span before row k: a stall delays detection by it."""
+        ts = [x for x in self.t if self.t[k] - span <= x <= self.t[k]]
+        return max((b - a for a, b in zip(ts, ts[1:])), default=self.period)
+
+    def transition(self, label, cause_t, to_state):
+        """The first cycle in to_state after the operator's step; it must react within one period plus the
+        largest cycle gap (the first cycle that reads the event)."""
+        k = self.first(lambda j: self.state[j] == to_state, cause_t)
+        if k is None:
+            fail(f"{self.name}: {label}: never reached state {to_state}")
+            return None
+        bound = self.period + self.gap_before(k)
+        (ok if -SLACK <= self.t[k] - cause_t <= bound else fail)(
+            f"{self.name}: {label}: state {self.state[k - 1]} -> {to_state} {(self.t[k] - cause_t) * 1e3:.1f} ms "
+            f"after the operator (bound {bound * 1e3:.1f} ms: a period + the largest cycle gap)")
+        return k
+
+    def sequence(self):
+        """States with runs collapsed."""
+        s = self.state
+        return [x for k, x in enumerate(s) if k == 0 or x != s[k - 1]]
+
+
+def zero(counts):
+    return all(v == 0 for v in counts)
+
+
+def check_logs(r):
+    m = re.search(r"telemetry\s+(\d+) records written, (\d+) dropped", r.out)
     written, dropped = (int(m.group(1)), int(m.group(2))) if m else (-1, -1)
-    (ok if written == len(rows) and dropped == 0 else fail)(
-        f"log flushed at shutdown: {len(rows)} rows, summary {written} written, {dropped} dropped")
-
+    (ok if written == len(r.rows) and dropped == 0 else fail)(
+        f"{r.name}: log flushed at shutdown: {len(r.rows)} rows, summary {written} written, {dropped} dropped")
     # The loop's timing as telemetry: a row per second, the last one at the end matching the summary.
-    timing = read_csv(p("ctrl.timing.csv")) if os.path.exists(p("ctrl.timing.csv")) else []
-    m = re.search(r"^loop: (\d+) cycles", ctrl_out, re.M)
-    run_s = t[-1] - t[0] if t else 0.0
+    timing = read_csv(r.path("ctrl.timing.csv")) if os.path.exists(r.path("ctrl.timing.csv")) else []
+    m = re.search(r"^loop: (\d+) cycles", r.out, re.M)
+    run_s = r.t[-1] - r.t[0] if r.t else 0.0
     (ok if timing and m and int(timing[-1]["cycles"]) == int(m.group(1)) and len(timing) >= int(run_s) else fail)(
-        f"timing log: {len(timing)} rows over {run_s:.1f} s, last cycles "
+        f"{r.name}: timing log: {len(timing)} rows over {run_s:.1f} s, last cycles "
         f"{timing[-1]['cycles'] if timing else '?'} (summary {m.group(1) if m else '?'}), wake p99 "
         f"{timing[-1]['wake_p99_us'] if timing else '?'} us")
 
-    # 1. The sequence of states, runs collapsed: [waiting,] idle, tracking, hold, tracking, hold, shutdown.
-    seq = [s for k, s in enumerate(state) if k == 0 or s != state[k - 1]]
+
+def check_bumpless(r, k):
+    # Tracking starts with the reference at the estimate (no deflection: the shaper holds it exactly; at
+    # most one step of the largest speed, vmax * period, is allowed).
+    e0 = abs(r.yd[k] - r.y[k])
+    (ok if e0 <= r.vmax * r.period else fail)(
+        f"{r.name}: bumpless start at {r.t[k]:.3f} s: |y_d - y| = {e0 * 1e6:.3f} um (bound vmax T = "
+        f"{r.vmax * r.period * 1e6:.3f} um)")
+
+
+def check_shutdown(r):
+    k = r.first(lambda j: r.state[j] == SHUTDOWN, r.sigint_before)
+    (ok if k is not None and k == len(r.rows) - 1 else fail)(
+        f"{r.name}: the last logged cycle is the shutdown cycle" +
+        (f" ({(r.t[k] - r.sigint_before) * 1e3:.1f} ms after SIGINT)" if k is not None else ""))
+    # SIGINT went out between sigint_before and sigint_after: the first all-zero setpoint after
+    # sigint_before must come within 2 cycles of sigint_after, and everything from then on stay zero.
+    after = [(tt, c) for tt, c in r.sp if tt >= r.sigint_before]
+    z = next((k for k, (_, c) in enumerate(after) if zero(c)), None)
+    nmt_stop = [tt for tt, i, d in r.cap if i == 0x000 and len(d) >= 1 and d[0] == NMT_STOP and tt >= r.sigint_before]
+    (ok if nmt_stop else fail)(f"{r.name}: NMT stop sent after SIGINT")
+    if z is None:
+        fail(f"{r.name}: no all-zero setpoint among the {len(after)} frames after SIGINT")
+        return
+    syncs = sum(1 for tt in r.syncs if r.sigint_after <= tt < after[z][0])
+    (ok if syncs <= 2 else fail)(f"{r.name}: zero current {syncs} cycle(s) after SIGINT (bound 2)")
+    later = after[z:]
+    (ok if all(zero(c) for _, c in later) else fail)(
+        f"{r.name}: all {len(later)} setpoint frame(s) from then on are zero")
+    (ok if nmt_stop and nmt_stop[0] >= after[z][0] else fail)(f"{r.name}: NMT stop after the zero setpoints")
+    nodes = re.findall(r"bench node (\d+): state 0x([0-9a-f]+)", open(r.path("bench.out")).read())
+    (ok if nodes and all(s == "04" for _, s in nodes) else fail)(f"{r.name}: bench: every node stopped: {nodes}")
+
+
+def check_sequence(r):
+    check_logs(r)
+    # (The first step, "ABS:0:512,KEY:288:0", is the initial state: not counted among these.)
+    (t_press1, t_press2), (t_release,) = r.step_times(DEADMAN_DOWN), r.step_times(DEADMAN_UP)
+    t_stick, t_centre, t_close = r.step_times("ABS:0:768")[0], r.step_times("ABS:0:512")[0], r.step_times("close")[0]
+    print(f"operator on loop time: deadman {t_press1:.3f} s, stick {t_stick:.3f}-{t_centre:.3f} s, release "
+          f"{t_release:.3f} s, deadman {t_press2:.3f} s, device gone {t_close:.3f} s, SIGINT {r.sigint_before:.3f} s")
+
+    # The sequence of states: [waiting,] idle, tracking, hold, tracking, hold, shutdown; no fault.
     want = [IDLE, TRACKING, HOLD, TRACKING, HOLD, SHUTDOWN]
-    (ok if seq in (want, [1] + want) else fail)(f"state sequence {seq} (expected [1,] {want})")
-    (ok if not any(faults) else fail)(f"no fault latched in {len(rows)} cycles (joystick loss is a hold)")
-    (ok if "joystick                evdev, end of stream" in ctrl_out else fail)(
-        "summary: the joystick ended as end of stream")
-
-    def first(cond, after):
-        return next((k for k in range(len(rows)) if t[k] >= after - 0.002 and cond(k)), None)
-
-    def gap_around(k, before=0.5):
-        # The largest gap between the cycles before row k (and k itself): a stall delays detection by it.
-        ts = [t[j] for j in range(len(rows)) if t[k] - before <= t[j] <= t[k]]
-        return max((b - a for a, b in zip(ts, ts[1:])), default=period)
-
-    def transition(name, cause_t, to_state):
-        # Reacts in the first cycle that reads the event: within one period plus the largest cycle gap.
-        # (-2 ms: the player stamps its log just after the write, so a cycle can read it a moment before.)
-        k = first(lambda j: state[j] == to_state, cause_t)
-        if k is None:
-            fail(f"{name}: never reached state {to_state}")
-            return None
-        bound = period + gap_around(k)
-        (ok if -0.002 <= t[k] - cause_t <= bound else fail)(
-            f"{name}: state {state[k - 1]} -> {to_state} {(t[k] - cause_t) * 1e3:.1f} ms after the operator "
-            f"(bound {bound * 1e3:.1f} ms: a period + the largest cycle gap)")
-        return k
-
-    k_track = transition("deadman pressed", t_press1, TRACKING)
-    k_hold = transition("deadman released", t_release, HOLD)
-    k_track2 = transition("deadman pressed again", t_press2, TRACKING)
-    k_lost = transition("joystick gone", t_close, HOLD)
-    k_shut = first(lambda j: state[j] == SHUTDOWN, sigint)
-    (ok if k_shut is not None and k_shut == len(rows) - 1 else fail)(
-        f"shutdown: the last logged cycle is the shutdown cycle "
-        f"({(t[k_shut] - sigint) * 1e3:.1f} ms after SIGINT)" if k_shut is not None else "shutdown: not logged")
+    seq = r.sequence()
+    (ok if seq in (want, [WAITING] + want) else fail)(f"state sequence {seq} (expected [1,] {want})")
+    (ok if not any(r.faults) else fail)(f"no fault latched in {len(r.rows)} cycles (joystick loss is a hold)")
+    (ok if "joystick                evdev, end of stream" in r.out else fail)("summary: the joystick ended as end of stream")
+    k_track = r.transition("deadman pressed", t_press1, TRACKING)
+    k_hold = r.transition("deadman released", t_release, HOLD)
+    k_track2 = r.transition("deadman pressed again", t_press2, TRACKING)
+    k_lost = r.transition("joystick gone", t_close, HOLD)
+    check_shutdown(r)
     if None in (k_track, k_hold, k_track2, k_lost):
         done()
+    check_bumpless(r, k_track)
+    period, vmax, yd, t = r.period, r.vmax, r.yd, r.t
 
-    # 2. Bumpless: tracking starts with the reference at the estimate (no deflection: the shaper holds it
-    # exactly; at most one step of the largest speed, vmax * period, is allowed).
-    e0 = abs(yd[k_track] - y[k_track])
-    (ok if e0 <= vmax * period else fail)(
-        f"bumpless start: |y_d - y| = {e0 * 1e6:.3f} um at the first tracking cycle (bound vmax T = "
-        f"{vmax * period * 1e6:.3f} um)")
-
-    # 3. The stick moves the reference: the shaper integrates deflection x vmax per cycle of its nominal
-    # period (cycles lost to a stall do not move it) through a filter of unit DC gain, so once settled
-    # the displacement is DEFLECTION x vmax x period x (tracking cycles that read the deflection).
-    # Tolerance: two cycles at the edges of the window.
-    # Measured at the end of the hold, when the reference has long settled.
-    n_defl = sum(1 for k in range(k_track, k_hold) if t_stick - 0.002 <= t[k] <= t_centre + 0.002)
+    # The stick moves the reference: the shaper integrates deflection x vmax per cycle of its nominal
+    # period (cycles lost to a stall do not move it) through a filter of unit DC gain, so once settled the
+    # displacement is DEFLECTION x vmax x period x (tracking cycles that read the deflection), measured at
+    # the end of the hold. Tolerance: two cycles at the edges of the window.
+    n_defl = sum(1 for k in range(k_track, k_hold) if t_stick - SLACK <= t[k] <= t_centre + SLACK)
     moved = yd[k_track2 - 1] - yd[k_track]
     want_moved = DEFLECTION * vmax * period * n_defl
     tol = 2 * DEFLECTION * vmax * period
     (ok if abs(moved - want_moved) <= tol else fail)(
         f"stick: reference moved {moved * 1e6:.1f} um over {n_defl} cycles, expected {want_moved * 1e6:.1f} +- "
         f"{tol * 1e6:.1f} um (deflection {DEFLECTION:.4f} x {vmax * 1e3:g} mm/s)")
-    sign_ok = moved > 0
-    (ok if sign_ok else fail)("stick: positive deflection moved the reference in +x")
+    (ok if moved > 0 else fail)("stick: positive deflection moved the reference in +x")
 
-    # 4. Hold: the reference stays where it stopped (it had stopped before the release), and the robot is
-    # held with current against the blood's drag.
-    # What is left of the stop after the stick was centred: the shaper is a critically damped filter
+    # Hold: what is left of the stop after the stick was centred. The shaper is a critically damped filter
     # (wn = e a_max / (2 v_max), control/reference_shaper.cpp) that was at v0 = DEFLECTION vmax with no
-    # acceleration; with v_t = 0 its velocity is v0 (1 + wn t) exp(-wn t), whose integral from shaper
-    # time t on is v0 (2/wn + t) exp(-wn t). Shaper time runs one nominal period per cycle, so t counts
-    # the cycles from the centring to the release. Margin: 10 % and 0.1 um (the log's rounding).
-    wn = math.e * sc["limits"]["max_accel_mps2"] / (2.0 * vmax)
+    # acceleration; with v_t = 0 its velocity is v0 (1 + wn t) exp(-wn t), whose integral from shaper time
+    # t on is v0 (2/wn + t) exp(-wn t). Shaper time runs one nominal period per cycle, so t counts the
+    # cycles from the centring to the release. Margin: 10 % and 0.1 um (the log's rounding).
+    wn = math.e * r.sc["limits"]["max_accel_mps2"] / (2.0 * vmax)
     v0 = DEFLECTION * vmax
-    n_settle = sum(1 for k in range(k_track, k_hold) if t[k] > t_centre + 0.002)
-    ts = n_settle * period
-    residual = v0 * (2.0 / wn + ts) * math.exp(-wn * ts)
+
+    def remainder(k_from):
+        # What is left to travel from row k_from on, in shaper time (cycles since the centring).
+        ts = sum(1 for k in range(k_track, k_from) if t[k] > t_centre + SLACK) * period
+        return 1.1 * v0 * (2.0 / wn + ts) * math.exp(-wn * ts) + 1e-7, ts / period
+
+    bound, cycles = remainder(k_hold)
     drift = max(abs(yd[k] - yd[k_hold]) for k in range(k_hold, k_track2))
-    bound = 1.1 * residual + 1e-7
     (ok if drift <= bound else fail)(
         f"hold: reference moved {drift * 1e6:.3f} um after the release (bound {bound * 1e6:.3f} um: the stop's "
-        f"remainder after {n_settle} cycles)")
-    tail = [yd[k] for k in range(k_hold, k_track2) if t[k] >= t[k_track2] - 0.2]
-    (ok if tail and max(tail) - min(tail) <= 1e-7 else fail)(
-        f"hold: at rest over the last 0.2 s of the hold (spread {(max(tail) - min(tail)) * 1e9 if tail else -1:.1f} nm)")
+        f"remainder after {cycles:.0f} cycles)")
+    # It comes to rest: over the hold's last 0.2 s it moves no more than the remainder from there on.
+    k_tail = next(k for k in range(k_hold, k_track2) if t[k] >= t[k_track2] - 0.2)
+    tail = yd[k_tail:k_track2]
+    spread = max(tail) - min(tail)
+    bound, cycles = remainder(k_tail)
+    (ok if spread <= bound else fail)(
+        f"hold: at rest: {spread * 1e9:.1f} nm over the last 0.2 s (bound {bound * 1e9:.1f} nm, the remainder "
+        f"after {cycles:.0f} cycles)")
 
-    # 5. From the capture: zero current while idle, current while held, the safe state at shutdown.
-    frames = read_dump(p("dump"))
-    cap = [(loop_t(int(round(ts * 1e9))), i, d) for ts, i, d in frames]
-    sp = [(tt, setpoint_counts(d)) for tt, i, d in cap if 0x201 <= i <= 0x204 and len(d) == 8]
-    idle_sp = [c for tt, c in sp if tt < t[k_track] - 0.002]
-    (ok if idle_sp and all(all(v == 0 for v in c) for c in idle_sp) else fail)(
-        f"idle: {len(idle_sp)} setpoint frames before arming, all zero")
-    syncs_idle = sum(1 for tt, i, _ in cap if i == 0x080 and tt < t[k_track])
-    cycles_idle = sum(1 for k in range(k_track) if state[k] in (1, IDLE))
+    # From the capture: zero current while idle and sent every cycle (the drivers' watchdogs stay fed),
+    # current while held, and while held after the device went away.
+    idle_sp = [c for tt, c in r.sp if tt < t[k_track] - SLACK]
+    (ok if idle_sp and all(zero(c) for c in idle_sp) else fail)(f"idle: {len(idle_sp)} setpoint frames before arming, all zero")
+    syncs_idle = sum(1 for tt in r.syncs if tt < t[k_track])
+    cycles_idle = sum(1 for k in range(k_track) if r.state[k] in (WAITING, IDLE))
     (ok if syncs_idle >= cycles_idle - 2 else fail)(
         f"idle: zero setpoints sent every cycle ({syncs_idle} SYNCs for {cycles_idle} idle cycles)")
-    hold_sp = [c for tt, c in sp if t[k_hold] < tt < t[k_track2]]
-    lost_sp = [c for tt, c in sp if t[k_lost] < tt < sigint]
-    (ok if any(any(v != 0 for v in c) for c in hold_sp) else fail)(
-        f"hold: current commanded while held ({len(hold_sp)} setpoint frames)")
-    (ok if any(any(v != 0 for v in c) for c in lost_sp) else fail)(
+    hold_sp = [c for tt, c in r.sp if t[k_hold] < tt < t[k_track2]]
+    lost_sp = [c for tt, c in r.sp if t[k_lost] < tt < r.sigint_before]
+    (ok if any(not zero(c) for c in hold_sp) else fail)(f"hold: current commanded while held ({len(hold_sp)} setpoint frames)")
+    (ok if any(not zero(c) for c in lost_sp) else fail)(
         f"joystick gone: still held with current ({len(lost_sp)} setpoint frames)")
-    # SIGINT went out between sig_before and sig_after: the first all-zero setpoint after sig_before must
-    # come within 2 cycles of sig_after, and everything from then on stay zero.
-    after = [(tt, c) for tt, c in sp if tt >= sigint]
-    z = next((k for k, (_, c) in enumerate(after) if all(v == 0 for v in c)), None)
-    nmt_stop = [tt for tt, i, d in cap if i == 0x000 and len(d) >= 1 and d[0] == NMT_STOP and tt >= sigint]
-    (ok if nmt_stop else fail)("shutdown: NMT stop sent after SIGINT")
-    if z is None:
-        fail(f"shutdown: no all-zero setpoint among the {len(after)} frames after SIGINT")
-    else:
-        syncs = sum(1 for tt, i, _ in cap if i == 0x080 and sig_after <= tt < after[z][0])
-        (ok if syncs <= 2 else fail)(f"shutdown: zero current {syncs} cycle(s) after SIGINT (bound 2)")
-        later = after[z:]
-        (ok if all(all(v == 0 for v in c) for _, c in later) else fail)(
-            f"shutdown: all {len(later)} setpoint frame(s) from then on are zero")
-        (ok if nmt_stop and nmt_stop[0] >= after[z][0] else fail)("shutdown: NMT stop after the zero setpoints")
-    bench_out = open(p("bench.out")).read()
-    nodes = re.findall(r"bench node (\d+): state 0x([0-9a-f]+) latched (\d)", bench_out)
-    (ok if nodes and all(s == "04" and latch == "0" for _, s, latch in nodes) else fail)(
-        f"bench: every node stopped by NMT, none latched by its watchdog: {nodes}")
+    latched = re.findall(r"bench node (\d+): state 0x[0-9a-f]+ latched (\d)", open(r.path("bench.out")).read())
+    (ok if latched and all(x == "0" for _, x in latched) else fail)(
+        f"bench: no node latched by its watchdog during the run: {latched}")
     done()
+
+
+def check_reset(r):
+    check_logs(r)
+    sc = r.sc
+    (t_press1, t_press2), (t_release,) = r.step_times(DEADMAN_DOWN), r.step_times(DEADMAN_UP)
+    t_reset_held, t_reset = r.step_times(RESET_DOWN)
+    # The bench's silence starts at bench time 4.0 s ("--bus-off 4.0:0.6" in hil_states.sh), which is
+    # 4.0 - (controller epoch - bench epoch) on the loop's clock.
+    bench_epoch = int(re.search(r"epoch (\d+) ns", open(r.path("bench.out")).read()).group(1))
+    t_silent = 4.0 - (r.epoch_mono - bench_epoch) * 1e-9
+    print(f"operator on loop time: deadman {t_press1:.3f} s, bench silent {t_silent:.3f} s, reset (deadman held) "
+          f"{t_reset_held:.3f} s, release {t_release:.3f} s, reset {t_reset:.3f} s, deadman {t_press2:.3f} s, "
+          f"SIGINT {r.sigint_before:.3f} s")
+    want = [IDLE, TRACKING, FAULT, WAITING, IDLE, TRACKING, SHUTDOWN]
+    seq = r.sequence()
+    (ok if seq in (want, [WAITING] + want) else fail)(f"state sequence {seq} (expected [1,] {want})")
+    k_track = r.transition("deadman pressed", t_press1, TRACKING)
+    k_fault = r.first(lambda j: r.state[j] == FAULT, 0.0)
+    if k_track is None or k_fault is None:
+        fail("no tracking, or no fault: nothing to reset")
+        done()
+    # Detection: heartbeat_timeout_factor heartbeat periods after the newest heartbeat of the first node to
+    # fall silent (from the capture), in the first cycle that sees it: within a period plus the largest
+    # cycle gap. The silence is the bench's (from bench time 4.0 s), or a longer stall of the bench.
+    hb = sc["can"]["heartbeat_period_s"]
+    timeout = hb * sc["can"].get("heartbeat_timeout_factor", 3.0)
+    last_hb = []
+    for node in sc["can"]["node_ids"]:
+        ts = [tt for tt, i, _ in r.cap if i == 0x700 + node and tt < r.t[k_fault]]
+        last_hb.append(ts[-1] if ts else -1e9)
+    due = min(last_hb) + timeout
+    bound = r.period + r.gap_before(k_fault)
+    dt = r.t[k_fault] - due
+    (ok if r.faults[k_fault] & FAULT_BIT_HEARTBEAT and -SLACK <= dt <= bound else fail)(
+        f"fault 0x{r.faults[k_fault]:x} (heartbeat) {dt * 1e3:.1f} ms after the newest heartbeat + the timeout "
+        f"{timeout * 1e3:.0f} ms (bound {bound * 1e3:.1f} ms: a period + the largest cycle gap); bench silent "
+        f"from {t_silent:.3f} s, fault at {r.t[k_fault]:.3f} s")
+    (ok if r.t[k_fault] < t_reset_held - SLACK else fail)("the fault was latched before the first reset")
+    # Zero current from the fault on: in the log at once, on the bus within 2 cycles, until re-armed.
+    k_rearm = r.first(lambda j: r.state[j] == TRACKING, t_press2)
+    end = r.t[k_rearm] if k_rearm is not None else r.t[-1]
+    nonzero = [r.t[k] for k in range(k_fault, len(r.rows)) if r.t[k] < end and any(x != 0.0 for x in r.current[k])]
+    (ok if not nonzero else fail)(f"log: zero current in every cycle from the fault to the re-arm ({len(nonzero)} not)")
+    z = next((tt for tt, c in r.sp if tt >= r.t[k_fault] - SLACK and zero(c)), None)
+    syncs = sum(1 for tt in r.syncs if z is not None and r.t[k_fault] <= tt < z)
+    (ok if z is not None and syncs <= 2 else fail)(f"bus: zero current {syncs} cycle(s) after the fault (bound 2)")
+    late = [tt for tt, c in r.sp if z is not None and z <= tt < end - SLACK and not zero(c)]
+    (ok if not late else fail)(f"bus: every setpoint zero from then to the re-arm ({len(late)} not)")
+    # A reset with the deadman held is refused: still in fault until the deadman is released.
+    refused = [r.state[k] for k in range(len(r.rows)) if t_reset_held - SLACK <= r.t[k] < t_release]
+    (ok if refused and all(s == FAULT for s in refused) else fail)(
+        f"reset with the deadman held: refused ({len(refused)} cycles, states {sorted(set(refused))})")
+    # Released, the reset clears the fault and restarts the drivers: NMT reset, their boot-up, NMT start.
+    k_wait = r.transition("reset", t_reset, WAITING)
+    if k_wait is None:
+        done()
+    (ok if all(f == 0 for f in r.faults[k_wait:]) else fail)("faults cleared by the reset and none since")
+    nmt = [(tt, d[0]) for tt, i, d in r.cap if i == 0x000 and len(d) >= 2 and tt >= t_reset - SLACK]
+    t_nmt_reset = next((tt for tt, cmd in nmt if cmd == NMT_RESET), None)
+    (ok if t_nmt_reset is not None else fail)("NMT reset sent after the operator's reset")
+    if t_nmt_reset is None:
+        done()
+    k_idle = r.first(lambda j: r.state[j] == IDLE, r.t[k_wait])
+    for node in sc["can"]["node_ids"]:
+        boot = next((tt for tt, i, d in r.cap if i == 0x700 + node and tt > t_nmt_reset and d and d[0] == 0x00), None)
+        start = next((tt for tt, cmd in nmt if cmd == NMT_START and boot is not None and tt > boot), None)
+        (ok if boot is not None and start is not None and k_idle is not None and start <= r.t[k_idle] + SLACK else fail)(
+            f"node {node}: boot-up {((boot or 0) - t_nmt_reset) * 1e3:.0f} ms after the NMT reset, NMT start "
+            f"{((start or 0) - (boot or 0)) * 1e3:.0f} ms after that, before idle")
+    k_track2 = r.transition("deadman pressed after the reset", t_press2, TRACKING)
+    if k_track2 is None:
+        done()
+    check_bumpless(r, k_track2)
+    rearmed = [c for tt, c in r.sp if r.t[k_track2] < tt < r.sigint_before]
+    (ok if any(not zero(c) for c in rearmed) else fail)(f"re-armed: current commanded again ({len(rearmed)} frames)")
+    check_shutdown(r)
+    done()
+
+
+def main():
+    mode, work, scenario_path = sys.argv[1:4]
+    if mode == "sequence":
+        check_sequence(Run(work, "states", scenario_path))
+    elif mode == "reset":
+        check_reset(Run(work, "reset", scenario_path))
+    else:
+        sys.exit(f"unknown mode {mode}")
 
 
 if __name__ == "__main__":

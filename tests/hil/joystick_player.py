@@ -3,15 +3,20 @@
 [joystick] source = "evdev" with device = the FIFO (there is no uinput here; the driver's read path is the
 same for a pipe and an evdev node, without the ioctls).
 
-  joystick_player.py FIFO LOG STEP...
+  joystick_player.py FIFO LOG [--wait-for FILE] STEP...
 
 STEP is T=WHAT at T seconds after the start: WHAT is a comma-separated list of KEY:CODE:VALUE or
-ABS:CODE:VALUE (one frame, closed by SYN_REPORT), or "close" (the operator's device goes away: the FIFO
-is closed and the controller reads end of stream). The FIFO is opened read-write, so opening never blocks
-and the reader never sees end of stream before "close". Each step's CLOCK_REALTIME instant is written to
-LOG as "<ns> <WHAT>", the first line being "<ns> start".
+ABS:CODE:VALUE (one frame, closed by SYN_REPORT), "close" (the operator's device goes away: the FIFO is
+closed and the controller reads end of stream), or "sigint:PIDFILE" (SIGINT to the process whose PID the
+file holds: the operator stops the controller). The FIFO is opened read-write, so opening never blocks
+and the reader never sees end of stream before "close" (or the player's exit). Each step's CLOCK_REALTIME
+instant is written to LOG as "<ns> <WHAT>" (for sigint: "<ns after> sigint <ns before>"), the first line
+being "<ns> start" (the FIFO is held open). With --wait-for FILE, time 0 is when FILE appears (logged
+as "<ns> go"): the script starts the controller, then creates FILE. Unless closed by a step, the FIFO
+stays open for 1 s after the last step.
 """
 import os
+import signal
 import struct
 import sys
 import time
@@ -40,16 +45,27 @@ def frame(what):
 def main():
     if len(sys.argv) < 4:
         sys.exit(__doc__)
-    fifo, log_path, steps = sys.argv[1], sys.argv[2], []
-    for s in sys.argv[3:]:
+    fifo, log_path, args, steps = sys.argv[1], sys.argv[2], sys.argv[3:], []
+    wait_for = None
+    if args[:1] == ["--wait-for"]:
+        wait_for, args = args[1], args[2:]
+    for s in args:
         t, sep, what = s.partition("=")
         if not sep:
             sys.exit(f"joystick_player: step '{s}': expected T=WHAT")
         steps.append((float(t), what))
     fd = os.open(fifo, os.O_RDWR)
-    t0 = time.monotonic()
     with open(log_path, "w") as log:
         log.write(f"{time.clock_gettime_ns(time.CLOCK_REALTIME)} start\n")
+        log.flush()
+        if wait_for:
+            deadline = time.monotonic() + 60.0
+            while not os.path.exists(wait_for):
+                if time.monotonic() > deadline:
+                    sys.exit(f"joystick_player: {wait_for} did not appear within 60 s")
+                time.sleep(0.005)
+            log.write(f"{time.clock_gettime_ns(time.CLOCK_REALTIME)} go\n")
+        t0 = time.monotonic()
         for t, what in steps:
             delay = t0 + t - time.monotonic()
             if delay > 0:
@@ -57,11 +73,20 @@ def main():
             if what == "close":
                 os.close(fd)
                 fd = -1
+            elif what.startswith("sigint:"):
+                with open(what.partition(":")[2]) as f:
+                    pid = int(f.read().split()[0])
+                before = time.clock_gettime_ns(time.CLOCK_REALTIME)
+                os.kill(pid, signal.SIGINT)
+                what = f"sigint {before}"
             else:
                 os.write(fd, frame(what))
             log.write(f"{time.clock_gettime_ns(time.CLOCK_REALTIME)} {what}\n")
             log.flush()
     if fd >= 0:
+        # The device stays for a second after the last step, so a controller stopping on a sigint step
+        # does not also see the operator's device vanish.
+        time.sleep(1.0)
         os.close(fd)
 
 
