@@ -256,8 +256,12 @@ std::vector<Section> Section::tables(const std::string& key, std::size_t min_len
     fail(key, "has " + std::to_string(a->size()) + " entries, allowed " + std::to_string(min_len) + ".." +
                   std::to_string(max_len));
   std::vector<Section> out;
-  for (std::size_t i = 0; i < a->size(); ++i)
-    out.emplace_back(*a->get(i)->as_table(), key_path(key) + "[" + std::to_string(i) + "]", file_);
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node* n_i = a->get(i);
+    const toml::table* t = n_i ? n_i->as_table() : nullptr;
+    if (!t) fail(key, "[" + std::to_string(i) + "]: expected a table");
+    out.emplace_back(*t, key_path(key) + "[" + std::to_string(i) + "]", file_);
+  }
   return out;
 }
 
