@@ -1,6 +1,7 @@
 #include "firmware/controller_loop.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace ema::firmware {
 
@@ -75,9 +76,11 @@ void ControllerLoop::cycle() {
     last_measurement_arrival_ns_ = now;
     last_position_finite_ = meas->position_m.allFinite();
     last_position_inside_ = true;
-    for (int k = 0; k < cfg_.axes; ++k)
-      if (!(meas->position_m[k] >= cfg_.workspace_min_m[k] && meas->position_m[k] <= cfg_.workspace_max_m[k]))
-        last_position_inside_ = false;
+    // A non-finite coordinate is its own fault, not also "outside".
+    for (int k = 0; k < cfg_.axes; ++k) {
+      const double p = meas->position_m[k];
+      if (std::isfinite(p) && (p < cfg_.workspace_min_m[k] || p > cfg_.workspace_max_m[k])) last_position_inside_ = false;
+    }
   }
   const bool usable = meas && last_position_finite_ && last_position_inside_ && meas->quality > 0.0;
   // The estimator runs from the first usable measurement on, in every state (with the gradient actually

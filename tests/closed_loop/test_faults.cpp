@@ -152,9 +152,9 @@ TEST(Faults, NonFinitePositionLatchesWhenTheFirstNaNFrameArrives) {
   const auto* f = first_with(r, firmware::kFaultPositionNonFinite);
   ASSERT_NE(f, nullptr);
   EXPECT_EQ(f->record.t_ns, detect_ns);
-  // Detected from the measurement itself, before the estimator starves or the stream goes stale. (The
-  // loop's workspace check also fails on NaN, so the outside-workspace bit may accompany it.)
-  EXPECT_EQ(f->record.fault_flags & ~(firmware::kFaultPositionNonFinite | firmware::kFaultPositionOutside), 0u);
+  // Detected from the measurement itself, before the estimator starves or the stream goes stale, and as
+  // what it is: a NaN coordinate is not also "outside the workspace".
+  EXPECT_EQ(f->record.fault_flags, firmware::kFaultPositionNonFinite);
   for (const auto& s : r.samples) {
     if (s.record.t_ns >= detect_ns) break;
     ASSERT_EQ(s.record.fault_flags, 0u) << s.record.t_ns;
