@@ -10,9 +10,11 @@ namespace ema::hal {
 
 /// Counters of a position source; rejected inputs are counted, never fatal to the loop.
 struct PositionSourceStats {
-  std::uint64_t received = 0;          ///< measurements handed to the loop
+  std::uint64_t received = 0;          ///< finite measurements handed to the loop
   std::uint64_t rejected_malformed = 0;  ///< wrong size, version or field
-  std::uint64_t rejected_non_finite = 0; ///< NaN or infinite position
+  /// NaN or infinite position (or quality) in an otherwise well-formed report: never used for control,
+  /// but handed to the loop as a non-finite measurement so that it faults in that cycle
+  std::uint64_t rejected_non_finite = 0;
   std::uint64_t rejected_duplicate = 0;  ///< sequence number already seen
   std::uint64_t rejected_reordered = 0;  ///< older sequence number than one already handed over
 };

@@ -10,3 +10,9 @@ foreach(case tracking dbc kill heartbeat faults bench_faults supervisor_faults b
   # Natively all cases share the host's vcan0 and UDP port: one at a time.
   set_tests_properties(hil.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0)
 endforeach()
+
+# The operator's states on the evdev joystick (a FIFO of struct input_event): idle, bumpless arming, the
+# stick, hold, the device lost, SIGINT; and a fault with the operator reset. Two runs in one vcan-run,
+# about 40 s (hil_states.sh, hil_states_check.py).
+add_test(NAME hil.states COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_states.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(hil.states PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0)
