@@ -609,9 +609,8 @@ def case_supervisor_faults(work, scenario_path, t_bench, shift_m, burst_s):
     pos = summary_value(run.ctrl_out, "position") or ""
     nf = re.search(r"(\d+) non-finite", pos)
     (ok if nf and int(nf.group(1)) > 0 else fail)(f"nan: controller's position source: {pos}")
-    # The loop's workspace test is false for NaN as well, so the outside bit may come in the same cycle.
-    check_injected_fault(run, FAULT_BIT_POSITION_NON_FINITE, run.bench_to_loop(t_bench), latency, why,
-                         same_cycle=FAULT_BIT_POSITION_OUTSIDE)
+    # The non-finite bit alone: a NaN coordinate is not also "outside the workspace".
+    check_injected_fault(run, FAULT_BIT_POSITION_NON_FINITE, run.bench_to_loop(t_bench), latency, why)
 
     # E2E: from the injection every node frame fails its CRC. The status frames alone (one per coil channel
     # every status period; the heartbeats come on top and are left out, a lower bound on the rate) fill
