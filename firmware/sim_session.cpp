@@ -40,6 +40,14 @@ class SimTelemetry final : public hal::TelemetrySink {
   SimSample sample_;
 };
 
+std::unique_ptr<control::StateEstimator> make_estimator(const ControllerConfig& cfg, const sim::SimPlant& plant) {
+  if (cfg.estimator == EstimatorKind::kTruth)
+    return std::make_unique<sim::TruthEstimator>(plant, cfg.flow_knowledge == FlowKnowledge::kKnown);
+  return make_measurement_estimator(cfg);
+}
+
+}  // namespace
+
 sim::SimPlantConfig plant_config(const ControllerConfig& cfg) {
   sim::SimPlantConfig pc;
   pc.plant = cfg.plant;
@@ -52,14 +60,6 @@ sim::SimPlantConfig plant_config(const ControllerConfig& cfg) {
   pc.initial_position_m = cfg.sim.initial_position_m;
   return pc;
 }
-
-std::unique_ptr<control::StateEstimator> make_estimator(const ControllerConfig& cfg, const sim::SimPlant& plant) {
-  if (cfg.estimator == EstimatorKind::kTruth)
-    return std::make_unique<sim::TruthEstimator>(plant, cfg.flow_knowledge == FlowKnowledge::kKnown);
-  return make_measurement_estimator(cfg);
-}
-
-}  // namespace
 
 /// Everything the session owns, in construction order: each part is built from the ones above it.
 struct SimSession::Parts {

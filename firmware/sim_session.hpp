@@ -5,6 +5,7 @@
 #include "firmware/controller_loop.hpp"
 #include "firmware/run_summary.hpp"
 #include "hal/telemetry.hpp"
+#include "sim_hal/sim_plant.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -21,6 +22,11 @@ struct SimSample {
 };
 
 using SimCycleObserver = std::function<void(const SimSample&)>;
+
+/// The simulated plant that cfg's [plant], [coils] and [sim] describe (the bench's true actuation matrix is
+/// the calibrated one times 1 + sim.actuation_error). Shared with ema-bench-sim, which sets the coil
+/// model off because its driver nodes carry the coils' L/R.
+sim::SimPlantConfig plant_config(const ControllerConfig& cfg);
 
 /// The simulated bench (plant, tracker, joystick script, coil drivers, estimator with its injected faults)
 /// and the loop wired to it. Each step() advances the bench by one loop period of virtual time and runs one

@@ -10,6 +10,7 @@
 #include "drivers/udp/udp_position_sender.hpp"
 #include "firmware/rt/fixed_rate_runner.hpp"
 #include "firmware/config.hpp"
+#include "firmware/sim_session.hpp"
 #include "sim_hal/bench/driver_node.hpp"
 #include "sim_hal/bench/frame_faults.hpp"
 #include "sim_hal/bench/tracker_faults.hpp"
@@ -315,15 +316,8 @@ int main(int argc, char** argv) {
   }
 
   // The physics: currents come from the nodes' own L/R dynamics, so the plant's coil model is ideal.
-  sim::SimPlantConfig pc;
-  pc.plant = cfg.plant;
-  pc.axes = cfg.axes;
-  pc.flow = cfg.sim.flow;
-  pc.flow_axis = cfg.sim.flow_axis;
-  pc.actuation = cfg.actuation * (1.0 + cfg.sim.actuation_error);
+  sim::SimPlantConfig pc = firmware::plant_config(cfg);
   pc.coil_time_constant_s = 0.0;
-  pc.substep_s = cfg.sim.substep_s;
-  pc.initial_position_m = cfg.sim.initial_position_m;
   sim::SimPlant plant(pc);
   sim::SimSensorConfig sc = cfg.sim.sensor;
   if (o.freeze_at_s) sc.freeze_after_s = *o.freeze_at_s;
