@@ -2,6 +2,7 @@
 // into the simulated HAL's configuration and range-checked like its neighbours.
 #include "firmware/config.hpp"
 #include "firmware/config_reader.hpp"
+#include "tests/support/config_error.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -23,15 +24,6 @@ std::string with_faults(const std::string& lines) {
                       ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".toml");
   std::ofstream(p) << "include = \"" << EMA_CONFIG_DIR << "/feasible_eq29_1d.toml\"\n[sim.faults]\n" << lines;
   return p.string();
-}
-
-std::string load_error(const std::string& path) {
-  try {
-    firmware::load_config(path);
-  } catch (const firmware::ConfigError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(FaultsConfig, InjectionKeysReachTheSimulatedHal) {
@@ -57,14 +49,14 @@ TEST(FaultsConfig, WithoutTheKeysNothingIsInjected) {
 
 TEST(FaultsConfig, NegativeRejectionRateIsRefusedNamingTheKey) {
   const std::string path = with_faults("e2e_rejections_per_s = -1.5\n");
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   fs::remove(path);
   EXPECT_NE(e.find("sim.faults.e2e_rejections_per_s = -1.5: out of range, allowed [0, "), std::string::npos) << e;
 }
 
 TEST(FaultsConfig, NegativeInjectionTimeIsRefusedNamingTheKey) {
   const std::string path = with_faults("position_non_finite_after_s = -2.0\n");
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   fs::remove(path);
   EXPECT_NE(e.find("sim.faults.position_non_finite_after_s = -2: out of range, allowed [0, inf)"), std::string::npos)
       << e;

@@ -2,6 +2,7 @@
 // executable exits non-zero and runs nothing (no log is written).
 #include "firmware/config.hpp"
 #include "firmware/config_reader.hpp"
+#include "tests/support/config_error.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -63,27 +64,18 @@ class ConfigErrors : public ::testing::Test {
     return o;
   }
 
-  std::string load_error(const std::string& path) {
-    try {
-      firmware::load_config(path);
-    } catch (const firmware::ConfigError& e) {
-      return e.what();
-    }
-    return "";
-  }
-
   fs::path dir_;
 };
 
 TEST_F(ConfigErrors, ValidScenarioRuns) {
   // The baseline the other tests edit must itself be valid, or they would prove nothing.
   const std::string path = write([](toml::table&) {});
-  EXPECT_EQ(load_error(path), "");
+  EXPECT_EQ(config_error(path), "");
 }
 
 TEST_F(ConfigErrors, MissingKeyIsNamed) {
   const std::string path = write([](toml::table& t) { t["tuning"].as_table()->erase("g1_s"); });
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   EXPECT_NE(e.find("scenario.toml"), std::string::npos) << e;
   EXPECT_NE(e.find("missing required key tuning.g1_s"), std::string::npos) << e;
   const Outcome o = run_exe(path);
@@ -94,7 +86,7 @@ TEST_F(ConfigErrors, MissingKeyIsNamed) {
 
 TEST_F(ConfigErrors, WrongTypeIsNamedWithValueAndExpectation) {
   const std::string path = write([](toml::table& t) { t["tuning"].as_table()->insert_or_assign("g1_s", "fast"); });
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   EXPECT_NE(e.find("scenario.toml"), std::string::npos) << e;
   EXPECT_NE(e.find("tuning.g1_s = \"fast\": wrong type, expected a number in (0, 10]"), std::string::npos) << e;
   EXPECT_EQ(run_exe(path).exit_code, 3);
@@ -103,7 +95,7 @@ TEST_F(ConfigErrors, WrongTypeIsNamedWithValueAndExpectation) {
 TEST_F(ConfigErrors, CapAboveTheHardLimitIsRefusedWithItsRange) {
   const std::string path =
       write([](toml::table& t) { t["limits"].as_table()->insert_or_assign("gradient_cap_tpm", 0.02); });
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   EXPECT_NE(e.find("limits.gradient_cap_tpm = 0.02: out of range, allowed (0, 0.01]"), std::string::npos) << e;
   const Outcome o = run_exe(path);
   EXPECT_EQ(o.exit_code, 3);
@@ -113,13 +105,13 @@ TEST_F(ConfigErrors, CapAboveTheHardLimitIsRefusedWithItsRange) {
 TEST_F(ConfigErrors, ReferenceSpeedBeyondTheAuthorityIsRefused) {
   // At the cap the robot cannot move faster than about 1.0 cm/s relative to the blood (DESIGN.md sec. 5).
   const std::string path = write([](toml::table& t) { t["limits"].as_table()->insert_or_assign("max_speed_mps", 0.05); });
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   EXPECT_NE(e.find("limits.max_speed_mps = 0.05: out of range, allowed (0, 0.0100"), std::string::npos) << e;
 }
 
 TEST_F(ConfigErrors, UnknownKeyIsRefused) {
   const std::string path = write([](toml::table& t) { t["tuning"].as_table()->insert_or_assign("g3_s", 1.0); });
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   EXPECT_NE(e.find("tuning.g3_s = 1"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
   EXPECT_EQ(run_exe(path).exit_code, 3);
@@ -127,7 +119,7 @@ TEST_F(ConfigErrors, UnknownKeyIsRefused) {
 
 TEST_F(ConfigErrors, UnknownChoiceListsTheAllowedWords) {
   const std::string path = write([](toml::table& t) { t["estimator"].as_table()->insert_or_assign("kind", "oracle"); });
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   EXPECT_NE(e.find("estimator.kind = \"oracle\": not allowed, expected one of"), std::string::npos) << e;
 }
 
@@ -137,20 +129,20 @@ TEST_F(ConfigErrors, JoystickDeflectionOutOfRangeIsNamedWithItsRow) {
     auto& row = must(must(script.get(1), "script row 1").as_array(), "script row 1 array");
     row.replace(row.begin() + 2, 1.5);
   });
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   EXPECT_NE(e.find("sim.joystick.script [1] deflection 0 = 1.5: out of range, allowed [-1, 1]"), std::string::npos) << e;
 }
 
 TEST_F(ConfigErrors, TheCanHalWithoutAJoystickSectionIsRefused) {
   // On the board a missing [joystick] must not fall back to the scenario's script (coils armed by a file).
   const std::string path = write([](toml::table& t) { t.erase("joystick"); }, "hil_feasible_eq29_1d.toml");
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   EXPECT_NE(e.find("joystick missing: hal.kind = \"can\" needs a [joystick] section"), std::string::npos) << e;
 }
 
 TEST_F(ConfigErrors, AnEvdevJoystickOnTheSimulatedHalIsRefused) {
   const std::string path = write([](toml::table& t) { t.insert_or_assign("joystick", toml::table{{"source", "evdev"}}); });
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   EXPECT_NE(e.find("joystick.source = \"evdev\": the simulated HAL runs in virtual time"), std::string::npos) << e;
 }
 
@@ -159,7 +151,7 @@ TEST_F(ConfigErrors, AJoystickCalibrationWithMaxBelowMinIsNamedAtItsLine) {
   std::ofstream(p) << "include = \"" << EMA_CONFIG_DIR << "/hil_feasible_eq29_1d.toml\"\n"
                    << "[joystick]\nsource = \"evdev\"\ndevice = \"/dev/input/event7\"\n"
                    << "[[joystick.axes]]\ncode = 0\nmin = 100\nmax = 50\n";
-  const std::string e = load_error(p.string());
+  const std::string e = config_error(p.string());
   // Line 8 of the file above is "max = 50".
   EXPECT_NE(e.find("stick.toml:8: joystick.axes[0].max = 50: allowed greater than joystick.axes[0].min = 100"),
             std::string::npos) << e;
@@ -190,13 +182,13 @@ TEST_F(ConfigErrors, SingularActuationMatrixIsRefused) {
     row.replace(row.begin(), 0.0);
     row.replace(row.begin() + 1, 0.0);
   });
-  const std::string e = load_error(path);
+  const std::string e = config_error(path);
   EXPECT_NE(e.find("coils.actuation_tpm_per_a"), std::string::npos) << e;
   EXPECT_NE(e.find("rank"), std::string::npos) << e;
 }
 
 TEST_F(ConfigErrors, MissingFileIsNamed) {
-  const std::string e = load_error((dir_ / "nope.toml").string());
+  const std::string e = config_error((dir_ / "nope.toml").string());
   EXPECT_NE(e.find("nope.toml: file not found"), std::string::npos) << e;
   EXPECT_EQ(run_exe((dir_ / "nope.toml").string()).exit_code, 3);
 }
@@ -204,7 +196,7 @@ TEST_F(ConfigErrors, MissingFileIsNamed) {
 TEST_F(ConfigErrors, SyntaxErrorNamesLineAndColumn) {
   const fs::path p = dir_ / "broken.toml";
   std::ofstream(p) << "[loop]\nrate_hz = = 1000\n";
-  const std::string e = load_error(p.string());
+  const std::string e = config_error(p.string());
   EXPECT_NE(e.find("broken.toml:2:"), std::string::npos) << e;
   EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
 }

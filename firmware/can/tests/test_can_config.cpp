@@ -1,6 +1,7 @@
 // [can] parsing: the shipped HIL scenario loads, and bad values are refused naming file, key and value.
 #include "firmware/config.hpp"
 #include "firmware/config_reader.hpp"
+#include "tests/support/config_error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,6 @@
 
 namespace {
 
-using ema::firmware::ConfigError;
 using ema::firmware::load_config;
 
 // A scenario file in the test's temporary directory that includes the shipped feasible scenario.
@@ -32,12 +32,7 @@ class TempScenario {
 
 std::string refusal(const std::string& can_section) {
   TempScenario s(can_section);
-  try {
-    load_config(s.path());
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return ema::testing::config_error(s.path());
 }
 
 TEST(firmware_can_Config, ShippedHilScenarioLoadsWithItsLink) {

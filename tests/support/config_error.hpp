@@ -1,0 +1,21 @@
+// The message with which load_config() refuses a configuration file, for tests of its errors.
+#pragma once
+
+#include "firmware/config.hpp"
+#include "firmware/config_reader.hpp"
+
+#include <string>
+
+namespace ema::testing {
+
+/// ConfigError::what() of loading path, or "" when the file is accepted.
+inline std::string config_error(const std::string& path) {
+  try {
+    firmware::load_config(path);
+  } catch (const firmware::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace ema::testing
