@@ -11,6 +11,7 @@
 #include "firmware/rt/csv_record_writer.hpp"
 #include "firmware/rt/fixed_rate_runner.hpp"
 #include "firmware/rt/loop_summary.hpp"
+#include "firmware/rt/monotonic_clock.hpp"
 #include "firmware/rt/ring_telemetry_sink.hpp"
 #include "firmware/rt/stop_signal.hpp"
 #include "firmware/rt/telemetry_logger.hpp"
@@ -34,16 +35,6 @@ namespace ema::firmware::can {
 namespace {
 
 std::atomic<bool> g_stop{false};  ///< set by SIGINT/SIGTERM (rt::StopSignals) or by the run's own end
-
-/// CLOCK_MONOTONIC relative to the run's epoch, so that scripted inputs start at t = 0.
-class MonotonicClock final : public hal::Clock {
- public:
-  explicit MonotonicClock(std::int64_t epoch_ns) : epoch_ns_(epoch_ns) {}
-  std::int64_t now_ns() const override { return rt::monotonic_now_ns() - epoch_ns_; }
-
- private:
-  std::int64_t epoch_ns_;
-};
 
 /// The logger thread's end of the telemetry ring: the exit summary and the CSV. On the board there is no
 /// truth: the summary's error is against the estimate, and the log's "true" columns hold the estimate
@@ -82,12 +73,14 @@ class TimingLog {
   TimingLog(const TimingLog&) = delete;
   TimingLog& operator=(const TimingLog&) = delete;
 
-  /// A row if a second has passed since the last one (or always, with force).
-  void maybe_write(const rt::LoopStats& stats, std::uint64_t telemetry_dropped, bool force = false) {
+  /// A row if a second has passed since the last one.
+  void maybe_write(const rt::LoopStats& stats, std::uint64_t telemetry_dropped) {
+    if (rt::monotonic_now_ns() - last_ns_ >= 1'000'000'000) write(rt::snapshot(stats), telemetry_dropped);
+  }
+  /// A row now.
+  void write(const rt::TimingSnapshot& t, std::uint64_t telemetry_dropped) {
     const std::int64_t now = rt::monotonic_now_ns();
-    if (!force && now - last_ns_ < 1'000'000'000) return;
     last_ns_ = now;
-    const rt::TimingSnapshot t = rt::snapshot(stats);
     const auto us = [](std::int64_t ns) { return static_cast<double>(ns) * 1e-3; };
     std::fprintf(f_, "%.3f,%llu,%llu,%llu,%llu,%llu,%llu,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f\n",
                  control::to_seconds(now - epoch_ns_), static_cast<unsigned long long>(t.cycles),
@@ -139,8 +132,7 @@ std::int64_t realtime_now_ns() {
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
                         const drivers::udp::UdpPositionSource& pos, const rt::LoopStats& timing, std::int64_t epoch_ns,
                         std::int64_t epoch_realtime_ns, const drivers::input::EvdevJoystick* evdev,
-                        std::uint64_t telemetry_written, std::uint64_t telemetry_dropped,
-                        std::uint32_t fault_flags, SupervisorState state) {
+                        std::uint64_t telemetry_written, std::uint32_t fault_flags, SupervisorState state) {
   const auto& rx = bus.supervisor().counters();
   const auto& sock = bus.socket().counters();
   const hal::PositionSourceStats ps = pos.stats();
@@ -186,8 +178,8 @@ void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverRe
   } else {
     std::printf("joystick                scripted ([sim.joystick])\n");
   }
-  std::printf("telemetry               %llu records written, %llu dropped (ring full)\n",
-              static_cast<unsigned long long>(telemetry_written), static_cast<unsigned long long>(telemetry_dropped));
+  std::printf("telemetry               %llu records written\n",
+              static_cast<unsigned long long>(telemetry_written));
 }
 
 int run(const ControllerConfig& cfg, const CanRunOptions& options);
@@ -209,7 +201,7 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const std::int64_t period_ns = loop_period_ns(cfg);
   const std::int64_t epoch_ns = rt::monotonic_now_ns();
   const std::int64_t epoch_realtime_ns = realtime_now_ns() - (rt::monotonic_now_ns() - epoch_ns);
-  MonotonicClock clock(epoch_ns);
+  rt::MonotonicClock clock(epoch_ns);  // loop time from the run's start: scripted inputs start at 0
 
   drivers::udp::UdpSourceOptions uo;
   uo.bind_address = cfg.can.position_bind;
@@ -312,11 +304,12 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const hal::DriverReport& final_report = bus.poll(clock.now_ns());
   logger.stop();  // drains what is left, then flushes
   if (log) log->close();
-  if (timing) timing->maybe_write(runner.stats(), ring->dropped(), true);
+  const rt::TimingSnapshot final_timing = rt::snapshot(runner.stats());
+  if (timing) timing->write(final_timing, ring->dropped());
   std::printf("%s", format_summary(summary.finish()).c_str());
   print_link_summary(bus, final_report, position, runner.stats(), epoch_ns, epoch_realtime_ns, evdev,
-                     logger.written(), ring->dropped(), loop.fault_flags(), loop.state());
-  std::printf("%s", rt::format_summary(rt::snapshot(runner.stats()), 0).c_str());
+                     logger.written(), loop.fault_flags(), loop.state());
+  std::printf("%s", rt::format_summary(final_timing, ring->dropped()).c_str());
   if (options.log_path) std::printf("log                     %s\n", options.log_path->c_str());
   if (timing) std::printf("timing log              %s\n", timing->path().c_str());
   std::fflush(stdout);

@@ -115,8 +115,10 @@ def zero(counts):
 
 
 def check_logs(r):
-    m = re.search(r"telemetry\s+(\d+) records written, (\d+) dropped", r.out)
-    written, dropped = (int(m.group(1)), int(m.group(2))) if m else (-1, -1)
+    m = re.search(r"telemetry\s+(\d+) records written", r.out)
+    written = int(m.group(1)) if m else -1
+    m = re.search(r"; telemetry dropped (\d+)$", r.out, re.M)
+    dropped = int(m.group(1)) if m else -1
     (ok if written == len(r.rows) and dropped == 0 else fail)(
         f"{r.name}: log flushed at shutdown: {len(r.rows)} rows, summary {written} written, {dropped} dropped")
     # The loop's timing as telemetry: a row per second, the last one at the end matching the summary.
