@@ -5,14 +5,10 @@ set_tests_properties(hil.vcan_smoke PROPERTIES TIMEOUT 300)
 # ema-controller and ema-bench-sim as separate processes over vcan0 on the feasible scenario
 # (config/hil_feasible_eq29_1d.toml); each case is one vcan-run (one UML boot) and judges its own capture
 # with hil_check.py. About 15-25 s each.
-foreach(case tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input)
+# states: the operator on the evdev joystick (a FIFO of struct input_event), two runs judged by
+# hil_states_check.py, about 25-40 s.
+foreach(case tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input states)
   add_test(NAME hil.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.sh ${case} ${PROJECT_BINARY_DIR})
   # Natively all cases share the host's vcan0 and UDP port: one at a time.
   set_tests_properties(hil.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0)
 endforeach()
-
-# The operator's states on the evdev joystick (a FIFO of struct input_event): idle, bumpless arming, the
-# stick, hold, the device lost, SIGINT; and a fault with the operator reset. Two runs in one vcan-run,
-# about 40 s (hil_states.sh, hil_states_check.py).
-add_test(NAME hil.states COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_states.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(hil.states PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0)

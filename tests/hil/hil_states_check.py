@@ -1,8 +1,10 @@
 #!/usr/bin/python3
-"""Judges tests/hil/hil_states.sh: the supervisor's states driven by the evdev operator.
+"""Judges the states case of tests/hil/hil_test.sh: the supervisor's states driven by the evdev operator.
 
-  hil_states_check.py sequence WORK SCENARIO    the run "states": arm, stick, hold, arm, device gone, SIGINT
-  hil_states_check.py reset    WORK SCENARIO    the run "reset": fault, refused and accepted reset, re-arm
+  hil_states_check.py sequence WORK SCENARIO            the run "states": arm, stick, hold, arm, device gone,
+                                                        SIGINT
+  hil_states_check.py reset    WORK SCENARIO SILENT_S   the run "reset": the bench silent from bench time
+                                                        SILENT_S (fault), refused and accepted reset, re-arm
 
 WORK holds NAME.dump (candump -L, CLOCK_REALTIME), NAME.ctrl.csv / .timing.csv / .out / .rc (the
 controller's log, timing log, summary and exit status), NAME.player.log (the CLOCK_REALTIME instant of each
@@ -25,7 +27,7 @@ FAULT_BIT_HEARTBEAT = 1 << 1
 NMT_START, NMT_STOP, NMT_RESET = 0x01, 0x02, 0x81
 DEADMAN_DOWN, DEADMAN_UP = "KEY:288:1", "KEY:288:0"
 RESET_DOWN = "KEY:289:1"
-# The player's stick: raw 768 on 0..1023 centred at 512 with dead zone 0.05 (hil_states.sh):
+# The player's stick: raw 768 on 0..1023 centred at 512 with dead zone 0.05 (hil_test.sh, case states):
 # (768 - 512) / (1023 - 512) = 256/511 of the half-range, less the dead zone, rescaled to 0..1.
 DEFLECTION = (256.0 / 511.0 - 0.05) / 0.95
 SLACK = 0.002  # [s] the player stamps its log just after the write: a cycle may read the event a moment before
@@ -247,15 +249,15 @@ def check_sequence(r):
     done()
 
 
-def check_reset(r):
+def check_reset(r, silent_s):
     check_logs(r)
     sc = r.sc
     (t_press1, t_press2), (t_release,) = r.step_times(DEADMAN_DOWN), r.step_times(DEADMAN_UP)
     t_reset_held, t_reset = r.step_times(RESET_DOWN)
-    # The bench's silence starts at bench time 4.0 s ("--bus-off 4.0:0.6" in hil_states.sh), which is
-    # 4.0 - (controller epoch - bench epoch) on the loop's clock.
+    # The bench's silence starts at bench time silent_s (its --bus-off), which is
+    # silent_s - (controller epoch - bench epoch) on the loop's clock.
     bench_epoch = int(re.search(r"epoch (\d+) ns", open(r.path("bench.out")).read()).group(1))
-    t_silent = 4.0 - (r.epoch_mono - bench_epoch) * 1e-9
+    t_silent = silent_s - (r.epoch_mono - bench_epoch) * 1e-9
     print(f"operator on loop time: deadman {t_press1:.3f} s, bench silent {t_silent:.3f} s, reset (deadman held) "
           f"{t_reset_held:.3f} s, release {t_release:.3f} s, reset {t_reset:.3f} s, deadman {t_press2:.3f} s, "
           f"SIGINT {r.sigint_before:.3f} s")
@@ -326,11 +328,11 @@ def check_reset(r):
 
 
 def main():
-    mode, work, scenario_path = sys.argv[1:4]
+    mode, work, scenario_path, extra = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
     if mode == "sequence":
         check_sequence(Run(work, "states", scenario_path))
     elif mode == "reset":
-        check_reset(Run(work, "reset", scenario_path))
+        check_reset(Run(work, "reset", scenario_path), float(extra[0]))
     else:
         sys.exit(f"unknown mode {mode}")
 

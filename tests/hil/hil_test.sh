@@ -2,12 +2,12 @@
 # Host-in-the-loop tests: ema-controller and ema-bench-sim as separate processes over vcan0.
 #
 #   bash tests/hil/hil_test.sh CASE BUILD_DIR
-#   CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | supervisor_faults | bad_input
+#   CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | supervisor_faults | bad_input | states
 #
 # Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
 # both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
 # are slow inside UML) and copied to BUILD_DIR/tests/hil/CASE/ for inspection; tests/hil/hil_check.py
-# judges them. Exit status: the test's own (0 pass).
+# judges them (tests/hil/hil_states_check.py the states case). Exit status: the test's own (0 pass).
 set -u -o pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)
@@ -32,23 +32,30 @@ if [[ -d /dev/shm && -w /dev/shm ]]; then work=$(mktemp -d /dev/shm/hil.XXXXXX);
 pids=()
 cleanup() {
 	for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
+	find "$work" -maxdepth 1 -type p -delete  # a FIFO would block cp
 	cp -f "$work"/* "$out"/ 2>/dev/null
 	rm -rf -- "$work"
 }
 trap cleanup EXIT
 
-# run_pair NAME [--kill-at S] [--down-at S] [--scenario FILE] -- [bench options]: candump, the bench, then
-# the controller (the bench's nodes must be up when the controller sends NMT start), both on FILE (default
-# the HIL scenario). Waits for the controller, then stops the bench (SIGINT: it prints its counters) and
-# candump. Outputs: WORK/NAME.{dump,ctrl.csv,ctrl.out,ctrl.rc,truth.csv,bench.out,bench.rc}.
+# run_pair NAME [--kill-at S] [--down-at S] [--scenario FILE] [--operator FIFO] -- [bench options]:
+# candump, the bench, then the controller (the bench's nodes must be up when the controller sends NMT
+# start), both on FILE (default the HIL scenario). Waits for the controller, then stops the bench (SIGINT:
+# it prints its counters) and candump. Outputs: WORK/NAME.{dump,ctrl.csv,ctrl.out,ctrl.rc,truth.csv,
+# bench.out,bench.rc}. With --operator, joystick_player.py plays the steps of the array operator_steps
+# into FIFO (the controller's evdev device; the last step may signal the controller through
+# WORK/NAME.ctrl.pid), with its time 0 at the controller's start, so operator steps and bench fault times
+# (bench time = player time + about 0.3 s) land where the case says whatever the start-up delays; its
+# outputs are WORK/NAME.player.{log,out,rc}.
 run_pair() {
-	local name=$1 kill_at= down_at= run_scenario=$scenario
+	local name=$1 kill_at= down_at= run_scenario=$scenario fifo= player=
 	shift
 	while [[ $# -gt 0 && $1 != -- ]]; do
 		case $1 in
 		--kill-at) kill_at=$2; shift 2 ;;
 		--down-at) down_at=$2; shift 2 ;;
 		--scenario) run_scenario=$2; shift 2 ;;
+		--operator) fifo=$2; shift 2 ;;
 		*) echo "run_pair: unknown $1" >&2; return 2 ;;
 		esac
 	done
@@ -57,6 +64,15 @@ run_pair() {
 	local dump=$!
 	pids+=("$dump")
 	sleep 0.2
+	if [[ -n $fifo ]]; then
+		"$py" "$here/joystick_player.py" "$fifo" "$work/$name.player.log" --wait-for "$work/$name.ctrl.pid" \
+			"${operator_steps[@]}" >"$work/$name.player.out" 2>&1 &
+		player=$!
+		pids+=("$player")
+		# The controller must open the FIFO after the player holds it open: a FIFO without a writer reads
+		# as end of stream, which the driver takes for an unplugged device (latched).
+		for _ in $(seq 200); do [[ -s $work/$name.player.log ]] && break; sleep 0.05; done
+	fi
 	"$bench" --scenario "$run_scenario" --truth "$work/$name.truth.csv" --duration 0 "$@" \
 		>"$work/$name.bench.out" 2>&1 &
 	local b=$!
@@ -64,6 +80,8 @@ run_pair() {
 	sleep 0.3
 	"$controller" --scenario "$run_scenario" --log "$work/$name.ctrl.csv" >"$work/$name.ctrl.out" 2>&1 &
 	local c=$!
+	pids+=("$c")
+	[[ -n $player ]] && echo "$c" >"$work/$name.ctrl.pid.tmp" && mv "$work/$name.ctrl.pid.tmp" "$work/$name.ctrl.pid"
 	if [[ -n $kill_at ]]; then
 		sleep "$kill_at"
 		kill -KILL "$c"
@@ -76,6 +94,10 @@ run_pair() {
 	fi
 	wait "$c"
 	echo "exit $?" >"$work/$name.ctrl.rc"
+	if [[ -n $player ]]; then
+		wait "$player"
+		echo "exit $?" >"$work/$name.player.rc"
+	fi
 	[[ -n $down_at ]] && ip link set vcan0 up
 	sleep 0.2
 	kill -INT "$b"
@@ -154,6 +176,47 @@ bad_input)
 	# The interface goes down mid-run: safe state, no crash, a clean exit.
 	run_pair down --down-at 3 --
 	"${check[@]}" bad_input "$work"
+	;;
+states)
+	# The operator on the evdev joystick: a FIFO of struct input_event records. 1 axis on ABS_X, raw
+	# 0..1023 centred at 512 (a FIFO has no EVIOCGABS, so the calibration is configured), deadman
+	# BTN_TRIGGER (288), reset BTN_THUMB (289); no run time limit: the operator ends each run with SIGINT.
+	# The drivers' setpoint watchdog is 40 cycles (200 ms) instead of the HIL file's 10, and the heartbeat
+	# timeout 5 periods (500 ms) instead of 3: these runs are about the operator's states over 9 s each,
+	# and a process descheduled for 100-300 ms by a loaded host (seen in User-Mode Linux) would otherwise
+	# trip them; kill, heartbeat and bench_faults test those limits themselves.
+	mkfifo "$work/js.fifo"
+	ops=$(variant states "[can]
+run_duration_s = 0
+watchdog_cycles = 40
+heartbeat_timeout_factor = 5
+[joystick]
+source = \"evdev\"
+device = \"$work/js.fifo\"
+deadman_code = 288
+reset_code = 289
+[[joystick.axes]]
+code = 0
+min = 0
+max = 1023
+center = 512
+dead_zone = 0.05")
+	status=0
+	# 1. The sequence (player time = the controller's; it is idle well before 1.5 s): arm, stick 1 s,
+	#    centre, release (hold), arm again, device gone (hold), SIGINT.
+	operator_steps=(0=ABS:0:512,KEY:288:0 1.5=KEY:288:1 2.0=ABS:0:768 3.0=ABS:0:512 3.5=KEY:288:0
+		4.5=KEY:288:1 5.0=close 6.0=sigint:"$work/states.ctrl.pid")
+	run_pair states --scenario "$ops" --operator "$work/js.fifo" --
+	"$py" "$here/hil_states_check.py" sequence "$work" "$ops" || status=1
+	# 2. Fault and operator reset: the bench falls silent for 0.8 s from its 4.0 s (about 3.7 s player
+	#    time), so the drivers' heartbeats are lost: fault. A reset with the deadman held is refused; with
+	#    it released the reset restarts the drivers (NMT reset) and the operator arms again.
+	operator_steps=(0=ABS:0:512,KEY:288:0 1.5=KEY:288:1 5.0=KEY:289:1 5.1=KEY:289:0 5.5=KEY:288:0
+		6.0=KEY:289:1 6.1=KEY:289:0 7.5=KEY:288:1 8.5=sigint:"$work/reset.ctrl.pid")
+	silent_at=4.0
+	run_pair reset --scenario "$ops" --operator "$work/js.fifo" -- --bus-off "$silent_at:0.8"
+	"$py" "$here/hil_states_check.py" reset "$work" "$ops" "$silent_at" || status=1
+	exit $status
 	;;
 *)
 	echo "unknown case $case_name" >&2
