@@ -8,15 +8,19 @@
 int main() {
   using namespace ema::drivers::can;
   const CanLinkConfig defaults;
+  // The default link with one node per coil, classic or FD.
+  const auto input = [&defaults](int coils, bool fd) {
+    BusLoadInput in = defaults.bus_load_input();
+    in.coil_count = coils;
+    in.node_count = coils;
+    in.fd = fd;
+    return in;
+  };
   std::printf("| coils | nodes | bus | setpoints | SYNC | status | heartbeats | total (worst case) |\n");
   std::printf("| ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: |\n");
   for (const bool fd : {false, true}) {
     for (const int coils : {4, 8, 16}) {
-      BusLoadInput in = defaults.bus_load_input();
-      in.coil_count = coils;
-      in.node_count = coils;
-      in.fd = fd;
-      const BusLoad l = compute_bus_load(in);
+      const BusLoad l = compute_bus_load(input(coils, fd));
       std::printf("| %d | %d | %s | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %.2f %%%s |\n", coils, coils,
                   fd ? "CAN FD 1/5 Mbit/s" : "classic 1 Mbit/s", 100 * l.lines[0].load, 100 * l.lines[1].load,
                   100 * l.lines[2].load, 100 * (l.lines[3].load + l.lines[4].load), 100 * l.total,
@@ -26,10 +30,7 @@ int main() {
   std::printf("\n");
   for (const bool fd : {false, true}) {
     for (const int coils : {4, 8, 16}) {
-      BusLoadInput in = defaults.bus_load_input();
-      in.coil_count = coils;
-      in.node_count = coils;
-      in.fd = fd;
+      const BusLoadInput in = input(coils, fd);
       std::printf("%s\n", format_bus_load(in, compute_bus_load(in)).c_str());
     }
   }
