@@ -19,8 +19,8 @@ import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from hil_check import (done, fail, ok, read_csv, read_dump, scenario,  # noqa: E402
-                       setpoint_counts, summary_value)
+import hil_check  # noqa: E402
+from hil_check import done, fail, ok, read_csv, scenario, setpoint_counts, summary_value  # noqa: E402
 
 WAITING, IDLE, TRACKING, HOLD, FAULT, SHUTDOWN = 1, 2, 3, 4, 5, 6
 FAULT_BIT_HEARTBEAT = 1 << 1
@@ -33,24 +33,25 @@ DEFLECTION = (256.0 / 511.0 - 0.05) / 0.95
 SLACK = 0.002  # [s] the player stamps its log just after the write: a cycle may read the event a moment before
 
 
-class Run:
-    """One run's log, capture and operator steps on the loop's time axis."""
+class Run(hil_check.Run):
+    """A run_pair --operator run (hil_check.Run: capture, log, summaries, clocks) with the operator's steps
+    and per-cycle columns on the loop's time axis."""
 
     def __init__(self, work, name, scenario_path):
-        self.work, self.name = work, name
+        self.work = work
         self.sc = scenario(scenario_path)
         self.period = 1.0 / self.sc["loop"]["rate_hz"]
         self.vmax = self.sc["limits"]["max_speed_mps"]
-        self.out = open(self.path("ctrl.out")).read()
-        rc = open(self.path("ctrl.rc")).read().split()[1]
+        out_path = os.path.join(work, name + ".ctrl.out")
+        self.out = open(out_path).read()
+        rc = open(os.path.join(work, name + ".ctrl.rc")).read().split()[1]
         (ok if rc == "0" else fail)(f"{name}: controller exit status {rc} after SIGINT")
-        epoch = summary_value(self.path("ctrl.out"), "loop epoch")
+        epoch = summary_value(out_path, "loop epoch")
         if epoch is None or "CLOCK_REALTIME" not in epoch:
             fail(f"{name}: no loop epoch on CLOCK_REALTIME in the controller's summary")
             print(self.out)
             done()
-        self.epoch_mono = int(epoch.split()[0])
-        self.epoch_rt = int(re.search(r"(\d+) ns CLOCK_REALTIME", epoch).group(1))
+        super().__init__(work, name)
         self.steps = []
         self.sigint_before = self.sigint_after = None
         for line in open(self.path("player.log")):
@@ -63,15 +64,14 @@ class Run:
             fail(f"{name}: the operator's SIGINT was not sent (the controller had already ended)")
             print(self.out)
             done()
-        rows = read_csv(self.path("ctrl.csv"))
-        self.rows = rows
+        rows = self.rows
         self.t = [float(r["t_s"]) for r in rows]
         self.state = [int(r["state"]) for r in rows]
         self.faults = [int(r["faults"]) for r in rows]
         self.yd = [float(r["yd0_m"]) for r in rows]
         self.y = [float(r["y0_m"]) for r in rows]
         self.current = [[float(r[k]) for k in r if re.fullmatch(r"i\d+_a", k)] for r in rows]
-        cap = [(self.loop_t(int(round(ts * 1e9))), i, d) for ts, i, d in read_dump(self.path("dump"))]
+        cap = [(self.capture_to_loop(ts), i, d) for ts, i, d in self.frames]
         self.cap = cap
         self.sp = [(tt, setpoint_counts(d)) for tt, i, d in cap if 0x201 <= i <= 0x204 and len(d) == 8]
         self.syncs = [tt for tt, i, _ in cap if i == 0x080]
@@ -80,7 +80,7 @@ class Run:
         return os.path.join(self.work, f"{self.name}.{what}")
 
     def loop_t(self, realtime_ns):
-        return (realtime_ns - self.epoch_rt) * 1e-9
+        return self.capture_to_loop(realtime_ns * 1e-9)
 
     def step_times(self, what):
         return [t for t, w in self.steps if w == what]
@@ -162,7 +162,7 @@ def check_shutdown(r):
     (ok if all(zero(c) for _, c in later) else fail)(
         f"{r.name}: all {len(later)} setpoint frame(s) from then on are zero")
     (ok if nmt_stop and nmt_stop[0] >= after[z][0] else fail)(f"{r.name}: NMT stop after the zero setpoints")
-    nodes = re.findall(r"bench node (\d+): state 0x([0-9a-f]+)", open(r.path("bench.out")).read())
+    nodes = re.findall(r"bench node (\d+): state 0x([0-9a-f]+)", r.bench_out)
     (ok if nodes and all(s == "04" for _, s in nodes) else fail)(f"{r.name}: bench: every node stopped: {nodes}")
 
 
@@ -243,7 +243,7 @@ def check_sequence(r):
     (ok if any(not zero(c) for c in hold_sp) else fail)(f"hold: current commanded while held ({len(hold_sp)} setpoint frames)")
     (ok if any(not zero(c) for c in lost_sp) else fail)(
         f"joystick gone: still held with current ({len(lost_sp)} setpoint frames)")
-    latched = re.findall(r"bench node (\d+): state 0x[0-9a-f]+ latched (\d)", open(r.path("bench.out")).read())
+    latched = re.findall(r"bench node (\d+): state 0x[0-9a-f]+ latched (\d)", r.bench_out)
     (ok if latched and all(x == "0" for _, x in latched) else fail)(
         f"bench: no node latched by its watchdog during the run: {latched}")
     done()
@@ -254,10 +254,8 @@ def check_reset(r, silent_s):
     sc = r.sc
     (t_press1, t_press2), (t_release,) = r.step_times(DEADMAN_DOWN), r.step_times(DEADMAN_UP)
     t_reset_held, t_reset = r.step_times(RESET_DOWN)
-    # The bench's silence starts at bench time silent_s (its --bus-off), which is
-    # silent_s - (controller epoch - bench epoch) on the loop's clock.
-    bench_epoch = int(re.search(r"epoch (\d+) ns", open(r.path("bench.out")).read()).group(1))
-    t_silent = silent_s - (r.epoch_mono - bench_epoch) * 1e-9
+    # The bench's silence starts at bench time silent_s (its --bus-off).
+    t_silent = r.bench_to_loop(silent_s)
     print(f"operator on loop time: deadman {t_press1:.3f} s, bench silent {t_silent:.3f} s, reset (deadman held) "
           f"{t_reset_held:.3f} s, release {t_release:.3f} s, reset {t_reset:.3f} s, deadman {t_press2:.3f} s, "
           f"SIGINT {r.sigint_before:.3f} s")
