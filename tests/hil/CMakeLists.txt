@@ -9,6 +9,8 @@ set_tests_properties(hil.vcan_smoke PROPERTIES TIMEOUT 300)
 # hil_states_check.py, about 25-40 s.
 foreach(case tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input states)
   add_test(NAME hil.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.sh ${case} ${PROJECT_BINARY_DIR})
-  # Natively all cases share the host's vcan0 and UDP port: one at a time.
-  set_tests_properties(hil.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0)
+  # Natively all cases share the host's vcan0 and UDP port: one at a time. RUN_SERIAL: nothing else of
+  # the suite beside them (the fuzzers take both cores), since their checks read the timing of two
+  # processes that share one virtual CPU inside User-Mode Linux.
+  set_tests_properties(hil.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 RUN_SERIAL TRUE)
 endforeach()

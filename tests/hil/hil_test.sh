@@ -116,12 +116,22 @@ variant() {
 	echo "$file"
 }
 
+# For the runs that judge accuracy and counters, not the heartbeat timeout: 5 heartbeat periods (500 ms)
+# instead of 3. The controller drains the bus before it judges a heartbeat's age, so its own stalls cost
+# nothing; but the bench, descheduled for 200 ms or more by a loaded host (seen inside User-Mode Linux),
+# truly falls silent, and with a corrupted heartbeat (the faults case) less than that. hil.heartbeat,
+# hil.kill and hil.bench_faults test the timeout itself.
+patient=$'[can]\nheartbeat_timeout_factor = 5'
+
 case $case_name in
 tracking)
-	# The same scenario in process (simulated HAL, virtual time) for the reference accuracy.
-	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 6')
+	# 10 s of closed loop (the joystick script's upstream run, its hold and the start of its downstream
+	# run), so that the cycles a stalled host leaves undisturbed are enough to judge (hil_check.py); the
+	# same scenario in process (simulated HAL, virtual time) for the reference accuracy.
+	long=$(variant long "$patient"$'\nrun_duration_s = 10')
+	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 10')
 	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; exit 1; }
-	run_pair bus --
+	run_pair bus --scenario "$long" --
 	"${check[@]}" tracking "$work" bus "$work/sim.csv"
 	;;
 dbc)
@@ -141,7 +151,7 @@ faults)
 	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 6')
 	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; exit 1; }
 	# 1 % corrupted and 1 % repeated, both directions: below the controller's E2E fault threshold.
-	run_pair bus -- --seed 7 --rx-corrupt 0.01 --rx-repeat 0.01 --tx-corrupt 0.01 --tx-repeat 0.01
+	run_pair bus --scenario "$(variant patient "$patient")" -- --seed 7 --rx-corrupt 0.01 --rx-repeat 0.01 --tx-corrupt 0.01 --tx-repeat 0.01
 	"${check[@]}" faults "$work" bus "$work/sim.csv"
 	;;
 bench_faults)
