@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -44,10 +45,13 @@ firmware::ControllerConfig scenario_at_200_hz() {
 /// overruns whatever the scheduler does, and by far.
 class BurstTask final : public rt::CycleTask {
  public:
-  BurstTask(firmware::SimSession& session, std::int64_t period_ns, std::uint64_t burst_from, std::uint64_t burst_len)
-      : session_(session), period_ns_(period_ns), burst_from_(burst_from), burst_len_(burst_len) {}
+  BurstTask(firmware::SimSession& session, std::int64_t period_ns, std::uint64_t burst_from, std::uint64_t burst_len,
+            std::uint64_t cycles)
+      : session_(session), period_ns_(period_ns), burst_from_(burst_from), burst_len_(burst_len),
+        overruns_before_(cycles, 0) {}
 
   void cycle(const rt::CycleInfo& info) override {
+    if (info.index < overruns_before_.size()) overruns_before_[info.index] = info.overruns;
     session_.step();
     if (info.index >= burst_from_ && info.index < burst_from_ + burst_len_)
       while (rt::monotonic_now_ns() < info.now_ns + 3 * period_ns_) {
@@ -61,6 +65,8 @@ class BurstTask final : public rt::CycleTask {
 
   /// Index of the cycle at whose end the runner reported its first overrun fault.
   std::optional<std::uint64_t> reported_at() const { return reported_at_; }
+  /// The runner's overrun count as each cycle began (its own measure: the cycles before it that overran).
+  const std::vector<std::uint64_t>& overruns_before() const { return overruns_before_; }
 
  private:
   firmware::SimSession& session_;
@@ -68,6 +74,7 @@ class BurstTask final : public rt::CycleTask {
   std::uint64_t burst_from_;
   std::uint64_t burst_len_;
   std::optional<std::uint64_t> reported_at_;
+  std::vector<std::uint64_t> overruns_before_;
 };
 
 struct BurstRun {
@@ -75,6 +82,9 @@ struct BurstRun {
   std::optional<std::uint64_t> reported_at;
   std::uint64_t overruns = 0;
   std::uint32_t fault_flags = 0;  ///< latched in the loop at the end
+  /// Longest run of consecutive cycles that overran, by the runner's own count: the burst, plus any cycle
+  /// next to it that the host happened to delay past the period.
+  int longest_overrun_run = 0;
 };
 
 constexpr std::uint64_t kBurstFrom = 40;  // 200 ms: tracking since the first measurement (cycle 2, 10 ms)
@@ -84,7 +94,7 @@ BurstRun run_with_burst(const firmware::ControllerConfig& cfg, std::uint64_t bur
   BurstRun r;
   r.records.reserve(kCycles);
   firmware::SimSession session(cfg, [&r](const firmware::SimSample& s) { r.records.push_back(s.record); });
-  BurstTask task(session, firmware::loop_period_ns(cfg), kBurstFrom, burst_len);
+  BurstTask task(session, firmware::loop_period_ns(cfg), kBurstFrom, burst_len, kCycles);
   rt::RunnerConfig rc;
   rc.period_ns = firmware::loop_period_ns(cfg);
   rc.overrun_fault_count = cfg.supervisor.overrun_fault_count;
@@ -99,6 +109,13 @@ BurstRun run_with_burst(const firmware::ControllerConfig& cfg, std::uint64_t bur
   r.reported_at = task.reported_at();
   r.overruns = runner.stats().overruns.load();
   r.fault_flags = session.loop().fault_flags();
+  const std::vector<std::uint64_t>& before = task.overruns_before();
+  int run_len = 0;
+  for (std::uint64_t i = 0; i < kCycles; ++i) {
+    const std::uint64_t after = i + 1 < kCycles ? before[i + 1] : r.overruns;
+    run_len = after > before[i] ? run_len + 1 : 0;
+    r.longest_overrun_run = std::max(r.longest_overrun_run, run_len);
+  }
   return r;
 }
 
@@ -137,7 +154,18 @@ TEST(Overrun, OneOverrunFewerThanTheLimitThenANormalCycleIsNoFault) {
   const firmware::ControllerConfig cfg = scenario_at_200_hz();
   ASSERT_GE(cfg.supervisor.overrun_fault_count, 2);
   const auto burst = static_cast<std::uint64_t>(cfg.supervisor.overrun_fault_count - 1);
-  const BurstRun r = run_with_burst(cfg, burst);
+  // The claim needs the burst to stay one short of the limit. On a shared host a normal cycle next to it
+  // is at times delayed past the period as well (the runner counts it; that run then rightly faults and
+  // says nothing about this claim), so such a run is repeated, up to kAttempts times.
+  constexpr int kAttempts = 5;
+  BurstRun r;
+  int attempt = 0;
+  do {
+    r = run_with_burst(cfg, burst);
+    ++attempt;
+  } while (r.longest_overrun_run >= cfg.supervisor.overrun_fault_count && attempt < kAttempts);
+  ASSERT_LT(r.longest_overrun_run, cfg.supervisor.overrun_fault_count)
+      << "in each of " << kAttempts << " runs the host delayed a cycle next to the burst past the period";
   expect_tracking_before_burst(r);
   EXPECT_GE(r.overruns, burst);  // not vacuous: the burst did overrun
   EXPECT_FALSE(r.reported_at.has_value());
