@@ -214,6 +214,7 @@ void read_sim(Section s, ControllerConfig& c) {
   if (auto ft = s.optional_table("faults")) {
     m.faults.heartbeat_stop_after_s = ft->number_or("heartbeat_stop_after_s", INFINITY, Range::at_least(0.0));
     m.faults.emergency_after_s = ft->number_or("emergency_after_s", INFINITY, Range::at_least(0.0));
+    m.faults.not_operational_after_s = ft->number_or("driver_not_operational_after_s", INFINITY, Range::at_least(0.0));
     m.faults.bus_off_after_s = ft->number_or("bus_off_after_s", INFINITY, Range::at_least(0.0));
     m.joystick_disconnect_after_s = ft->number_or("joystick_disconnect_after_s", 1e300, Range::at_least(0.0));
     m.estimate_non_finite_after_s = ft->number_or("estimate_non_finite_after_s", INFINITY, Range::at_least(0.0));

@@ -25,11 +25,19 @@ std::uint32_t ControllerLoop::detect_faults(std::int64_t now, const hal::DriverR
   std::uint32_t bits = 0;
   const SupervisorState s = supervisor_.state();
   const bool drivers_expected = s != SupervisorState::kBoot && s != SupervisorState::kWaitingForDrivers;
+  // Operational is expected only where the loop keeps the drivers running: the safe state stops them.
+  const bool operational_expected =
+      s == SupervisorState::kIdle || s == SupervisorState::kTracking || s == SupervisorState::kHold;
   if (drivers.bus_off || drivers.interface_down) bits |= kFaultBus;
   for (int i = 0; i < drivers.node_count; ++i) {
     const hal::DriverNodeStatus& n = drivers.nodes[static_cast<unsigned>(i)];
     if (n.emergency) bits |= kFaultDriverEmergency;
     if (drivers_expected && !n.heartbeat_ok) bits |= kFaultDriverHeartbeat;
+    // Alive but no longer operational (reset or stopped by something other than this controller, or its
+    // own error behaviour): it applies no setpoints, so whatever the loop commands the robot is not
+    // steered. Its heartbeat says so without any EMCY. A lost heartbeat is the other bit, not this one;
+    // in fault and shutdown the controller has stopped the drivers itself.
+    if (operational_expected && n.heartbeat_ok && !n.operational) bits |= kFaultDriverNotOperational;
   }
   // End-to-end rejections: a leaky bucket that drains e2e_fault_count per window, so isolated rejections
   // are tolerated (and counted) while a burst over the threshold is a fault.

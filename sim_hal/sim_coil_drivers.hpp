@@ -1,6 +1,7 @@
 // The coil driver amplifiers in simulation, in process: setpoints reach the simulated coils directly.
-// Faults can be injected: a node whose heartbeat stops, a node in emergency, bus-off, a stream of frames
-// failing their end-to-end check.
+// Faults can be injected: a node whose heartbeat stops, a node in emergency, a node that leaves operational
+// (status only: the setpoints still reach the plant), bus-off, a stream of frames failing their end-to-end
+// check.
 #pragma once
 
 #include "hal/coil_bus.hpp"
@@ -15,6 +16,8 @@ namespace ema::sim {
 struct SimDriverFaults {
   double heartbeat_stop_after_s = std::numeric_limits<double>::infinity();  ///< node 0 goes silent
   double emergency_after_s = std::numeric_limits<double>::infinity();       ///< node 0 over-temperature
+  /// node 0 leaves NMT operational without an emergency (pre-operational, still alive)
+  double not_operational_after_s = std::numeric_limits<double>::infinity();
   double bus_off_after_s = std::numeric_limits<double>::infinity();
   /// [1/s] received frames failing their end-to-end check (CRC, alive counter), evenly spaced, from
   /// e2e_rejections_after_s on; 0 = none
@@ -55,6 +58,10 @@ class SimCoilDrivers final : public hal::CoilOutput, public hal::DriverMonitor {
       if (!silent) n.last_heartbeat_ns = now_ns;
       n.heartbeat_ok = !silent;
       if (i == 0 && t_s >= faults_.emergency_after_s) n.emergency = true;
+      if (i == 0 && t_s >= faults_.not_operational_after_s) {
+        n.operational = false;
+        n.state = kPreOperational;
+      }
     }
     report_.bus_off = t_s >= faults_.bus_off_after_s;
     if (now_ns >= e2e_from_ns_) {
@@ -65,6 +72,7 @@ class SimCoilDrivers final : public hal::CoilOutput, public hal::DriverMonitor {
   }
 
  private:
+  static constexpr std::uint8_t kPreOperational = 0x7F;  ///< CANopen NMT state, as the heartbeat reports it
   SimPlant& plant_;
   SimDriverFaults faults_;
   hal::DriverReport report_;

@@ -197,6 +197,25 @@ TEST(drivers_DriverSupervisor, ArmingNeedsEveryNodeOperationalSinceItsStartOrRes
   EXPECT_TRUE(sup.update(9).all_healthy());
 }
 
+TEST(drivers_DriverSupervisor, OperationalNodeThatLeavesOperationalIsAliveButNotOperational) {
+  // Unasked, a node drops to pre-operational (its own error behaviour), to stopped (another master's NMT)
+  // or reboots (boot-up): its heartbeat stays fresh, so the report must keep the two apart for the loop to
+  // latch the right fault (driver-not-operational, not driver-heartbeat).
+  const NodeState left[] = {NodeState::kPreOperational, NodeState::kStopped, NodeState::kBootUp};
+  for (const NodeState s : left) {
+    DriverSupervisor sup(two_nodes());
+    sup.on_frame(heartbeat(3, 0), 0);
+    sup.on_frame(heartbeat(4, 0), 0);
+    ASSERT_TRUE(sup.update(1).all_healthy());
+    sup.on_frame(heartbeat(3, 1, s), 2);
+    const hal::DriverReport& r = sup.update(3);
+    EXPECT_TRUE(r.nodes[0].heartbeat_ok) << static_cast<int>(s);
+    EXPECT_FALSE(r.nodes[0].operational) << static_cast<int>(s);
+    EXPECT_TRUE(r.nodes[1].operational) << static_cast<int>(s);
+    EXPECT_FALSE(r.all_healthy()) << static_cast<int>(s);
+  }
+}
+
 TEST(drivers_DriverSupervisor, SafeStateEndsStartUp) {
   DriverSupervisor sup(two_nodes());
   sup.expect_start();

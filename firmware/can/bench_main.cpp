@@ -58,6 +58,8 @@ void usage(std::FILE* out) {
       "  --delay-ms MS          hold-back of delayed frames (default 2)\n"
       "  --heartbeat-stop NODE:T      node NODE stops its heartbeat at T seconds\n"
       "  --over-temperature NODE:T    node NODE reports over-temperature (EMCY 0x4210) at T\n"
+      "  --pre-operational NODE:T     node NODE, once operational from T, drops to pre-operational unasked\n"
+      "                               (outputs off, heartbeat 0x7F, no EMCY)\n"
       "  --tx-corrupt-burst T:D from T for D seconds every heartbeat/status/EMCY frame the nodes send has\n"
       "                         its E2E CRC inverted\n"
       "  --bus-off T:D          from T for D seconds the bench neither sends nor receives (vcan cannot go\n"
@@ -83,6 +85,8 @@ struct Options {
   double hb_stop_at_s = kInf;
   int overtemp_node = -1;
   double overtemp_at_s = kInf;
+  int preop_node = -1;
+  double preop_at_s = kInf;
   double bus_off_at_s = kInf, bus_off_for_s = 0.0;
   double burst_at_s = kInf, burst_for_s = 0.0;
   std::optional<double> freeze_at_s, stop_at_s;
@@ -183,6 +187,10 @@ Options parse(int argc, char** argv) {
       double n = 0;
       parse_pair(a, value(), "NODE:T (NODE 1..127, T seconds >= 0)", kNode, n, kTime, o.overtemp_at_s);
       o.overtemp_node = static_cast<int>(n);
+    } else if (a == "--pre-operational") {
+      double n = 0;
+      parse_pair(a, value(), "NODE:T (NODE 1..127, T seconds >= 0)", kNode, n, kTime, o.preop_at_s);
+      o.preop_node = static_cast<int>(n);
     } else if (a == "--bus-off")
       parse_pair(a, value(), "T:D (T seconds >= 0, D seconds > 0)", kTime, o.bus_off_at_s, kDuration, o.bus_off_for_s);
     else if (a == "--tx-corrupt-burst")
@@ -226,6 +234,7 @@ std::vector<sim::bench::DriverNode> make_nodes(const firmware::ControllerConfig&
     sim::bench::NodeFaults nf;
     if (o.hb_stop_node == id) nf.heartbeat_stop_at_s = o.hb_stop_at_s;
     if (o.overtemp_node == id) nf.over_temperature_at_s = o.overtemp_at_s;
+    if (o.preop_node == id) nf.pre_operational_at_s = o.preop_at_s;
     nodes.emplace_back(nc, nf);
   }
   return nodes;
@@ -347,15 +356,19 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_stop_signal);
 
   const std::int64_t epoch_ns = firmware::rt::monotonic_now_ns();
+  // The same instant on CLOCK_REALTIME, so a candump capture joins the bench's time (its truth, its stalls).
+  const std::int64_t epoch_realtime_ns = firmware::rt::realtime_now_ns() - (firmware::rt::monotonic_now_ns() - epoch_ns);
   const double duration_s = o.duration_s.value_or(cfg.sim.duration_s);
   const std::int64_t end_ns = duration_s > 0 ? static_cast<std::int64_t>(duration_s * 1e9) : -1;
   const auto bus_off_from = static_cast<std::int64_t>(std::min(o.bus_off_at_s, 1e6) * 1e9);
   const auto bus_off_to = bus_off_from + static_cast<std::int64_t>(o.bus_off_for_s * 1e9);
   std::uint64_t bus_off_dropped = 0;
   if (!o.quiet)
-    std::printf("ema-bench-sim: %zu nodes, %d coils on %s, datagrams to %s:%d, epoch %lld ns\n", nodes.size(),
-                coils, so.interface_name.c_str(), o.udp_host.c_str(),
-                o.udp_port > 0 ? o.udp_port : cfg.can.position_port, static_cast<long long>(epoch_ns));
+    std::printf("ema-bench-sim: %zu nodes, %d coils on %s, datagrams to %s:%d, epoch %lld ns CLOCK_MONOTONIC, "
+                "%lld ns CLOCK_REALTIME\n",
+                nodes.size(), coils, so.interface_name.c_str(), o.udp_host.c_str(),
+                o.udp_port > 0 ? o.udp_port : cfg.can.position_port, static_cast<long long>(epoch_ns),
+                static_cast<long long>(epoch_realtime_ns));
   std::fflush(stdout);
 
   std::vector<Frame> incoming, outgoing;
@@ -414,7 +427,7 @@ int main(int argc, char** argv) {
     if (last_tick > 0 && late_ns > kStallNs) {
       ++stalls;
       stalled_ns += late_ns;
-      for (auto& n : nodes) n.forgive(late_ns);
+      for (auto& n : nodes) n.forgive(late_ns, t);
     }
     last_tick = t;
 

@@ -123,12 +123,6 @@ std::unique_ptr<hal::Joystick> make_joystick(const ControllerConfig& cfg, const 
                                                  cfg.sim.joystick_disconnect_after_s);
 }
 
-std::int64_t realtime_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
                         const drivers::udp::UdpPositionSource& pos, const rt::LoopStats& timing, std::int64_t epoch_ns,
                         std::int64_t epoch_realtime_ns, const drivers::input::EvdevJoystick* evdev,
@@ -200,7 +194,7 @@ namespace {
 int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const std::int64_t period_ns = loop_period_ns(cfg);
   const std::int64_t epoch_ns = rt::monotonic_now_ns();
-  const std::int64_t epoch_realtime_ns = realtime_now_ns() - (rt::monotonic_now_ns() - epoch_ns);
+  const std::int64_t epoch_realtime_ns = rt::realtime_now_ns() - (rt::monotonic_now_ns() - epoch_ns);
   rt::MonotonicClock clock(epoch_ns);  // loop time from the run's start: scripted inputs start at 0
 
   drivers::udp::UdpSourceOptions uo;

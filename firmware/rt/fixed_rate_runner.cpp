@@ -30,6 +30,12 @@ std::int64_t monotonic_now_ns() noexcept {
   return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
 }
 
+std::int64_t realtime_now_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
 std::optional<std::string> RunnerConfig::validate() const {
   // 10 us .. 1 s: below 10 us the wake-up latency of any Linux kernel exceeds the period.
   if (period_ns < 10'000 || period_ns > kNsPerS)

@@ -111,4 +111,7 @@ class FixedRateRunner {
 /// [ns] CLOCK_MONOTONIC now.
 std::int64_t monotonic_now_ns() noexcept;
 
+/// [ns] CLOCK_REALTIME now (what a candump capture is stamped with); for joining logs, never for timing.
+std::int64_t realtime_now_ns() noexcept;
+
 }  // namespace ema::firmware::rt

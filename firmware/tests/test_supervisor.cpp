@@ -109,6 +109,8 @@ TEST(Supervisor, DescribesFaultBitsByName) {
   char buf[256];
   EXPECT_STREQ(describe_faults(kFaultBus | kFaultE2e, buf, sizeof buf), "bus,e2e");
   EXPECT_STREQ(describe_faults(0, buf, sizeof buf), "none");
+  EXPECT_STREQ(describe_faults(kFaultDriverNotOperational | kFaultOverrun, buf, sizeof buf),
+               "overrun,driver-not-operational");
 }
 
 }  // namespace

@@ -227,6 +227,11 @@ void DriverNode::tick(std::int64_t t_ns) {
     de_energize(error_flag::kOverTemperature, emcy_code::kOverTemperature, error_register::kTemperature,
                 static_cast<std::uint16_t>(kOverTemperatureC));
   }
+  if (!left_operational_ && state_ == NodeState::kOperational && t_s >= faults_.pre_operational_at_s) {
+    left_operational_ = true;
+    state_ = NodeState::kPreOperational;  // as NMT "enter pre-operational" would: outputs off, no EMCY
+    std::fill(target_a_.begin(), target_a_.end(), 0.0);
+  }
   if (state_ == NodeState::kOperational) {
     if (watchdog_armed_ && t_ns - last_applied_ns_ > static_cast<std::int64_t>(c_.watchdog_cycles) * c_.cycle_ns) {
       ++n_.watchdog_expiries;

@@ -44,6 +44,9 @@ struct NodeConfig {
 struct NodeFaults {
   double heartbeat_stop_at_s = std::numeric_limits<double>::infinity();   ///< stops sending heartbeats
   double over_temperature_at_s = std::numeric_limits<double>::infinity(); ///< reports 95 degC + EMCY
+  /// From then, once operational, drops to pre-operational unasked (a node's own error behaviour, or
+  /// another master's NMT): outputs to zero, heartbeats say 0x7F, no EMCY
+  double pre_operational_at_s = std::numeric_limits<double>::infinity();
 };
 
 struct NodeCounters {
@@ -78,12 +81,15 @@ class DriverNode {
   /// Advances the coil currents to t_ns, runs the watchdogs and queues due heartbeats and status frames.
   void tick(std::int64_t t_ns);
 
-  /// The emulator itself did not run for stall_ns (its process was descheduled): shifts the watchdogs'
-  /// references by it, so a stall of the emulator is not blamed on the controller. A real driver's
-  /// firmware never stalls; on a loaded host (User-Mode Linux on a busy machine) the emulator does.
-  void forgive(std::int64_t stall_ns) {
-    last_applied_ns_ += stall_ns;
-    last_controller_heartbeat_ns_ += stall_ns;
+  /// The emulator itself did not run for the stall_ns that ended at now_ns (its process was descheduled):
+  /// shifts the watchdogs' references from before the stall by it, so a stall of the emulator is not
+  /// blamed on the controller. References set at now_ns, by frames that waited in the queue during the
+  /// stall, are left alone: shifting them too would count the stall twice. A real driver's firmware never
+  /// stalls; on a loaded host (User-Mode Linux on a busy machine) the emulator does.
+  void forgive(std::int64_t stall_ns, std::int64_t now_ns) {
+    const std::int64_t stall_began = now_ns - stall_ns;
+    if (last_applied_ns_ < stall_began) last_applied_ns_ += stall_ns;
+    if (last_controller_heartbeat_ns_ < stall_began) last_controller_heartbeat_ns_ += stall_ns;
   }
 
   /// Frames queued since the previous call, in order.
@@ -123,6 +129,7 @@ class DriverNode {
   bool powered_ = false;
   bool latched_ = false;
   bool over_temperature_ = false;
+  bool left_operational_ = false;  ///< the injected drop to pre-operational has happened
   std::uint16_t flags_ = 0;
   std::array<GroupRx, drivers::can::kSetpointGroups + 1> groups_{};  // index 0: the FD frame
   std::vector<double> target_a_;

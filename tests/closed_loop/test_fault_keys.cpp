@@ -29,13 +29,14 @@ std::string with_faults(const std::string& lines) {
 TEST(FaultsConfig, InjectionKeysReachTheSimulatedHal) {
   const std::string path = with_faults(
       "estimate_non_finite_after_s = 2.5\nposition_non_finite_after_s = 3.5\n"
-      "e2e_rejections_per_s = 40.0\ne2e_rejections_after_s = 4.5\n");
+      "e2e_rejections_per_s = 40.0\ne2e_rejections_after_s = 4.5\ndriver_not_operational_after_s = 1.5\n");
   const firmware::ControllerConfig c = firmware::load_config(path);
   fs::remove(path);
   EXPECT_EQ(c.sim.estimate_non_finite_after_s, 2.5);
   EXPECT_EQ(c.sim.sensor.non_finite_after_s, 3.5);
   EXPECT_EQ(c.sim.faults.e2e_rejections_per_s, 40.0);
   EXPECT_EQ(c.sim.faults.e2e_rejections_after_s, 4.5);
+  EXPECT_EQ(c.sim.faults.not_operational_after_s, 1.5);
 }
 
 TEST(FaultsConfig, WithoutTheKeysNothingIsInjected) {
@@ -45,6 +46,7 @@ TEST(FaultsConfig, WithoutTheKeysNothingIsInjected) {
   EXPECT_TRUE(std::isinf(c.sim.estimate_non_finite_after_s));
   EXPECT_TRUE(std::isinf(c.sim.sensor.non_finite_after_s));
   EXPECT_EQ(c.sim.faults.e2e_rejections_per_s, 0.0);
+  EXPECT_TRUE(std::isinf(c.sim.faults.not_operational_after_s));
 }
 
 TEST(FaultsConfig, NegativeRejectionRateIsRefusedNamingTheKey) {

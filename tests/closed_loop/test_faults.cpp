@@ -72,6 +72,19 @@ TEST(Faults, DriverEmergencyLatches) {
   expect_safe_from(r, f);
 }
 
+TEST(Faults, DriverThatLeavesOperationalWithoutAnEmergencyLatches) {
+  firmware::ControllerConfig cfg = base();
+  cfg.sim.faults.not_operational_after_s = 5.0;
+  const SimRun r = run(cfg);
+  const auto* f = first_with(r, firmware::kFaultDriverNotOperational);
+  ASSERT_NE(f, nullptr);
+  // The in-process node reports its state at once; the first cycle at or after 5 s sees it, and it is
+  // this bit alone: the node is alive (no heartbeat fault) and sent no emergency.
+  EXPECT_EQ(f->record.t_ns, kInjectNs);
+  EXPECT_EQ(f->record.fault_flags, firmware::kFaultDriverNotOperational);
+  expect_safe_from(r, f);
+}
+
 TEST(Faults, BusOffLatches) {
   firmware::ControllerConfig cfg = base();
   cfg.sim.faults.bus_off_after_s = 5.0;

@@ -7,7 +7,7 @@
   hil_check.py heartbeat WORK NAME SCENARIO NODE
   hil_check.py faults    WORK NAME SIM_CSV
   hil_check.py bench_faults WORK SCENARIO
-  hil_check.py supervisor_faults WORK SCENARIO T SHIFT_M BURST_S
+  hil_check.py supervisor_faults WORK SCENARIO T SHIFT_M BURST_S NODE
   hil_check.py bad_input WORK
 
 WORK/NAME.dump is the candump -L capture, NAME.ctrl.csv / NAME.ctrl.out the controller's log and summary,
@@ -36,10 +36,14 @@ FAULT_BIT_BUS = 1 << 2
 FAULT_BIT_POSITION_NON_FINITE = 1 << 6
 FAULT_BIT_POSITION_OUTSIDE = 1 << 7
 FAULT_BIT_E2E = 1 << 8
+FAULT_BIT_NOT_OPERATIONAL = 1 << 10
 FAULT_NAMES = {FAULT_BIT_HEARTBEAT: "driver-heartbeat", FAULT_BIT_POSITION_NON_FINITE: "position-non-finite",
-               FAULT_BIT_POSITION_OUTSIDE: "position-outside-workspace", FAULT_BIT_E2E: "e2e"}
+               FAULT_BIT_POSITION_OUTSIDE: "position-outside-workspace", FAULT_BIT_E2E: "e2e",
+               FAULT_BIT_NOT_OPERATIONAL: "driver-not-operational"}
+NMT_PRE_OPERATIONAL = 0x7F   # heartbeat state byte (docs/can-protocol.md)
 SYNC_ID = 0x080
 BENCH_TICK_S = 1e-3   # the bench's node/plant/tracker tick (firmware/can/bench_main.cpp kTickNs)
+BENCH_STALL_S = 5e-3  # a tick later than this is the bench's own stall, forgiven to its watchdogs (kStallNs)
 # [supervisor] defaults (firmware/supervisor_config.hpp) where the scenario leaves them out.
 E2E_FAULT_COUNT_DEFAULT = 10
 E2E_WINDOW_S_DEFAULT = 1.0
@@ -323,24 +327,33 @@ def case_kill(work, name, scenario_path):
         fail("no SYNC captured")
         done()
     last_sync = syncs[-1]
-    # Scheduling allowance: the largest gap between consecutive SYNCs while the controller ran (how late
-    # this host can run a process); on a real-time host it is about one period.
-    gaps = [b - a for a, b in zip(syncs, syncs[1:])]
-    allowance = max(gaps) if gaps else period
     # Coil current decays with tau = L/R from at most the current limit to below half a count.
     bench = sc["can"].get("bench", {})
     tau = max(l / r for l, r in zip(bench.get("coil_inductance_h", [1e-3]), bench.get("coil_resistance_ohm", [1.0])))
     limit = max(sc["coils"]["current_limit_a"])
     scale = can.get("current_scale_a_per_count", 0.01)
     decay = tau * math.log(limit / (0.5 * scale))
-    # The bench forgives its own stalls to the watchdog (its firmware would not have stalled), so a stall of
-    # the bench after the kill delays the expiry by its length: that stall shows in the capture as the
-    # largest gap between the nodes' own frames (status every few ms) after the last SYNC.
-    node_ids = set(can["node_ids"])
-    own = sorted(t for t, i, _ in frames if t >= last_sync and ((i - 0x280) in node_ids or (i - 0x700) in node_ids))
-    own = own[:200]
-    bench_gap = max((b - a for a, b in zip([last_sync] + own, own)), default=0.0)
-    allowance = max(allowance, bench_gap)
+    # The bench forgives its own stalls to the watchdog (its firmware would not have stalled), so each
+    # stall of the bench after the last SYNC delays the expiry by its length, and one that held the last
+    # SYNC in the queue delays its application by at most its length. The stalls are the gaps between the
+    # bench's ticks in its truth log (one row per tick), put on the capture's clock by the bench's two
+    # epochs. On top: the expiring tick may be up to BENCH_STALL_S late without counting as a stall, so may
+    # the send that follows it in the same pass, and the watchdog is checked once a tick.
+    bench_out = open(os.path.join(work, name + ".bench.out")).read()
+    m = re.search(r"epoch (\d+) ns CLOCK_MONOTONIC, (\d+) ns CLOCK_REALTIME", bench_out)
+    mono_to_rt = (int(m.group(2)) - int(m.group(1))) * 1e-9
+    ticks = [int(r["t_mono_ns"]) * 1e-9 + mono_to_rt for r in read_csv(os.path.join(work, name + ".truth.csv"))]
+    stalls = [(a, b) for a, b in zip(ticks, ticks[1:]) if b - a - BENCH_TICK_S > BENCH_STALL_S]
+    # Stalls up to the latest instant the EMCY may come (a fixed point: each stall found moves it on).
+    unforgiven = 2 * BENCH_STALL_S + BENCH_TICK_S
+    horizon = last_sync + watchdog + unforgiven
+    while True:
+        stalled = sum(b - a for a, b in stalls if a < horizon + decay + status_period and b > last_sync)
+        grown = last_sync + watchdog + stalled + unforgiven
+        if grown <= horizon:
+            break
+        horizon = grown
+    allowance = stalled + unforgiven
     emcy_bound = watchdog + allowance
     status_bound = watchdog + decay + status_period + allowance
     # Precondition: the drivers were operational (heartbeat state 0x05) when the controller died; a
@@ -351,8 +364,9 @@ def case_kill(work, name, scenario_path):
             fail(f"node {node} was not operational before the kill (state {states[-1] if states else None})")
             explain_fault(work, name)
     print(f"last SYNC at {last_sync:.6f}; watchdog {watchdog * 1e3:.1f} ms, status period {status_period * 1e3:.0f} "
-          f"ms, decay to < 0.5 count {decay * 1e3:.1f} ms, scheduling allowance (largest SYNC gap before, or "
-          f"the bench's largest own-frame gap after the kill) {allowance * 1e3:.1f} ms")
+          f"ms, decay to < 0.5 count {decay * 1e3:.1f} ms, scheduling allowance {allowance * 1e3:.1f} ms (the "
+          f"bench's stalls from the last SYNC on, {stalled * 1e3:.1f} ms, + twice {BENCH_STALL_S * 1e3:.0f} ms of "
+          f"unforgiven lateness + a tick)")
     for node in can["node_ids"]:
         emcy = [(t, d) for t, i, d in frames if i == 0x080 + node and t > last_sync and len(d) == 8
                 and int.from_bytes(d[0:2], "little") == 0xFF02]
@@ -591,7 +605,9 @@ def check_injected_fault(run, bit, t_inject, latency, latency_why, same_cycle=0,
       itself; its setpoint frames precede its SYNC, so 0 is expected); every setpoint frame after it zero.
     """
     label = run.name if run.name == FAULT_NAMES[bit] else f"{run.name}: {FAULT_NAMES[bit]}"
-    before = [r for r in run.rows if float(r["t_s"]) < t_inject]
+    # The cycles that ended before the injection (the next began at or before it): a cycle that began
+    # before it and was stalled past it may read the fault, and is judged below as the detection.
+    before = [r for r, nxt in zip(run.rows, run.rows[1:]) if float(nxt["t_s"]) <= t_inject]
     if not before or before[-1]["state"] != TRACKING:
         fail(f"{label}: not tracking when injected at loop time {t_inject:.3f} s "
              f"(state {before[-1]['state'] if before else '?'})")
@@ -650,11 +666,20 @@ def check_injected_fault(run, bit, t_inject, latency, latency_why, same_cycle=0,
     return t_det
 
 
-def case_supervisor_faults(work, scenario_path, t_bench, shift_m, burst_s):
+def check_only_fault(work, name, bit):
+    """Nothing else latched by the end of the run: in particular the drivers that the safe state stopped
+    (NMT stop, heartbeats then say 0x04) are not read as a driver leaving operational."""
+    f = latched_faults(work, name)
+    (ok if f == bit else fail)(f"{name}: latched by the end 0x{f if f is not None else -1:x}, the injected "
+                               f"fault's 0x{bit:x} alone")
+
+
+def case_supervisor_faults(work, scenario_path, t_bench, shift_m, burst_s, node):
     """Faults injected through the bench at bench time t_bench: the position shifted out of the workspace
-    (run 'outside'), NaN positions (run 'nan'), every node frame's CRC corrupted for burst_s (run 'e2e')."""
+    (run 'outside'), NaN positions (run 'nan'), driver node `node` dropping to pre-operational unasked (run
+    'preop'), every node frame's CRC corrupted for burst_s (run 'e2e')."""
     sc = scenario(scenario_path)
-    t_bench, shift_m, burst_s = float(t_bench), float(shift_m), float(burst_s)
+    t_bench, shift_m, burst_s, node = float(t_bench), float(shift_m), float(burst_s), int(node)
     period = 1.0 / sc["loop"]["rate_hz"]
     sensor_period = 1.0 / sc["sim"]["sensor"]["rate_hz"]
     # Position faults: the first altered datagram leaves the bench at its first tracker output at or after
@@ -676,6 +701,7 @@ def case_supervisor_faults(work, scenario_path, t_bench, shift_m, burst_s):
     (ok if m and int(m.group(1)) > 0 else fail)(
         f"outside: the bench sent {m.group(1) if m else '?'} shifted datagrams")
     check_injected_fault(run, FAULT_BIT_POSITION_OUTSIDE, run.bench_to_loop(t_bench), latency, why)
+    check_only_fault(work, "outside", FAULT_BIT_POSITION_OUTSIDE)
 
     run = Run(work, "nan")
     m = re.search(r"bench tracker faults: offset (\d+) nan (\d+)", run.bench_out)
@@ -685,6 +711,32 @@ def case_supervisor_faults(work, scenario_path, t_bench, shift_m, burst_s):
     (ok if nf and int(nf.group(1)) > 0 else fail)(f"nan: controller's position source: {pos}")
     # The non-finite bit alone: a NaN coordinate is not also "outside the workspace".
     check_injected_fault(run, FAULT_BIT_POSITION_NON_FINITE, run.bench_to_loop(t_bench), latency, why)
+    check_only_fault(work, "nan", FAULT_BIT_POSITION_NON_FINITE)
+
+    # A node leaves operational without an EMCY: its next heartbeat (at most one heartbeat period after the
+    # drop, which happens on the bench tick at or after the injection) says pre-operational, and the loop
+    # latches in the cycle that reads it. 100 + 1 + 5 ms in this scenario. The bit alone: the node is alive.
+    run = Run(work, "preop")
+    t_inject = run.bench_to_loop(t_bench)
+    t_inj_rt = run.loop_to_capture(t_inject)
+    hb = [(t, d[0]) for t, i, d in run.frames if i == 0x700 + node and len(d) >= 1 and e2e_ok(i, d)]
+    preop = [t for t, state in hb if state == NMT_PRE_OPERATIONAL and t >= t_inj_rt]
+    (ok if preop else fail)(f"preop: node {node} heartbeats pre-operational (0x7F) in the capture after the "
+                            f"injection: {len(preop)}")
+    emcy = [t for t, i, d in run.frames if i == 0x080 + node and t >= t_inj_rt]
+    detected = check_injected_fault(run, FAULT_BIT_NOT_OPERATIONAL, t_inject,
+                                    sc["can"]["heartbeat_period_s"] + BENCH_TICK_S + period,
+                                    "heartbeat period + bench tick + loop period")
+    if preop and detected is not None:
+        # Against the capture: the cycle after the first pre-operational heartbeat reached the bus latches.
+        late = detected - run.capture_to_loop(preop[0])
+        loop_gap, _ = run.largest_gap(t_inject - 0.05, detected + 1.0)
+        (ok if late <= max(period, loop_gap) else fail)(
+            f"preop: latched {late * 1e3:.1f} ms after the first pre-operational heartbeat reached the bus "
+            f"(bound one period or the largest cycle gap, {max(period, loop_gap) * 1e3:.1f} ms)")
+        early_emcy = [t for t in emcy if run.capture_to_loop(t) <= detected]
+        (ok if not early_emcy else fail)(f"preop: no EMCY from node {node} up to the detection ({len(early_emcy)})")
+    check_only_fault(work, "preop", FAULT_BIT_NOT_OPERATIONAL)
 
     # E2E: from the injection every node frame fails its CRC. The status frames alone (one per coil channel
     # every status period; the heartbeats come on top and are left out, a lower bound on the rate) fill

@@ -175,8 +175,9 @@ supervisor_faults)
 	at=2.0 shift_m=0.2 burst_s=0.5
 	run_pair outside --scenario "$short" -- --position-offset "$at:$shift_m"
 	run_pair nan --scenario "$short" -- --position-nan "$at"
+	run_pair preop --scenario "$short" -- --pre-operational "2:$at"
 	run_pair e2e --scenario "$short" -- --tx-corrupt-burst "$at:$burst_s"
-	"${check[@]}" supervisor_faults "$work" "$short" "$at" "$shift_m" "$burst_s"
+	"${check[@]}" supervisor_faults "$work" "$short" "$at" "$shift_m" "$burst_s" 2
 	;;
 bad_input)
 	# An interface that does not exist: a clear error naming it, non-zero exit, nothing sent.

@@ -175,6 +175,38 @@ TEST(sim_bench_DriverNode, WatchdogExpiresAfterItsCyclesDeEnergizesAndLatches) {
   EXPECT_EQ(n.target_a(0), 0.0);
 }
 
+TEST(sim_bench_DriverNode, OwnStallIsForgivenToTheWatchdogOnce) {
+  // The emulator's last tick is at 0, its next at 100 ms (its process descheduled in between): the bench
+  // forgives the lateness, 100 - 0 - 1 = 99 ms (firmware/can/bench_main.cpp), at 100 ms.
+  constexpr std::int64_t kNext = 100 * kMs;
+  constexpr std::int64_t kLate = kNext - 0 - kMs;
+  {
+    // A setpoint applied before the stall: its reference moves by 99 ms, to 99 ms, so the watchdog
+    // (3 cycles of 1 ms) expires after 102 ms, not at once.
+    DriverNode n = started_node();
+    Bus b;
+    b.cycle(n, 0, 2.0, 2.0);
+    n.forgive(kLate, kNext);
+    n.tick(kNext + 2 * kMs);
+    EXPECT_EQ(n.state(), NodeState::kOperational);
+    n.tick(kNext + 2 * kMs + 1);
+    EXPECT_EQ(n.state(), NodeState::kStopped);
+  }
+  {
+    // The last setpoint and SYNC waited in the queue during the stall and are applied at its end: that
+    // reference is already after the stall, and shifting it as well would hold the coils 99 ms longer.
+    DriverNode n = started_node();
+    Bus b;
+    b.cycle(n, 0, 2.0, 2.0);
+    b.cycle(n, kNext, 2.0, 2.0);
+    n.forgive(kLate, kNext);
+    n.tick(kNext + 3 * kMs);
+    EXPECT_EQ(n.state(), NodeState::kOperational);
+    n.tick(kNext + 3 * kMs + 1);
+    EXPECT_EQ(n.state(), NodeState::kStopped);
+  }
+}
+
 TEST(sim_bench_DriverNode, WatchdogIsArmedByTheFirstAppliedSetpoint) {
   DriverNode n = started_node();
   n.tick(100 * kMs);  // no setpoint yet: outputs at zero, nothing to guard
@@ -242,6 +274,39 @@ TEST(sim_bench_DriverNode, OverTemperatureAtItsTimeSendsEmcyAndDeEnergizes) {
   EXPECT_EQ(count_emcy(n.take_outbox(), emcy_code::kOverTemperature), 1);
   EXPECT_EQ(n.target_a(0), 0.0);
   EXPECT_TRUE(n.error_flags() & error_flag::kOverTemperature);
+}
+
+TEST(sim_bench_DriverNode, DropToPreOperationalAtItsTimeTurnsTheOutputsOffWithoutEmcy) {
+  ema::sim::bench::NodeFaults f;
+  f.pre_operational_at_s = 0.005;
+  DriverNode n(two_coil_node(), f);
+  n.power_on(0);
+  n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 0);
+  Bus b;
+  for (int k = 0; k < 5; ++k) {
+    b.cycle(n, k * kMs, 1.0, 1.0);
+    n.tick(k * kMs);
+  }
+  EXPECT_EQ(n.state(), NodeState::kOperational);
+  EXPECT_DOUBLE_EQ(n.target_a(0), 1.0);
+  n.tick(5 * kMs);
+  EXPECT_EQ(n.state(), NodeState::kPreOperational);
+  EXPECT_EQ(n.target_a(0), 0.0);
+  // Pre-operational applies no setpoints; its heartbeats say so (0x7F), and nothing is an emergency.
+  b.cycle(n, 6 * kMs, 1.0, 1.0);
+  EXPECT_EQ(n.target_a(0), 0.0);
+  for (int k = 7; k <= 200; ++k) n.tick(k * kMs);
+  int hb_preop = 0;
+  for (const Frame& fr : n.take_outbox()) {
+    EXPECT_FALSE(decode_emcy(fr).ok());
+    const auto h = decode_heartbeat(fr);
+    if (h.ok() && h.message.state == NodeState::kPreOperational) ++hb_preop;
+  }
+  EXPECT_GE(hb_preop, 1);
+  // Started again by the controller (after an operator reset), it stays operational: the drop happens once.
+  n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 201 * kMs);
+  n.tick(202 * kMs);
+  EXPECT_EQ(n.state(), NodeState::kOperational);
 }
 
 TEST(sim_bench_DriverNode, HeartbeatStopsAtItsTimeWhileStatusContinues) {
