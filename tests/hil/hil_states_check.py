@@ -268,21 +268,27 @@ def check_reset(r, silent_s):
         fail("no tracking, or no fault: nothing to reset")
         done()
     # Detection: heartbeat_timeout_factor heartbeat periods after the newest heartbeat of the first node to
-    # fall silent (from the capture), in the first cycle that sees it: within a period plus the largest
-    # cycle gap. The silence is the bench's (from bench time 4.0 s), or a longer stall of the bench.
+    # fall silent (from the capture). The controller stamps a heartbeat with the time of the first cycle
+    # that reads it (at most the gap between the cycles around its arrival later) and latches in the first
+    # cycle after that stamp + the timeout (at most the largest cycle gap before the fault later). The
+    # silence is the bench's (from bench time 4.0 s), or a longer stall of the bench.
     hb = sc["can"]["heartbeat_period_s"]
     timeout = hb * sc["can"].get("heartbeat_timeout_factor", 3.0)
     last_hb = []
     for node in sc["can"]["node_ids"]:
         ts = [tt for tt, i, _ in r.cap if i == 0x700 + node and tt < r.t[k_fault]]
         last_hb.append(ts[-1] if ts else -1e9)
-    due = min(last_hb) + timeout
-    bound = r.period + r.gap_before(k_fault)
+    newest = min(last_hb)
+    due = newest + timeout
+    around = ([x for x in r.t if x < newest][-1:], [x for x in r.t if x >= newest][:1])
+    stamp_delay = around[1][0] - around[0][0] if all(around) else r.period
+    bound = stamp_delay + r.gap_before(k_fault)
     dt = r.t[k_fault] - due
     (ok if r.faults[k_fault] & FAULT_BIT_HEARTBEAT and -SLACK <= dt <= bound else fail)(
         f"fault 0x{r.faults[k_fault]:x} (heartbeat) {dt * 1e3:.1f} ms after the newest heartbeat + the timeout "
-        f"{timeout * 1e3:.0f} ms (bound {bound * 1e3:.1f} ms: a period + the largest cycle gap); bench silent "
-        f"from {t_silent:.3f} s, fault at {r.t[k_fault]:.3f} s")
+        f"{timeout * 1e3:.0f} ms (bound {bound * 1e3:.1f} ms: the cycle gap around that heartbeat, "
+        f"{stamp_delay * 1e3:.1f} ms, + the largest cycle gap before the fault); bench silent from "
+        f"{t_silent:.3f} s, fault at {r.t[k_fault]:.3f} s")
     (ok if r.t[k_fault] < t_reset_held - SLACK else fail)("the fault was latched before the first reset")
     # Zero current from the fault on: in the log at once, on the bus within 2 cycles, until re-armed.
     k_rearm = r.first(lambda j: r.state[j] == TRACKING, t_press2)
