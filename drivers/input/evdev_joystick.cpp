@@ -103,8 +103,8 @@ void EvdevJoystick::init(const JoystickConfig& cfg) {
     }
   }
   decoder_ = JoystickDecoder(dc);
-  // Start from the device's true state (a button held at start-up reads as held).
-  if (evdev_) resync_from_device();
+  // Start from the device's true state, except a deadman held at start-up: released until pressed again.
+  if (evdev_) resync_from_device(true);
   last_event_ns_ = clock_.now_ns();
 }
 
@@ -118,7 +118,7 @@ void EvdevJoystick::disconnect(Disconnect why) {
   fd_ = -1;
 }
 
-void EvdevJoystick::resync_from_device() {
+void EvdevJoystick::resync_from_device(bool at_open) {
   std::array<unsigned char, KEY_MAX / CHAR_BIT + 1> keys{};
   if (::ioctl(fd_, EVIOCGKEY(keys.size()), keys.data()) < 0) return;
   std::array<std::int32_t, 3> raw{};
@@ -129,7 +129,12 @@ void EvdevJoystick::resync_from_device() {
     if (dc.axes[k].code >= 0 && ::ioctl(fd_, EVIOCGABS(static_cast<unsigned>(dc.axes[k].code)), &info) == 0)
       raw[k] = info.value;
   }
-  decoder_.resync(key_down(keys.data(), dc.deadman_code), key_down(keys.data(), dc.reset_code), raw);
+  const bool deadman = key_down(keys.data(), dc.deadman_code), reset = key_down(keys.data(), dc.reset_code);
+  if (at_open) {
+    decoder_.start(deadman, reset, raw);
+    return;
+  }
+  decoder_.resync(deadman, reset, raw);
   ++resyncs_;
 }
 
@@ -153,7 +158,7 @@ hal::JoystickState EvdevJoystick::read() {
       }
       break;
     }
-    if (fd_ >= 0 && evdev_ && decoder_.needs_resync()) resync_from_device();
+    if (fd_ >= 0 && evdev_ && decoder_.needs_resync()) resync_from_device(false);
   }
   if (fd_ >= 0) {
     const bool silent = silence_timeout_ns_ > 0 && clock_.now_ns() - last_event_ns_ > silence_timeout_ns_;

@@ -54,11 +54,14 @@ class EvdevJoystick final : public hal::Joystick {
   bool is_evdev() const { return evdev_; }
   /// The calibration in use, per controlled axis (device's or configured).
   const DecoderConfig& calibration() const { return decoder_.config(); }
+  /// The deadman was held when the device was opened: it reads released until pressed again.
+  bool deadman_held_at_open() const { return decoder_.deadman_held_at_start(); }
 
  private:
   void init(const JoystickConfig& cfg);
   void disconnect(Disconnect why);
-  void resync_from_device();
+  /// Reads the device's state (EVIOCGKEY, EVIOCGABS) into the decoder: at open (start) or after a drop.
+  void resync_from_device(bool at_open);
 
   int fd_ = -1;
   std::string name_;

@@ -99,4 +99,14 @@ void JoystickDecoder::resync(bool deadman, bool reset, const std::array<std::int
   commit(t);
 }
 
+void JoystickDecoder::start(bool deadman, bool reset, const std::array<std::int32_t, 3>& abs_raw) noexcept {
+  held_at_start_ = deadman;
+  pending_raw_ = abs_raw;
+  pending_deadman_ = deadman;
+  pending_reset_ = reset;
+  deadman_lost_ = deadman;  // released until a fresh press, which can only follow its release
+  needs_resync_ = false;
+  commit(state_.timestamp_ns);
+}
+
 }  // namespace ema::drivers::input

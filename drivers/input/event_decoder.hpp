@@ -56,6 +56,12 @@ class JoystickDecoder {
   bool needs_resync() const noexcept { return needs_resync_; }
   /// Replaces the state with values read from the device. abs_raw[k] is the raw value of axes[k].
   void resync(bool deadman, bool reset, const std::array<std::int32_t, 3>& abs_raw) noexcept;
+  /// The device's state when it is opened, as resync(), except that a deadman already held reads released
+  /// until it is pressed again (after its release): a button held through start-up, stuck or taped down
+  /// never arms the coils by itself, as with an enabling device.
+  void start(bool deadman, bool reset, const std::array<std::int32_t, 3>& abs_raw) noexcept;
+  /// The deadman was held when start() read the device.
+  bool deadman_held_at_start() const noexcept { return held_at_start_; }
 
   std::uint64_t events() const noexcept { return events_; }
   std::uint64_t frames() const noexcept { return frames_; }
@@ -74,6 +80,7 @@ class JoystickDecoder {
   bool dropping_ = false;      ///< inside the frame after SYN_DROPPED
   bool deadman_lost_ = false;  ///< a deadman change may have been lost: read released until pressed
   bool needs_resync_ = false;
+  bool held_at_start_ = false;
   std::uint64_t events_ = 0;
   std::uint64_t frames_ = 0;
   std::uint64_t drops_ = 0;

@@ -114,6 +114,11 @@ std::unique_ptr<hal::Joystick> make_joystick(const ControllerConfig& cfg, const 
   if (cfg.joystick.source == JoystickSource::kEvdev) {
     auto js = std::make_unique<drivers::input::EvdevJoystick>(cfg.joystick.evdev, clock);
     evdev = js.get();
+    if (js->deadman_held_at_open())
+      std::fprintf(stderr,
+                   "ema-controller: warning: %s: the deadman (code %d) is held at start-up; it arms nothing until "
+                   "it is released and pressed again\n",
+                   cfg.joystick.evdev.device.c_str(), cfg.joystick.evdev.deadman_code);
     return js;
   }
   std::fprintf(stderr,

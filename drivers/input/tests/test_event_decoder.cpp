@@ -158,6 +158,33 @@ TEST(input_Decoder, ResyncInstallsTheDevicesState) {
   EXPECT_DOUBLE_EQ(d.state().deflection[0], 1.0);
 }
 
+TEST(input_Decoder, DeadmanHeldWhenTheDeviceIsOpenedReadsReleasedUntilReleasedAndPressedAgain) {
+  // start() with the deadman held (through boot, stuck, taped down): the other inputs apply, the deadman
+  // does not, neither while still held (an auto-repeat is not a press) nor after its release; the press
+  // after the release does.
+  JoystickDecoder d(two_axes());
+  d.start(true, false, {1023, 512, 0});
+  EXPECT_TRUE(d.deadman_held_at_start());
+  EXPECT_FALSE(d.state().deadman);
+  EXPECT_DOUBLE_EQ(d.state().deflection[0], 1.0);
+  d.feed(ev(EV_KEY, BTN_TRIGGER, 2));
+  d.feed(ev(EV_SYN, SYN_REPORT, 0));
+  EXPECT_FALSE(d.state().deadman);
+  d.feed(ev(EV_KEY, BTN_TRIGGER, 0));
+  d.feed(ev(EV_SYN, SYN_REPORT, 0));
+  EXPECT_FALSE(d.state().deadman);
+  d.feed(ev(EV_KEY, BTN_TRIGGER, 1));
+  d.feed(ev(EV_SYN, SYN_REPORT, 0));
+  EXPECT_TRUE(d.state().deadman);
+  // Released at open: nothing to wait for.
+  JoystickDecoder r(two_axes());
+  r.start(false, false, {512, 512, 0});
+  EXPECT_FALSE(r.deadman_held_at_start());
+  r.feed(ev(EV_KEY, BTN_TRIGGER, 1));
+  r.feed(ev(EV_SYN, SYN_REPORT, 0));
+  EXPECT_TRUE(r.state().deadman);
+}
+
 TEST(input_EventTime, SaturatesInsteadOfOverflowing) {
   EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, 3, 250)), 3'000'250'000);
   EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, std::numeric_limits<long>::max(), 0)),
