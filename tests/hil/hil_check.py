@@ -401,7 +401,12 @@ def case_heartbeat(work, name, scenario_path, node):
     if not hbs:
         fail(f"no heartbeat of node {node}")
         done()
-    deadline = hbs[-1] + timeout
+    # The controller stamps a heartbeat with the start of the first cycle that reads it: a stall around the
+    # newest one delays the stamp, and the timeout runs from there. Its deadline on the capture's clock.
+    run = Run(work, name)
+    t_hb = run.capture_to_loop(hbs[-1])
+    stamp = next((float(r["t_s"]) for r in run.rows if float(r["t_s"]) >= t_hb), t_hb)
+    deadline = run.loop_to_capture(stamp + timeout)
     zeros = [t for t, i, d in frames if 0x201 <= i <= 0x204 and t > deadline and len(d) == 8
              and all(c == 0 for c in setpoint_counts(d))]
     nonzero_before = [t for t, i, d in frames if 0x201 <= i <= 0x204 and hbs[-1] - 1.0 < t < hbs[-1] and len(d) == 8
@@ -413,8 +418,9 @@ def case_heartbeat(work, name, scenario_path, node):
         fail("no all-zero setpoint after the heartbeat timeout")
         done()
     cycles = sum(1 for t, i, _ in frames if i == 0x080 and deadline < t < zeros[0])
-    print(f"node {node}: last heartbeat {hbs[-1]:.6f}, timeout {timeout * 1e3:.0f} ms, first all-zero setpoint "
-          f"{(zeros[0] - deadline) * 1e3:.1f} ms after the timeout, {cycles} SYNC cycles in between")
+    print(f"node {node}: last heartbeat {hbs[-1]:.6f}, read by the cycle {(stamp - t_hb) * 1e3:.1f} ms later, timeout "
+          f"{timeout * 1e3:.0f} ms, first all-zero setpoint {(zeros[0] - deadline) * 1e3:.1f} ms after the timeout, "
+          f"{cycles} SYNC cycles in between")
     (ok if cycles <= 2 else fail)(f"zero current commanded within {cycles} cycle(s) of the heartbeat timeout (bound 2)")
     # Every setpoint after that one stays zero (latched).
     later = [d for t, i, d in frames if 0x201 <= i <= 0x204 and t >= zeros[0] and len(d) == 8]
