@@ -69,8 +69,11 @@ void print_derived(const ema::firmware::ControllerConfig& c) {
       else std::printf(" (device calibration)");
       std::printf(" dead zone %.3g%s;", a.dead_zone, a.invert ? " inverted" : "");
     }
-    std::printf(" deadman key %d, reset key %d, silence timeout %s\n", j.deadman_code, j.reset_code,
-                j.silence_timeout_ns > 0 ? (std::to_string(j.silence_timeout_ns / 1'000'000) + " ms").c_str() : "off");
+    std::printf(" deadman key %d, reset key %d, silence timeout %s, reopened every %s after a loss\n", j.deadman_code,
+                j.reset_code,
+                j.silence_timeout_ns > 0 ? (std::to_string(j.silence_timeout_ns / 1'000'000) + " ms").c_str() : "off",
+                j.reopen_period_ns > 0 ? (std::to_string(j.reopen_period_ns / 1'000'000) + " ms").c_str()
+                                       : "never (latched)");
   } else if (c.joystick.present || c.hal == ema::firmware::HalKind::kSim) {
     std::printf("joystick                scripted ([sim.joystick], %zu keyframes)\n", c.sim.joystick.size());
   }

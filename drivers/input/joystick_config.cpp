@@ -49,6 +49,9 @@ std::optional<ConfigError> JoystickConfig::validate() const {
     return ConfigError{"joystick.reset_code", str(reset_code), "a button other than joystick.deadman_code"};
   if (silence_timeout_ns < 0 || silence_timeout_ns > 10'000'000'000)
     return ConfigError{"joystick.silence_timeout_ns", str(silence_timeout_ns), "0 (off) or up to 10000000000 (10 s)"};
+  if (reopen_period_ns != 0 && (reopen_period_ns < 10'000'000 || reopen_period_ns > 60'000'000'000))
+    return ConfigError{"joystick.reopen_period_ns", str(reopen_period_ns),
+                       "0 (off) or 10000000 (10 ms) to 60000000000 (60 s)"};
   return std::nullopt;
 }
 

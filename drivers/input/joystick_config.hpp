@@ -46,6 +46,9 @@ struct JoystickConfig {
   /// while nothing changes, so a stick held still with the deadman down is silent, and a timeout would drop
   /// the deadman under the operator's hand. Enable it for devices that report periodically.
   std::int64_t silence_timeout_ns = 0;
+  /// [ns] After a hard loss (unplug, end of stream, read error) the device is opened again by its path this
+  /// often until it is back (ReopeningJoystick); 0: the loss is latched until a restart.
+  std::int64_t reopen_period_ns = 500'000'000;
 
   /// The first invalid value, or nothing. Start-up only.
   std::optional<ConfigError> validate() const;

@@ -5,6 +5,7 @@
 #include "control/model_observer.hpp"
 #include "drivers/can/can_coil_bus.hpp"
 #include "drivers/input/evdev_joystick.hpp"
+#include "drivers/input/reopening_joystick.hpp"
 #include "drivers/udp/udp_position_source.hpp"
 #include "firmware/controller_loop.hpp"
 #include "firmware/csv_log.hpp"
@@ -107,14 +108,30 @@ std::string timing_path(const std::string& log_path) {
   return (has_ext ? log_path.substr(0, log_path.size() - ext.size()) : log_path) + ".timing.csv";
 }
 
-/// The operator's joystick as [joystick] configures it: the evdev device, or the [sim.joystick] script.
-std::unique_ptr<hal::Joystick> make_joystick(const ControllerConfig& cfg, const hal::Clock& clock,
-                                             drivers::input::EvdevJoystick*& evdev) {
-  evdev = nullptr;
+/// What the exit summary reports of the operator's evdev device; both null for a scripted operator.
+struct EvdevView {
+  const drivers::input::EvdevJoystick* latched = nullptr;        ///< reopen_period_s = 0
+  const drivers::input::ReopeningJoystick* reopening = nullptr;  ///< opened again after a loss
+  const drivers::input::EvdevJoystick* device() const { return reopening ? &reopening->device() : latched; }
+};
+
+/// The operator's joystick as [joystick] configures it: the evdev device (opened again after a loss unless
+/// reopen_period_s = 0), or the [sim.joystick] script.
+std::unique_ptr<hal::Joystick> make_joystick(const ControllerConfig& cfg, const hal::Clock& clock, EvdevView& view) {
+  view = EvdevView{};
   if (cfg.joystick.source == JoystickSource::kEvdev) {
-    auto js = std::make_unique<drivers::input::EvdevJoystick>(cfg.joystick.evdev, clock);
-    evdev = js.get();
-    if (js->deadman_held_at_open())
+    const drivers::input::JoystickConfig& jc = cfg.joystick.evdev;
+    std::unique_ptr<hal::Joystick> js;
+    if (jc.reopen_period_ns > 0) {
+      auto r = std::make_unique<drivers::input::ReopeningJoystick>(jc, clock, jc.reopen_period_ns);
+      view.reopening = r.get();
+      js = std::move(r);
+    } else {
+      auto e = std::make_unique<drivers::input::EvdevJoystick>(jc, clock);
+      view.latched = e.get();
+      js = std::move(e);
+    }
+    if (view.device()->deadman_held_at_open())
       std::fprintf(stderr,
                    "ema-controller: warning: %s: the deadman (code %d) is held at start-up; it arms nothing until "
                    "it is released and pressed again\n",
@@ -130,7 +147,7 @@ std::unique_ptr<hal::Joystick> make_joystick(const ControllerConfig& cfg, const 
 
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
                         const drivers::udp::UdpPositionSource& pos, const rt::LoopStats& timing, std::int64_t epoch_ns,
-                        std::int64_t epoch_realtime_ns, const drivers::input::EvdevJoystick* evdev,
+                        std::int64_t epoch_realtime_ns, const EvdevView& view,
                         std::uint64_t telemetry_written, std::uint32_t fault_flags, SupervisorState state) {
   const auto& rx = bus.supervisor().counters();
   const auto& sock = bus.socket().counters();
@@ -166,14 +183,20 @@ void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverRe
               static_cast<unsigned long long>(ps.rejected_non_finite),
               static_cast<unsigned long long>(ps.rejected_duplicate),
               static_cast<unsigned long long>(ps.rejected_reordered), static_cast<unsigned long long>(pc.superseded));
-  if (evdev) {
+  if (const drivers::input::EvdevJoystick* evdev = view.device()) {
+    // Counters of the device in use at exit (after a reopen, of the newest one).
     const drivers::input::InputCounters ic = evdev->counters();
-    std::printf("joystick                evdev, %s, %llu events, %llu frames, %llu drops, %llu resyncs\n",
+    std::printf("joystick                evdev, %s, %llu events, %llu frames, %llu drops, %llu resyncs",
                 evdev->disconnect_reason() == drivers::input::Disconnect::kNone
                     ? "connected"
                     : drivers::input::to_string(evdev->disconnect_reason()),
                 static_cast<unsigned long long>(ic.events), static_cast<unsigned long long>(ic.frames),
                 static_cast<unsigned long long>(ic.drops), static_cast<unsigned long long>(ic.resyncs));
+    if (view.reopening)
+      std::printf(", %llu reopens (%llu attempts failed)",
+                  static_cast<unsigned long long>(view.reopening->reopens()),
+                  static_cast<unsigned long long>(view.reopening->failed_attempts()));
+    std::printf("\n");
   } else {
     std::printf("joystick                scripted ([sim.joystick])\n");
   }
@@ -213,7 +236,7 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
     return 1;
   }
   // The operator's device and the log files before the bus: without them nothing may be started.
-  drivers::input::EvdevJoystick* evdev = nullptr;
+  EvdevView evdev;
   std::unique_ptr<hal::Joystick> joystick = make_joystick(cfg, clock, evdev);
   std::optional<CsvLog> log;
   std::optional<TimingLog> timing;

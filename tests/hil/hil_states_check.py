@@ -169,23 +169,35 @@ def check_shutdown(r):
 def check_sequence(r):
     check_logs(r)
     # (The first step, "ABS:0:512,KEY:288:0", is the initial state: not counted among these.)
-    (t_press1, t_press2), (t_release,) = r.step_times(DEADMAN_DOWN), r.step_times(DEADMAN_UP)
+    (t_press1, t_press2, t_press3), (t_release,) = r.step_times(DEADMAN_DOWN), r.step_times(DEADMAN_UP)
     t_stick, t_centre, t_close = r.step_times("ABS:0:768")[0], r.step_times("ABS:0:512")[0], r.step_times("close")[0]
+    t_open = r.step_times("open")[0]
     print(f"operator on loop time: deadman {t_press1:.3f} s, stick {t_stick:.3f}-{t_centre:.3f} s, release "
-          f"{t_release:.3f} s, deadman {t_press2:.3f} s, device gone {t_close:.3f} s, SIGINT {r.sigint_before:.3f} s")
+          f"{t_release:.3f} s, deadman {t_press2:.3f} s, device gone {t_close:.3f} s, back {t_open:.3f} s, deadman "
+          f"{t_press3:.3f} s, SIGINT {r.sigint_before:.3f} s")
 
-    # The sequence of states: [waiting,] idle, tracking, hold, tracking, hold, shutdown; no fault.
-    want = [IDLE, TRACKING, HOLD, TRACKING, HOLD, SHUTDOWN]
+    # The sequence of states: [waiting,] idle, tracking, hold, tracking, hold, tracking, shutdown; no fault.
+    want = [IDLE, TRACKING, HOLD, TRACKING, HOLD, TRACKING, SHUTDOWN]
     seq = r.sequence()
     (ok if seq in (want, [WAITING] + want) else fail)(f"state sequence {seq} (expected [1,] {want})")
     (ok if not any(r.faults) else fail)(f"no fault latched in {len(r.rows)} cycles (joystick loss is a hold)")
-    (ok if "joystick                evdev, end of stream" in r.out else fail)("summary: the joystick ended as end of stream")
+    # The device came back by its path (end of stream, then opened again; while the FIFO had no writer each
+    # attempt read end of stream at once and counted as well) and is connected at exit.
+    m = re.search(r"joystick                evdev, (connected|[a-z ()]+), .*?, (\d+) reopens", r.out)
+    (ok if m and m.group(1) == "connected" and int(m.group(2)) >= 1 else fail)(
+        f"summary: the joystick opened again after the loss and connected at exit: "
+        f"{m.group(0) if m else 'no joystick line with reopens'}")
     k_track = r.transition("deadman pressed", t_press1, TRACKING)
     k_hold = r.transition("deadman released", t_release, HOLD)
     k_track2 = r.transition("deadman pressed again", t_press2, TRACKING)
     k_lost = r.transition("joystick gone", t_close, HOLD)
+    # Plugged in again at t_open, opened again within reopen_period_s (+ a stall) and read from then on: the
+    # press a second later arms within a period and the largest cycle gap, bumpless from hold.
+    k_back = r.transition("deadman pressed on the re-plugged device", t_press3, TRACKING)
+    (ok if k_lost is None or k_back is None or all(r.state[k] == HOLD for k in range(k_lost, k_back)) else fail)(
+        "device gone to re-plugged and pressed: held throughout")
     check_shutdown(r)
-    if None in (k_track, k_hold, k_track2, k_lost):
+    if None in (k_track, k_hold, k_track2, k_lost, k_back):
         done()
     check_bumpless(r, k_track)
     period, vmax, yd, t = r.period, r.vmax, r.yd, r.t
@@ -239,7 +251,7 @@ def check_sequence(r):
     (ok if syncs_idle >= cycles_idle - 2 else fail)(
         f"idle: zero setpoints sent every cycle ({syncs_idle} SYNCs for {cycles_idle} idle cycles)")
     hold_sp = [c for tt, c in r.sp if t[k_hold] < tt < t[k_track2]]
-    lost_sp = [c for tt, c in r.sp if t[k_lost] < tt < r.sigint_before]
+    lost_sp = [c for tt, c in r.sp if t[k_lost] < tt < t[k_back]]
     (ok if any(not zero(c) for c in hold_sp) else fail)(f"hold: current commanded while held ({len(hold_sp)} setpoint frames)")
     (ok if any(not zero(c) for c in lost_sp) else fail)(
         f"joystick gone: still held with current ({len(lost_sp)} setpoint frames)")

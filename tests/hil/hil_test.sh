@@ -192,6 +192,8 @@ states)
 	# The operator on the evdev joystick: a FIFO of struct input_event records. 1 axis on ABS_X, raw
 	# 0..1023 centred at 512 (a FIFO has no EVIOCGABS, so the calibration is configured), deadman
 	# BTN_TRIGGER (288), reset BTN_THUMB (289); no run time limit: the operator ends each run with SIGINT.
+	# The device is opened again 0.1 s after a loss (default 0.5 s), so the re-plug below is back well before
+	# the operator presses the deadman on it.
 	# The drivers' setpoint watchdog is 40 cycles (200 ms) instead of the HIL file's 10, and the heartbeat
 	# timeout 5 periods (500 ms) instead of 3: these runs are about the operator's states over 9 s each,
 	# and a process descheduled for 100-300 ms by a loaded host (seen in User-Mode Linux) would otherwise
@@ -206,6 +208,7 @@ source = \"evdev\"
 device = \"$work/js.fifo\"
 deadman_code = 288
 reset_code = 289
+reopen_period_s = 0.1
 [[joystick.axes]]
 code = 0
 min = 0
@@ -214,9 +217,9 @@ center = 512
 dead_zone = 0.05")
 	status=0
 	# 1. The sequence (player time = the controller's; it is idle well before 1.5 s): arm, stick 1 s,
-	#    centre, release (hold), arm again, device gone (hold), SIGINT.
+	#    centre, release (hold), arm again, device gone (hold), plugged in again, deadman (tracking), SIGINT.
 	operator_steps=(0=ABS:0:512,KEY:288:0 1.5=KEY:288:1 2.0=ABS:0:768 3.0=ABS:0:512 3.5=KEY:288:0
-		4.5=KEY:288:1 5.0=close 6.0=sigint:"$work/states.ctrl.pid")
+		4.5=KEY:288:1 5.0=close 5.5=open 6.5=KEY:288:1 7.5=sigint:"$work/states.ctrl.pid")
 	run_pair states --scenario "$ops" --operator "$work/js.fifo" --
 	"$py" "$here/hil_states_check.py" sequence "$work" "$ops" || status=1
 	# 2. Fault and operator reset: the bench falls silent for 0.8 s from its 4.0 s (about 3.7 s player

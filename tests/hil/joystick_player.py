@@ -7,7 +7,8 @@ same for a pipe and an evdev node, without the ioctls).
 
 STEP is T=WHAT at T seconds after the start: WHAT is a comma-separated list of KEY:CODE:VALUE or
 ABS:CODE:VALUE (one frame, closed by SYN_REPORT), "close" (the operator's device goes away: the FIFO is
-closed and the controller reads end of stream), or "sigint:PIDFILE" (SIGINT to the process whose PID the
+closed and the controller reads end of stream), "open" (it is plugged in again: the FIFO is opened again;
+frames written before the controller reopens it wait in the FIFO), or "sigint:PIDFILE" (SIGINT to the process whose PID the
 file holds: the operator stops the controller). The FIFO is opened read-write, so opening never blocks
 and the reader never sees end of stream before "close" (or the player's exit). Each step's CLOCK_REALTIME
 instant is written to LOG as "<ns> <WHAT>" (for sigint: "<ns after> sigint <ns before>"), the first line
@@ -73,6 +74,8 @@ def main():
             if what == "close":
                 os.close(fd)
                 fd = -1
+            elif what == "open":
+                fd = os.open(fifo, os.O_RDWR)
             elif what.startswith("sigint:"):
                 with open(what.partition(":")[2]) as f:
                     pid = int(f.read().split()[0])

@@ -10,3 +10,9 @@ target_compile_definitions(drivers_input_unit_test PRIVATE
 add_test(NAME input.fuzz_events COMMAND bash ${PROJECT_SOURCE_DIR}/drivers/input/fuzz/run.sh 5)
 set_tests_properties(input.fuzz_events PROPERTIES TIMEOUT 1200
                      ENVIRONMENT "EMA_INPUT_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz-input")
+
+# ReopeningJoystick over a FIFO; its own executable, since it counts every allocation of the process
+# (tests/support/counting_new.hpp replaces operator new).
+ema_add_gtest(drivers_input_reopen_test
+  SOURCES test_reopening_joystick.cpp
+  LIBS ema_input)
