@@ -3,6 +3,7 @@
 #include "firmware/config.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <linux/input.h>
 
 namespace ema::firmware {
@@ -62,8 +63,11 @@ void read_joystick(std::optional<Section> s, ControllerConfig& c) {
   e.silence_timeout_ns = static_cast<std::int64_t>(silence_s * 1e9);
   // 0 = off (a loss is latched until a restart), else at least 10 ms: each attempt opens a file.
   const double reopen_s = s->number_or("reopen_period_s", 0.5, Range::closed(0.0, 60.0));
-  if (reopen_s != 0.0 && reopen_s < 0.01)
-    s->fail("reopen_period_s", "= " + std::to_string(reopen_s) + ": allowed 0 (never: a loss is latched) or 0.01 to 60");
+  if (reopen_s != 0.0 && reopen_s < 0.01) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", reopen_s);
+    s->fail("reopen_period_s", std::string("= ") + value + ": allowed 0 (never: a loss is latched) or 0.01 to 60");
+  }
   e.reopen_period_ns = static_cast<std::int64_t>(std::llround(reopen_s * 1e9));
   if (auto err = e.validate()) {
     // JoystickConfig names its fields as this section does (joystick.device, joystick.axes[k].min, ...).

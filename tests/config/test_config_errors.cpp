@@ -157,6 +157,16 @@ TEST_F(ConfigErrors, AJoystickCalibrationWithMaxBelowMinIsNamedAtItsLine) {
             std::string::npos) << e;
 }
 
+TEST_F(ConfigErrors, AJoystickReopenPeriodBelow10MsIsNamedAtItsLine) {
+  const fs::path p = dir_ / "stick.toml";
+  std::ofstream(p) << "include = \"" << EMA_CONFIG_DIR << "/hil_feasible_eq29_1d.toml\"\n"
+                   << "[joystick]\nsource = \"evdev\"\ndevice = \"/dev/input/event7\"\nreopen_period_s = 0.005\n";
+  const std::string e = config_error(p.string());
+  // Line 5 of the file above is "reopen_period_s = 0.005".
+  EXPECT_NE(e.find("stick.toml:5: joystick.reopen_period_s = 0.005: allowed 0 (never: a loss is latched) or 0.01 to 60"),
+            std::string::npos) << e;
+}
+
 TEST_F(ConfigErrors, AJoystickDeviceThatCannotBeOpenedStopsTheControllerBeforeTheBus) {
   // Valid configuration, absent device: ema-controller exits 1 naming it, before any CAN interface or log
   // is opened (so this needs no vcan).
