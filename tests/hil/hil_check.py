@@ -33,6 +33,8 @@ TRACKING = "3"        # SupervisorState::kTracking in the CSV's state column
 # firmware/supervisor.hpp FaultBits, with the names describe_faults() prints in the summary.
 FAULT_BIT_HEARTBEAT = 1 << 1
 FAULT_BIT_BUS = 1 << 2
+FAULT_BIT_ESTIMATOR = 1 << 3
+FAULT_BIT_POSITION_STALE = 1 << 5
 FAULT_BIT_POSITION_NON_FINITE = 1 << 6
 FAULT_BIT_POSITION_OUTSIDE = 1 << 7
 FAULT_BIT_E2E = 1 << 8
@@ -60,7 +62,23 @@ def ok(msg):
     print("ok:", msg)
 
 
+# A run that a stall of this host made impossible to judge (a precondition that scheduling alone broke,
+# shown from the run's own logs) is not judged at all: exit INCONCLUSIVE, and hil_test.sh runs the case
+# again (a few times, then it fails). Its other results are printed but may be the stall's consequences.
+INCONCLUSIVE = 77
+inconclusive_reasons = []
+
+
+def inconclusive(msg):
+    inconclusive_reasons.append(msg)
+    print("INCONCLUSIVE (host stall):", msg)
+
+
 def done():
+    if inconclusive_reasons:
+        print(f"run not judged: {len(inconclusive_reasons)} precondition(s) broken by a stall of this host "
+              f"({len(failures)} check(s) failed with them)")
+        sys.exit(INCONCLUSIVE)
     if failures:
         print(f"{len(failures)} check(s) failed")
         sys.exit(1)
@@ -158,10 +176,7 @@ def tracking_physics(ctrl_out):
     # "-16.478+17.214i 1/s, -16.478-17.214i 1/s, -7.044+0i 1/s"
     poles = re.findall(rf"({NUMBER})[-+]\d+(?:\.\d+)?(?:e[-+]?\d+)?i", summary_value(ctrl_out, "closed-loop poles"))
     sigma = min(-float(re_part) for re_part in poles)
-    path = summary_value(ctrl_out, "configuration").split(" - ")[0]
-    if not os.path.exists(path):
-        path = os.path.join(os.path.dirname(ctrl_out), os.path.basename(path))
-    sc = scenario(path)
+    sc = run_scenario(ctrl_out)
     flow = sc["sim"]["flow"]
     if flow.get("profile") != "eq29":
         sys.exit(f"hil_check: the tracking bound is derived for the eq. 29 flow, not {flow.get('profile')!r}")
@@ -234,8 +249,8 @@ def check_tracking(work, name, sim_csv):
     print(f"true RMS tracking error over the bus {e_bus * 1e6:.2f} um ({len(err)} undisturbed cycles), in "
           f"process {e_ref * 1e6:.2f} um ({len(ref_err)} cycles), ratio {e_bus / e_ref:.2f}, bound {TRACKING_FACTOR}")
     if len(err) < TRACKING_MIN_CYCLES:
-        fail(f"only {len(err)} undisturbed tracking cycles over the bus (need {TRACKING_MIN_CYCLES}): the host "
-             f"stalled the run {len(windows) - 1} times, at most {largest * 1e3:.0f} ms")
+        inconclusive(f"only {len(err)} undisturbed tracking cycles over the bus (need {TRACKING_MIN_CYCLES}): the "
+                     f"host stalled the run {len(windows) - 1} times, at most {largest * 1e3:.0f} ms")
     elif e_bus <= TRACKING_FACTOR * e_ref:
         ok(f"bus accuracy within {TRACKING_FACTOR}x of the in-process simulation")
     else:
@@ -260,14 +275,44 @@ def latched_faults(work, name):
     return int(v.split()[0], 16) if v else None
 
 
+def run_scenario(ctrl_out):
+    """The scenario the controller ran, by the path its summary names (read from beside ctrl_out when that is
+    a copy of the run's outputs, whose scenario variant was in the work dir)."""
+    path = summary_value(ctrl_out, "configuration").split(" - ")[0]
+    if not os.path.exists(path):
+        path = os.path.join(os.path.dirname(ctrl_out), os.path.basename(path))
+    return scenario(path)
+
+
+def unexpected_fault(run, bits, t, msg):
+    """A fault that nothing injected: a failure, unless a freeze of this host explains it (inconclusive)."""
+    why = run.stall_explains(bits, t, run_scenario(run.ctrl_out))
+    if why:
+        inconclusive(f"{msg}: {why}")
+    else:
+        fail(msg)
+        explain_fault(os.path.dirname(run.ctrl_out), run.name)
+
+
+def check_no_fault(work, name, what):
+    """Nothing latched in the run (the summary), or a freeze of this host explains the first fault."""
+    f = latched_faults(work, name)
+    if f == 0:
+        ok(f"no fault latched: {what}")
+    elif f is None:
+        fail("no summary from the controller")
+    else:
+        run = Run(work, name)
+        first = next((r for r in run.rows if r["faults"] != "0"), None)
+        t = float(first["t_s"]) if first else float(run.rows[-1]["t_s"])
+        unexpected_fault(run, int(first["faults"]) if first else f, t, f"faults latched 0x{f:x} ({what})")
+
+
 # ---- cases ------------------------------------------------------------------------------------------
 
 def case_tracking(work, name, sim_csv):
     check_tracking(work, name, sim_csv)
-    f = latched_faults(work, name)
-    if f != 0:
-        fail(f"faults latched 0x{f:x}" if f is not None else "no summary from the controller")
-        explain_fault(work, name)
+    check_no_fault(work, name, "tracking only")
     done()
 
 
@@ -489,10 +534,7 @@ def case_faults(work, name, sim_csv):
     (ok if cap_crc > 0 and cap_crc - 1 <= c_crc <= tx_cor else fail)(
         f"controller: {c_crc} wrong CRC, within [{cap_crc - 1}, {tx_cor}]")
     (ok if c_rej >= c_crc + c_rep else fail)(f"controller: e2e_rejected {c_rej} counts both")
-    f = latched_faults(work, name)
-    (ok if f == 0 else fail)(f"no fault latched (0x{f if f is not None else -1:x}): below the E2E fault threshold")
-    if f != 0:
-        explain_fault(work, name)
+    check_no_fault(work, name, "below the E2E fault threshold")
     check_tracking(work, name, sim_csv)
     done()
 
@@ -592,6 +634,32 @@ class Run:
     def setpoints(self):
         return [(t, d) for t, i, d in self.frames if 0x201 <= i <= 0x204 and len(d) == 8]
 
+    def bench_freeze_before(self, t, span=0.6):
+        """The longest the bench went without a tick (its truth log, one row per tick) in the span before
+        loop time t, less the tick itself."""
+        tb = [int(r["t_mono_ns"]) * 1e-9 - self.mono_epoch_ns * 1e-9 for r in self.truth]
+        return max((b - a - BENCH_TICK_S for a, b in zip(tb, tb[1:]) if t - span <= b and a <= t), default=0.0)
+
+    def stall_explains(self, bits, t, sc):
+        """Why a fault that no injection caused latched at loop time t, when this host's stall explains it: a
+        bench frozen for longer than the margin of the timeout it tripped (a whole-guest freeze, after which
+        the controller may run before the bench and find nothing new). None when it does not."""
+        can, sup = sc["can"], sc.get("supervisor", {})
+        freeze = self.bench_freeze_before(t)
+        margins = []
+        if bits & FAULT_BIT_HEARTBEAT:
+            # A heartbeat is at most one period old when the freeze begins.
+            margins.append(can["heartbeat_period_s"] * (can.get("heartbeat_timeout_factor", 3.0) - 1.0))
+        if bits & (FAULT_BIT_POSITION_STALE | FAULT_BIT_ESTIMATOR):
+            sensor_period = 1.0 / sc["sim"]["sensor"]["rate_hz"]
+            timeout = min(sup.get("position_timeout_s", 0.05), sc.get("estimator", {}).get("starvation_s", 0.05))
+            margins.append(timeout - sensor_period)
+        if margins and not bits & ~(FAULT_BIT_HEARTBEAT | FAULT_BIT_POSITION_STALE | FAULT_BIT_ESTIMATOR) and \
+                freeze >= min(margins):
+            return (f"fault 0x{bits:x} at loop time {t:.3f} s after the bench went {freeze * 1e3:.0f} ms without a "
+                    f"tick (the timeout's margin: {min(margins) * 1e3:.0f} ms)")
+        return None
+
 
 def check_injected_fault(run, bit, t_inject, latency, latency_why, same_cycle=0, after_deadline=(0, math.inf)):
     """The checks every fault injected through the bench shares. t_inject is on loop time; latency is the
@@ -619,8 +687,8 @@ def check_injected_fault(run, bit, t_inject, latency, latency_why, same_cycle=0,
              f"(state {before[-1]['state'] if before else '?'})")
     early = [r for r in before if r["faults"] != "0"]
     if early:
-        fail(f"{label}: fault 0x{int(early[0]['faults']):x} at {early[0]['t_s']} s, before the injection")
-        explain_fault(os.path.dirname(run.ctrl_out), run.name)
+        unexpected_fault(run, int(early[0]["faults"]), float(early[0]["t_s"]),
+                         f"{label}: fault 0x{int(early[0]['faults']):x} at {early[0]['t_s']} s, before the injection")
     t_inj_rt = run.loop_to_capture(t_inject)
     live = [d for t, d in run.setpoints()
             if t_inj_rt - 0.5 <= t < t_inj_rt and any(c != 0 for c in setpoint_counts(d))]
@@ -648,7 +716,7 @@ def check_injected_fault(run, bit, t_inject, latency, latency_why, same_cycle=0,
     others = first_bits & ~bit & ~same_cycle
     late_bits, deadline = after_deadline
     if first is not run.rows[k]:
-        fail(f"{label}: 0x{first_bits:x} latched first, at {first['t_s']} s")
+        unexpected_fault(run, first_bits, float(first["t_s"]), f"{label}: 0x{first_bits:x} latched first, at {first['t_s']} s")
     elif others & ~late_bits:
         fail(f"{label}: latched together with 0x{others:x}")
     elif others and t_det < deadline:
@@ -676,8 +744,16 @@ def check_only_fault(work, name, bit):
     """Nothing else latched by the end of the run: in particular the drivers that the safe state stopped
     (NMT stop, heartbeats then say 0x04) are not read as a driver leaving operational."""
     f = latched_faults(work, name)
-    (ok if f == bit else fail)(f"{name}: latched by the end 0x{f if f is not None else -1:x}, the injected "
-                               f"fault's 0x{bit:x} alone")
+    msg = f"{name}: latched by the end 0x{f if f is not None else -1:x}, the injected fault's 0x{bit:x} alone"
+    if f == bit:
+        ok(msg)
+        return
+    run = Run(work, name)
+    extra = next((r for r in run.rows if int(r["faults"]) & ~bit), None)
+    if f is None or extra is None:
+        fail(msg)
+    else:
+        unexpected_fault(run, int(extra["faults"]) & ~bit, float(extra["t_s"]), msg)
 
 
 def case_supervisor_faults(work, scenario_path, t_bench, shift_m, burst_s, node):
@@ -773,9 +849,14 @@ def case_supervisor_faults(work, scenario_path, t_bench, shift_m, burst_s, node)
     # The race the test is about: without the bucket, the heartbeat timeout would latch first, at the
     # earliest node's last good heartbeat + timeout (at least timeout - heartbeat period after the
     # injection: 200 ms here, against the bucket's 126 ms).
-    (ok if t_inject + fill + period + BENCH_TICK_S < hb_deadline else fail)(
-        f"e2e: {n} failures fill the bucket ({count} per {count / leak:g} s) within {fill * 1e3:.0f} ms; the "
-        f"heartbeat timeout would latch {(hb_deadline - t_inject) * 1e3:.0f} ms after the injection")
+    # By the scenario's numbers the race is the bucket's (at least timeout - heartbeat period after the
+    # injection for the heartbeat); in the run, a stall that held the last heartbeat back shortens it.
+    (ok if fill + period + BENCH_TICK_S < timeout - can["heartbeat_period_s"] else fail)(
+        f"e2e: {n} failures fill the bucket ({count} per {count / leak:g} s) within {fill * 1e3:.0f} ms, ahead of "
+        f"the heartbeat timeout's {(timeout - can['heartbeat_period_s']) * 1e3:.0f} ms at the least")
+    if not t_inject + fill + period + BENCH_TICK_S < hb_deadline:
+        inconclusive(f"e2e: the last good heartbeat came {(t_inject - (hb_deadline - timeout)) * 1e3:.0f} ms before "
+                     f"the injection (a stall held it back): the heartbeat timeout could come first")
     # The failures as the capture saw them (EMCY 0x080 + node, status 0x280 + node, heartbeat 0x700 + node).
     from_nodes = [(t, i, d) for t, i, d in run.frames if any(i - base in node_ids for base in (0x080, 0x280, 0x700))]
     bad = [t for t, i, d in from_nodes if not e2e_ok(i, d)]
@@ -798,8 +879,8 @@ def case_supervisor_faults(work, scenario_path, t_bench, shift_m, burst_s, node)
                 f"e2e: latched {late * 1e3:.1f} ms after the {n}th failure reached the bus (bound one period or "
                 f"the largest cycle gap, {max(period, loop_gap) * 1e3:.1f} ms)")
         if t_nth >= hb_deadline:
-            print(f"  e2e: the {n}th failure reached the bus {(t_nth - hb_deadline) * 1e3:.1f} ms after the heartbeat "
-                  f"deadline: the bench stalled, and the race was not run (rerun on a less loaded host)")
+            inconclusive(f"e2e: the {n}th failure reached the bus {(t_nth - hb_deadline) * 1e3:.1f} ms after the "
+                         f"heartbeat deadline: the bench stalled, and the race was not run")
     k = run.first_row(FAULT_BIT_HEARTBEAT)
     if t_det is not None and k is not None:
         print(f"  e2e: the heartbeat fault latched too, {(float(run.rows[k]['t_s']) - t_det) * 1e3:.1f} ms after the "

@@ -20,13 +20,14 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hil_check  # noqa: E402
-from hil_check import done, fail, ok, read_csv, scenario, setpoint_counts, summary_value  # noqa: E402
+from hil_check import done, fail, inconclusive, ok, read_csv, scenario, setpoint_counts, summary_value  # noqa: E402
 
 WAITING, IDLE, TRACKING, HOLD, FAULT, SHUTDOWN = 1, 2, 3, 4, 5, 6
 FAULT_BIT_HEARTBEAT = 1 << 1
 NMT_START, NMT_STOP, NMT_RESET = 0x01, 0x02, 0x81
 DEADMAN_DOWN, DEADMAN_UP = "KEY:288:1", "KEY:288:0"
 RESET_DOWN = "KEY:289:1"
+RESET_UP = "KEY:289:0"
 # The player's stick: raw 768 on 0..1023 centred at 512 with dead zone 0.05 (hil_test.sh, case states):
 # (768 - 512) / (1023 - 512) = 256/511 of the half-range, less the dead zone, rescaled to 0..1.
 DEFLECTION = (256.0 / 511.0 - 0.05) / 0.95
@@ -180,7 +181,11 @@ def check_sequence(r):
     want = [IDLE, TRACKING, HOLD, TRACKING, HOLD, TRACKING, SHUTDOWN]
     seq = r.sequence()
     (ok if seq in (want, [WAITING] + want) else fail)(f"state sequence {seq} (expected [1,] {want})")
-    (ok if not any(r.faults) else fail)(f"no fault latched in {len(r.rows)} cycles (joystick loss is a hold)")
+    if not any(r.faults):
+        ok(f"no fault latched in {len(r.rows)} cycles (joystick loss is a hold)")
+    else:
+        k = next(j for j, f in enumerate(r.faults) if f)
+        hil_check.unexpected_fault(r, r.faults[k], r.t[k], f"fault 0x{r.faults[k]:x} at {r.t[k]:.3f} s (joystick loss is a hold)")
     # The device came back by its path (end of stream, then opened again; while the FIFO had no writer each
     # attempt read end of stream at once and counted as well) and is connected at exit.
     m = re.search(r"joystick                evdev, (connected|[a-z ()]+), .*?, (\d+) reopens", r.out)
@@ -317,10 +322,21 @@ def check_reset(r, silent_s):
     (ok if refused and all(s == FAULT for s in refused) else fail)(
         f"reset with the deadman held: refused ({len(refused)} cycles, states {sorted(set(refused))})")
     # Released, the reset clears the fault and restarts the drivers: NMT reset, their boot-up, NMT start.
+    # The button is an edge: a cycle must have read it down. The player writes the release 0.1 s after
+    # the press; a stall over both makes one read see both frames, and no press at all.
+    t_reset_up = min((x for x in r.step_times(RESET_UP) if x > t_reset), default=math.inf)
+    if not any(t_reset + SLACK < x < t_reset_up - SLACK for x in r.t):
+        inconclusive(f"reset: no cycle between the press ({t_reset:.3f} s) and the release ({t_reset_up:.3f} s)")
+        done()
     k_wait = r.transition("reset", t_reset, WAITING)
     if k_wait is None:
         done()
-    (ok if all(f == 0 for f in r.faults[k_wait:]) else fail)("faults cleared by the reset and none since")
+    since = [j for j in range(k_wait, len(r.faults)) if r.faults[j]]
+    if not since:
+        ok("faults cleared by the reset and none since")
+    else:
+        hil_check.unexpected_fault(r, r.faults[since[0]], r.t[since[0]],
+                                   f"fault 0x{r.faults[since[0]]:x} at {r.t[since[0]]:.3f} s after the reset")
     nmt = [(tt, d[0]) for tt, i, d in r.cap if i == 0x000 and len(d) >= 2 and tt >= t_reset - SLACK]
     t_nmt_reset = next((tt for tt, cmd in nmt if cmd == NMT_RESET), None)
     (ok if t_nmt_reset is not None else fail)("NMT reset sent after the operator's reset")

@@ -123,6 +123,9 @@ variant() {
 # hil.kill and hil.bench_faults test the timeout itself.
 patient=$'[can]\nheartbeat_timeout_factor = 5'
 
+# One run of the case and its judgement: 0 passed, 1 failed, 77 not judged (the checker showed from the
+# run's own logs that a stall of this host broke a precondition; hil_check.py INCONCLUSIVE).
+run_case() {
 case $case_name in
 tracking)
 	# 10 s of closed loop (the joystick script's upstream run, its hold and the start of its downstream
@@ -130,7 +133,7 @@ tracking)
 	# same scenario in process (simulated HAL, virtual time) for the reference accuracy.
 	long=$(variant long "$patient"$'\nrun_duration_s = 10')
 	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 10')
-	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; exit 1; }
+	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; return 1; }
 	run_pair bus --scenario "$long" --
 	"${check[@]}" tracking "$work" bus "$work/sim.csv"
 	;;
@@ -149,7 +152,7 @@ heartbeat)
 	;;
 faults)
 	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 6')
-	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; exit 1; }
+	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; return 1; }
 	# 1 % corrupted and 1 % repeated, both directions: below the controller's E2E fault threshold.
 	run_pair bus --scenario "$(variant patient "$patient")" -- --seed 7 --rx-corrupt 0.01 --rx-repeat 0.01 --tx-corrupt 0.01 --tx-repeat 0.01
 	"${check[@]}" faults "$work" bus "$work/sim.csv"
@@ -215,13 +218,13 @@ min = 0
 max = 1023
 center = 512
 dead_zone = 0.05")
-	status=0
 	# 1. The sequence (player time = the controller's; it is idle well before 1.5 s): arm, stick 1 s,
 	#    centre, release (hold), arm again, device gone (hold), plugged in again, deadman (tracking), SIGINT.
 	operator_steps=(0=ABS:0:512,KEY:288:0 1.5=KEY:288:1 2.0=ABS:0:768 3.0=ABS:0:512 3.5=KEY:288:0
 		4.5=KEY:288:1 5.0=close 5.5=open 6.5=KEY:288:1 7.5=sigint:"$work/states.ctrl.pid")
 	run_pair states --scenario "$ops" --operator "$work/js.fifo" --
-	"$py" "$here/hil_states_check.py" sequence "$work" "$ops" || status=1
+	"$py" "$here/hil_states_check.py" sequence "$work" "$ops"
+	status=$?
 	# 2. Fault and operator reset: the bench falls silent for 0.8 s from its 4.0 s (about 3.7 s player
 	#    time), so the drivers' heartbeats are lost: fault. A reset with the deadman held is refused; with
 	#    it released the reset restarts the drivers (NMT reset) and the operator arms again.
@@ -229,11 +232,35 @@ dead_zone = 0.05")
 		6.0=KEY:289:1 6.1=KEY:289:0 7.5=KEY:288:1 8.5=sigint:"$work/reset.ctrl.pid")
 	silent_at=4.0
 	run_pair reset --scenario "$ops" --operator "$work/js.fifo" -- --bus-off "$silent_at:0.8"
-	"$py" "$here/hil_states_check.py" reset "$work" "$ops" "$silent_at" || status=1
-	exit $status
+	"$py" "$here/hil_states_check.py" reset "$work" "$ops" "$silent_at"
+	local rc=$?
+	# A failure of either run wins over a run that could not be judged (77).
+	if [[ $status -eq 1 || $rc -eq 1 ]]; then return 1; fi
+	[[ $status -ne 0 ]] && return "$status"
+	return "$rc"
 	;;
 *)
 	echo "unknown case $case_name" >&2
-	exit 2
+	return 2
 	;;
 esac
+}
+
+# A run that could not be judged is run again, up to 3 runs in all; still unjudged after that fails: a
+# test that a loaded host keeps from judging must not read as a pass.
+attempt=1
+while :; do
+	run_case
+	rc=$?
+	[[ $rc -eq 77 && $attempt -lt 3 ]] || break
+	echo "hil_test.sh: $case_name: run $attempt not judged (a stall of this host broke a precondition); again"
+	attempt=$((attempt + 1))
+	for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
+	pids=()
+	find "$work" -mindepth 1 -delete
+done
+if [[ $rc -eq 77 ]]; then
+	echo "hil_test.sh: $case_name: not judged in $attempt runs: this host stalls too much for the case"
+	rc=1
+fi
+exit "$rc"
