@@ -382,15 +382,15 @@ def case_kill(work, name, scenario_path):
     # stall of the bench after the last SYNC delays the expiry by its length, and one that held the last
     # SYNC in the queue delays its application by at most its length. The stalls are the gaps between the
     # bench's ticks in its truth log (one row per tick), put on the capture's clock by the bench's two
-    # epochs. On top: the expiring tick may be up to BENCH_STALL_S late without counting as a stall, so may
-    # the send that follows it in the same pass, and the watchdog is checked once a tick.
+    # epochs. On top: the tick that read the last SYNC, the expiring tick and the send after it may each be
+    # up to BENCH_STALL_S late without counting as a stall, and the watchdog is checked once a tick.
     bench_out = open(os.path.join(work, name + ".bench.out")).read()
     m = re.search(r"epoch (\d+) ns CLOCK_MONOTONIC, (\d+) ns CLOCK_REALTIME", bench_out)
     mono_to_rt = (int(m.group(2)) - int(m.group(1))) * 1e-9
     ticks = [int(r["t_mono_ns"]) * 1e-9 + mono_to_rt for r in read_csv(os.path.join(work, name + ".truth.csv"))]
     stalls = [(a, b) for a, b in zip(ticks, ticks[1:]) if b - a - BENCH_TICK_S > BENCH_STALL_S]
     # Stalls up to the latest instant the EMCY may come (a fixed point: each stall found moves it on).
-    unforgiven = 2 * BENCH_STALL_S + BENCH_TICK_S
+    unforgiven = 3 * BENCH_STALL_S + BENCH_TICK_S
     horizon = last_sync + watchdog + unforgiven
     while True:
         stalled = sum(b - a for a, b in stalls if a < horizon + decay + status_period and b > last_sync)
@@ -410,7 +410,7 @@ def case_kill(work, name, scenario_path):
             explain_fault(work, name)
     print(f"last SYNC at {last_sync:.6f}; watchdog {watchdog * 1e3:.1f} ms, status period {status_period * 1e3:.0f} "
           f"ms, decay to < 0.5 count {decay * 1e3:.1f} ms, scheduling allowance {allowance * 1e3:.1f} ms (the "
-          f"bench's stalls from the last SYNC on, {stalled * 1e3:.1f} ms, + twice {BENCH_STALL_S * 1e3:.0f} ms of "
+          f"bench's stalls from the last SYNC on, {stalled * 1e3:.1f} ms, + 3 x {BENCH_STALL_S * 1e3:.0f} ms of "
           f"unforgiven lateness + a tick)")
     for node in can["node_ids"]:
         emcy = [(t, d) for t, i, d in frames if i == 0x080 + node and t > last_sync and len(d) == 8

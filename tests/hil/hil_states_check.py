@@ -300,8 +300,11 @@ def check_reset(r, silent_s):
     around = ([x for x in r.t if x < newest][-1:], [x for x in r.t if x >= newest][:1])
     stamp_delay = around[1][0] - around[0][0] if all(around) else r.period
     bound = stamp_delay + r.gap_before(k_fault)
+    # Early by at most the start of the cycle before the heartbeat: one that read the clock before it came
+    # and the bus after, and so stamped it with the earlier time.
+    early = (around[0][0] - newest if around[0] else 0.0) - SLACK
     dt = r.t[k_fault] - due
-    (ok if r.faults[k_fault] & FAULT_BIT_HEARTBEAT and -SLACK <= dt <= bound else fail)(
+    (ok if r.faults[k_fault] & FAULT_BIT_HEARTBEAT and early <= dt <= bound else fail)(
         f"fault 0x{r.faults[k_fault]:x} (heartbeat) {dt * 1e3:.1f} ms after the newest heartbeat + the timeout "
         f"{timeout * 1e3:.0f} ms (bound {bound * 1e3:.1f} ms: the cycle gap around that heartbeat, "
         f"{stamp_delay * 1e3:.1f} ms, + the largest cycle gap before the fault); bench silent from "
