@@ -257,17 +257,23 @@ TEST(sim_bench_DriverNode, HeartbeatsComeAtTheirPeriodAndStatusPerChannel) {
   EXPECT_EQ(st, 100);
 }
 
-TEST(sim_bench_DriverNode, OverTemperatureAtItsTimeSendsEmcyAndDeEnergizes) {
-  ema::sim::bench::NodeFaults f;
-  f.over_temperature_at_s = 0.005;
+/// A node with these faults, started and driven at 1 A for the cycles at 0..4 ms (a tick after each).
+DriverNode driven_for_5_ms(const ema::sim::bench::NodeFaults& f, Bus& b) {
   DriverNode n(two_coil_node(), f);
   n.power_on(0);
   n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 0);
-  Bus b;
   for (int k = 0; k < 5; ++k) {
     b.cycle(n, k * kMs, 1.0, 1.0);
     n.tick(k * kMs);
   }
+  return n;
+}
+
+TEST(sim_bench_DriverNode, OverTemperatureAtItsTimeSendsEmcyAndDeEnergizes) {
+  ema::sim::bench::NodeFaults f;
+  f.over_temperature_at_s = 0.005;
+  Bus b;
+  DriverNode n = driven_for_5_ms(f, b);
   EXPECT_EQ(count_emcy(n.take_outbox(), emcy_code::kOverTemperature), 0);
   b.cycle(n, 5 * kMs, 1.0, 1.0);
   n.tick(5 * kMs);
@@ -279,14 +285,8 @@ TEST(sim_bench_DriverNode, OverTemperatureAtItsTimeSendsEmcyAndDeEnergizes) {
 TEST(sim_bench_DriverNode, DropToPreOperationalAtItsTimeTurnsTheOutputsOffWithoutEmcy) {
   ema::sim::bench::NodeFaults f;
   f.pre_operational_at_s = 0.005;
-  DriverNode n(two_coil_node(), f);
-  n.power_on(0);
-  n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 0);
   Bus b;
-  for (int k = 0; k < 5; ++k) {
-    b.cycle(n, k * kMs, 1.0, 1.0);
-    n.tick(k * kMs);
-  }
+  DriverNode n = driven_for_5_ms(f, b);
   EXPECT_EQ(n.state(), NodeState::kOperational);
   EXPECT_DOUBLE_EQ(n.target_a(0), 1.0);
   n.tick(5 * kMs);
