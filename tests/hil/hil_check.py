@@ -187,9 +187,8 @@ def stall_windows(run, v_max, a_f, sigma, period, e_ref):
     """Loop-time intervals [start of the gap, end of its recovery] of every gap of either process whose
     error E(g) exceeds e_ref, with the largest gap and the count."""
     ts = [float(r["t_s"]) for r in run.rows]
-    tb = [int(r["t_mono_ns"]) * 1e-9 - run.mono_epoch_ns * 1e-9 for r in run.truth]
     windows, largest = [], 0.0
-    for times, step in ((ts, period), (tb, BENCH_TICK_S)):
+    for times, step in ((ts, period), (run.bench_ticks, BENCH_TICK_S)):
         for a, b in zip(times, times[1:]):
             g = b - a - step
             largest = max(largest, g)
@@ -294,6 +293,16 @@ def unexpected_fault(run, bits, t, msg):
         explain_fault(os.path.dirname(run.ctrl_out), run.name)
 
 
+def no_fault_since(run, k0, what):
+    """No logged cycle from row k0 on holds a fault, or a freeze of this host explains the first that does."""
+    k = next((j for j in range(k0, len(run.rows)) if run.rows[j]["faults"] != "0"), None)
+    if k is None:
+        ok(what)
+        return
+    bits, t = int(run.rows[k]["faults"]), float(run.rows[k]["t_s"])
+    unexpected_fault(run, bits, t, f"fault 0x{bits:x} at {t:.3f} s ({what})")
+
+
 def check_no_fault(work, name, what):
     """Nothing latched in the run (the summary), or a freeze of this host explains the first fault."""
     f = latched_faults(work, name)
@@ -303,9 +312,10 @@ def check_no_fault(work, name, what):
         fail("no summary from the controller")
     else:
         run = Run(work, name)
-        first = next((r for r in run.rows if r["faults"] != "0"), None)
-        t = float(first["t_s"]) if first else float(run.rows[-1]["t_s"])
-        unexpected_fault(run, int(first["faults"]) if first else f, t, f"faults latched 0x{f:x} ({what})")
+        if any(r["faults"] != "0" for r in run.rows):
+            no_fault_since(run, 0, f"faults latched 0x{f:x}, {what}")
+        else:
+            unexpected_fault(run, f, float(run.rows[-1]["t_s"]), f"faults latched 0x{f:x} ({what})")
 
 
 # ---- cases ------------------------------------------------------------------------------------------
@@ -609,6 +619,8 @@ class Run:
         m = re.match(r"(\d+) ns CLOCK_MONOTONIC, (\d+) ns CLOCK_REALTIME", epoch)
         self.mono_epoch_ns, self.rt_epoch_ns = int(m.group(1)), int(m.group(2))
         self.bench_epoch_ns = int(re.search(r"epoch (\d+) ns", self.bench_out).group(1))
+        # The bench's ticks (one truth row each) on loop time.
+        self.bench_ticks = [int(r["t_mono_ns"]) * 1e-9 - self.mono_epoch_ns * 1e-9 for r in self.truth]
 
     def bench_to_loop(self, t_bench):
         return t_bench - (self.mono_epoch_ns - self.bench_epoch_ns) * 1e-9
@@ -627,7 +639,7 @@ class Run:
         consecutive ticks, that ends in [t0, t1]: how long this host left either process unscheduled."""
         ts = [float(r["t_s"]) for r in self.rows]
         loop = max((b - a for a, b in zip(ts, ts[1:]) if t0 <= b <= t1), default=0.0)
-        tb = [int(r["t_mono_ns"]) * 1e-9 - self.mono_epoch_ns * 1e-9 for r in self.truth]
+        tb = self.bench_ticks
         bench = max((b - a - BENCH_TICK_S for a, b in zip(tb, tb[1:]) if t0 <= b <= t1), default=0.0)
         return loop, max(bench, 0.0)
 
@@ -637,7 +649,7 @@ class Run:
     def bench_freeze_before(self, t, span=0.6):
         """The longest the bench went without a tick (its truth log, one row per tick) in the span before
         loop time t, less the tick itself."""
-        tb = [int(r["t_mono_ns"]) * 1e-9 - self.mono_epoch_ns * 1e-9 for r in self.truth]
+        tb = self.bench_ticks
         return max((b - a - BENCH_TICK_S for a, b in zip(tb, tb[1:]) if t - span <= b and a <= t), default=0.0)
 
     def stall_explains(self, bits, t, sc):

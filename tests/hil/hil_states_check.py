@@ -23,7 +23,7 @@ import hil_check  # noqa: E402
 from hil_check import done, fail, inconclusive, ok, read_csv, scenario, setpoint_counts, summary_value  # noqa: E402
 
 WAITING, IDLE, TRACKING, HOLD, FAULT, SHUTDOWN = 1, 2, 3, 4, 5, 6
-FAULT_BIT_HEARTBEAT = 1 << 1
+FAULT_BIT_HEARTBEAT = hil_check.FAULT_BIT_HEARTBEAT
 NMT_START, NMT_STOP, NMT_RESET = 0x01, 0x02, 0x81
 DEADMAN_DOWN, DEADMAN_UP = "KEY:288:1", "KEY:288:0"
 RESET_DOWN = "KEY:289:1"
@@ -112,6 +112,11 @@ class Run(hil_check.Run):
         s = self.state
         return [x for k, x in enumerate(s) if k == 0 or x != s[k - 1]]
 
+    def check_sequence_is(self, want):
+        """The run went through want, after waiting for the drivers or not."""
+        seq = self.sequence()
+        (ok if seq in (want, [WAITING] + want) else fail)(f"state sequence {seq} (expected [1,] {want})")
+
 
 def zero(counts):
     return all(v == 0 for v in counts)
@@ -178,14 +183,8 @@ def check_sequence(r):
           f"{t_press3:.3f} s, SIGINT {r.sigint_before:.3f} s")
 
     # The sequence of states: [waiting,] idle, tracking, hold, tracking, hold, tracking, shutdown; no fault.
-    want = [IDLE, TRACKING, HOLD, TRACKING, HOLD, TRACKING, SHUTDOWN]
-    seq = r.sequence()
-    (ok if seq in (want, [WAITING] + want) else fail)(f"state sequence {seq} (expected [1,] {want})")
-    if not any(r.faults):
-        ok(f"no fault latched in {len(r.rows)} cycles (joystick loss is a hold)")
-    else:
-        k = next(j for j, f in enumerate(r.faults) if f)
-        hil_check.unexpected_fault(r, r.faults[k], r.t[k], f"fault 0x{r.faults[k]:x} at {r.t[k]:.3f} s (joystick loss is a hold)")
+    r.check_sequence_is([IDLE, TRACKING, HOLD, TRACKING, HOLD, TRACKING, SHUTDOWN])
+    hil_check.no_fault_since(r, 0, f"no fault latched in {len(r.rows)} cycles (joystick loss is a hold)")
     # The device came back by its path (end of stream, then opened again; while the FIFO had no writer each
     # attempt read end of stream at once and counted as well) and is connected at exit.
     m = re.search(r"joystick                evdev, (connected|[a-z ()]+), .*?, (\d+) reopens", r.out)
@@ -276,9 +275,7 @@ def check_reset(r, silent_s):
     print(f"operator on loop time: deadman {t_press1:.3f} s, bench silent {t_silent:.3f} s, reset (deadman held) "
           f"{t_reset_held:.3f} s, release {t_release:.3f} s, reset {t_reset:.3f} s, deadman {t_press2:.3f} s, "
           f"SIGINT {r.sigint_before:.3f} s")
-    want = [IDLE, TRACKING, FAULT, WAITING, IDLE, TRACKING, SHUTDOWN]
-    seq = r.sequence()
-    (ok if seq in (want, [WAITING] + want) else fail)(f"state sequence {seq} (expected [1,] {want})")
+    r.check_sequence_is([IDLE, TRACKING, FAULT, WAITING, IDLE, TRACKING, SHUTDOWN])
     k_track = r.transition("deadman pressed", t_press1, TRACKING)
     k_fault = r.first(lambda j: r.state[j] == FAULT, 0.0)
     if k_track is None or k_fault is None:
@@ -334,12 +331,7 @@ def check_reset(r, silent_s):
     k_wait = r.transition("reset", t_reset, WAITING)
     if k_wait is None:
         done()
-    since = [j for j in range(k_wait, len(r.faults)) if r.faults[j]]
-    if not since:
-        ok("faults cleared by the reset and none since")
-    else:
-        hil_check.unexpected_fault(r, r.faults[since[0]], r.t[since[0]],
-                                   f"fault 0x{r.faults[since[0]]:x} at {r.t[since[0]]:.3f} s after the reset")
+    hil_check.no_fault_since(r, k_wait, "faults cleared by the reset and none since")
     nmt = [(tt, d[0]) for tt, i, d in r.cap if i == 0x000 and len(d) >= 2 and tt >= t_reset - SLACK]
     t_nmt_reset = next((tt for tt, cmd in nmt if cmd == NMT_RESET), None)
     (ok if t_nmt_reset is not None else fail)("NMT reset sent after the operator's reset")
