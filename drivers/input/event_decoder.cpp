@@ -89,24 +89,23 @@ void JoystickDecoder::commit(std::int64_t t_ns) noexcept {
   ++frames_;
 }
 
-void JoystickDecoder::resync(bool deadman, bool reset, const std::array<std::int32_t, 3>& abs_raw) noexcept {
+void JoystickDecoder::install(bool deadman, bool reset, const std::array<std::int32_t, 3>& abs_raw,
+                              bool deadman_lost) noexcept {
   pending_raw_ = abs_raw;
   pending_deadman_ = deadman;
   pending_reset_ = reset;
-  deadman_lost_ = false;
+  deadman_lost_ = deadman_lost;
   needs_resync_ = false;
-  const std::int64_t t = state_.timestamp_ns;
-  commit(t);
+  commit(state_.timestamp_ns);
+}
+
+void JoystickDecoder::resync(bool deadman, bool reset, const std::array<std::int32_t, 3>& abs_raw) noexcept {
+  install(deadman, reset, abs_raw, false);
 }
 
 void JoystickDecoder::start(bool deadman, bool reset, const std::array<std::int32_t, 3>& abs_raw) noexcept {
   held_at_start_ = deadman;
-  pending_raw_ = abs_raw;
-  pending_deadman_ = deadman;
-  pending_reset_ = reset;
-  deadman_lost_ = deadman;  // released until a fresh press, which can only follow its release
-  needs_resync_ = false;
-  commit(state_.timestamp_ns);
+  install(deadman, reset, abs_raw, deadman);  // held: released until a fresh press, which follows its release
 }
 
 }  // namespace ema::drivers::input

@@ -70,6 +70,8 @@ class JoystickDecoder {
 
  private:
   void commit(std::int64_t t_ns) noexcept;
+  /// The device's state as the committed frame; deadman_lost: the deadman reads released until pressed.
+  void install(bool deadman, bool reset, const std::array<std::int32_t, 3>& abs_raw, bool deadman_lost) noexcept;
 
   DecoderConfig cfg_;
   hal::JoystickState state_;

@@ -357,7 +357,7 @@ int main(int argc, char** argv) {
 
   const std::int64_t epoch_ns = firmware::rt::monotonic_now_ns();
   // The same instant on CLOCK_REALTIME, so a candump capture joins the bench's time (its truth, its stalls).
-  const std::int64_t epoch_realtime_ns = firmware::rt::realtime_now_ns() - (firmware::rt::monotonic_now_ns() - epoch_ns);
+  const std::int64_t epoch_realtime_ns = firmware::rt::realtime_at_ns(epoch_ns);
   const double duration_s = o.duration_s.value_or(cfg.sim.duration_s);
   const std::int64_t end_ns = duration_s > 0 ? static_cast<std::int64_t>(duration_s * 1e9) : -1;
   const auto bus_off_from = static_cast<std::int64_t>(std::min(o.bus_off_at_s, 1e6) * 1e9);

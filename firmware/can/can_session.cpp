@@ -222,7 +222,7 @@ namespace {
 int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   const std::int64_t period_ns = loop_period_ns(cfg);
   const std::int64_t epoch_ns = rt::monotonic_now_ns();
-  const std::int64_t epoch_realtime_ns = rt::realtime_now_ns() - (rt::monotonic_now_ns() - epoch_ns);
+  const std::int64_t epoch_realtime_ns = rt::realtime_at_ns(epoch_ns);
   rt::MonotonicClock clock(epoch_ns);  // loop time from the run's start: scripted inputs start at 0
 
   drivers::udp::UdpSourceOptions uo;

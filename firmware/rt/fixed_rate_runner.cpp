@@ -30,10 +30,11 @@ std::int64_t monotonic_now_ns() noexcept {
   return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
 }
 
-std::int64_t realtime_now_ns() noexcept {
+std::int64_t realtime_at_ns(std::int64_t monotonic_ns) noexcept {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+  const std::int64_t realtime_now = static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+  return realtime_now - (monotonic_now_ns() - monotonic_ns);
 }
 
 std::optional<std::string> RunnerConfig::validate() const {

@@ -111,7 +111,8 @@ class FixedRateRunner {
 /// [ns] CLOCK_MONOTONIC now.
 std::int64_t monotonic_now_ns() noexcept;
 
-/// [ns] CLOCK_REALTIME now (what a candump capture is stamped with); for joining logs, never for timing.
-std::int64_t realtime_now_ns() noexcept;
+/// [ns] The CLOCK_REALTIME instant (what a candump capture is stamped with) of a CLOCK_MONOTONIC one, an
+/// epoch taken earlier: for joining logs, never for timing.
+std::int64_t realtime_at_ns(std::int64_t monotonic_ns) noexcept;
 
 }  // namespace ema::firmware::rt
