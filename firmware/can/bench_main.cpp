@@ -158,6 +158,12 @@ Options parse(int argc, char** argv) {
       return argv[++i];
     };
     auto share = [&]() { return parse_number(a, value(), 0.0, 1.0); };
+    // NODE:T options: a fault of node NODE from T seconds.
+    auto node_at = [&](int& node, double& at_s) {
+      double n = 0;
+      parse_pair(a, value(), "NODE:T (NODE 1..127, T seconds >= 0)", kNode, n, kTime, at_s);
+      node = static_cast<int>(n);
+    };
     if (a == "--scenario") o.scenario = value();
     else if (a == "--interface") o.interface_name = value();
     else if (a == "--udp") {
@@ -179,19 +185,10 @@ Options parse(int argc, char** argv) {
     else if (a == "--tx-corrupt") o.tx.corrupt_share = share();
     else if (a == "--tx-delay") o.tx.delay_share = share();
     else if (a == "--delay-ms") o.delay_ms = parse_number(a, value(), 0, 1000);
-    else if (a == "--heartbeat-stop") {
-      double n = 0;
-      parse_pair(a, value(), "NODE:T (NODE 1..127, T seconds >= 0)", kNode, n, kTime, o.hb_stop_at_s);
-      o.hb_stop_node = static_cast<int>(n);
-    } else if (a == "--over-temperature") {
-      double n = 0;
-      parse_pair(a, value(), "NODE:T (NODE 1..127, T seconds >= 0)", kNode, n, kTime, o.overtemp_at_s);
-      o.overtemp_node = static_cast<int>(n);
-    } else if (a == "--pre-operational") {
-      double n = 0;
-      parse_pair(a, value(), "NODE:T (NODE 1..127, T seconds >= 0)", kNode, n, kTime, o.preop_at_s);
-      o.preop_node = static_cast<int>(n);
-    } else if (a == "--bus-off")
+    else if (a == "--heartbeat-stop") node_at(o.hb_stop_node, o.hb_stop_at_s);
+    else if (a == "--over-temperature") node_at(o.overtemp_node, o.overtemp_at_s);
+    else if (a == "--pre-operational") node_at(o.preop_node, o.preop_at_s);
+    else if (a == "--bus-off")
       parse_pair(a, value(), "T:D (T seconds >= 0, D seconds > 0)", kTime, o.bus_off_at_s, kDuration, o.bus_off_for_s);
     else if (a == "--tx-corrupt-burst")
       parse_pair(a, value(), "T:D (T seconds >= 0, D seconds > 0)", kTime, o.burst_at_s, kDuration, o.burst_for_s);

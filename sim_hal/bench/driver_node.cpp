@@ -112,6 +112,11 @@ void DriverNode::on_frame(const Frame& f, std::int64_t t_ns) {
   }
 }
 
+void DriverNode::enter_pre_operational() {
+  state_ = NodeState::kPreOperational;
+  std::fill(target_a_.begin(), target_a_.end(), 0.0);
+}
+
 void DriverNode::on_nmt(const Nmt& m, std::int64_t t_ns) {
   if (m.node_id != kNmtAllNodes && m.node_id != c_.node_id) return;
   ++n_.nmt;
@@ -133,9 +138,7 @@ void DriverNode::on_nmt(const Nmt& m, std::int64_t t_ns) {
       flags_ |= error_flag::kDeEnergized;
       break;
     case NmtCommand::kEnterPreOperational:
-      if (latched_) break;
-      state_ = NodeState::kPreOperational;
-      std::fill(target_a_.begin(), target_a_.end(), 0.0);
+      if (!latched_) enter_pre_operational();
       break;
     case NmtCommand::kResetNode:
     case NmtCommand::kResetCommunication:
@@ -229,8 +232,7 @@ void DriverNode::tick(std::int64_t t_ns) {
   }
   if (!left_operational_ && state_ == NodeState::kOperational && t_s >= faults_.pre_operational_at_s) {
     left_operational_ = true;
-    state_ = NodeState::kPreOperational;  // as NMT "enter pre-operational" would: outputs off, no EMCY
-    std::fill(target_a_.begin(), target_a_.end(), 0.0);
+    enter_pre_operational();  // as NMT "enter pre-operational" would: outputs off, no EMCY
   }
   if (state_ == NodeState::kOperational) {
     if (watchdog_armed_ && t_ns - last_applied_ns_ > static_cast<std::int64_t>(c_.watchdog_cycles) * c_.cycle_ns) {

@@ -115,6 +115,7 @@ class DriverNode {
 
   void boot(std::int64_t t_ns);
   void on_nmt(const drivers::can::Nmt& m, std::int64_t t_ns);
+  void enter_pre_operational();  ///< outputs at zero, setpoints no longer applied
   void on_setpoint(int group, bool crc_ok, std::uint8_t counter, const std::int16_t* counts, int n);
   void on_sync(std::uint8_t counter, std::int64_t t_ns);
   void de_energize(std::uint16_t flag, std::uint16_t emcy, std::uint8_t reg, std::uint16_t detail);
