@@ -25,7 +25,7 @@ add_subdirectory(rt)
 add_subdirectory(can)
 add_subdirectory(compare)
 if(EMA_BUILD_BENCHMARKS)
-  add_subdirectory(bench)
+  add_subdirectory(benchmarks)
 endif()
 
 if(EMA_BUILD_TESTS)
