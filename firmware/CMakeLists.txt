@@ -23,7 +23,6 @@ install(TARGETS ema-controller RUNTIME DESTINATION bin)
 
 add_subdirectory(rt)
 add_subdirectory(can)
-add_subdirectory(compare)
 if(EMA_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

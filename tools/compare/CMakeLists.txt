@@ -1,4 +1,4 @@
-# firmware/compare/: the estimator and control-law comparison matrix (ema-compare).
+# tools/compare/: the estimator and control-law comparison matrix (ema-compare).
 add_library(ema_compare STATIC matrix.cpp report.cpp)
 target_link_libraries(ema_compare PUBLIC ema_firmware Threads::Threads PRIVATE ema_warnings)
 

@@ -1,4 +1,4 @@
-#include "firmware/compare/matrix.hpp"
+#include "tools/compare/matrix.hpp"
 
 #include "firmware/sim_session.hpp"
 

@@ -1,7 +1,7 @@
 // Writing the comparison: the CSV the plot script reads and the Markdown table (docs/comparison.md).
 #pragma once
 
-#include "firmware/compare/matrix.hpp"
+#include "tools/compare/matrix.hpp"
 
 #include <string>
 #include <vector>

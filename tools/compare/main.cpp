@@ -8,8 +8,8 @@
 //
 // Prints the headline cell and one verdict line per target; exit status 0 whether or not the targets
 // are met (they are benchmarks, reported), 2 on a usage or configuration error.
-#include "firmware/compare/matrix.hpp"
-#include "firmware/compare/report.hpp"
+#include "tools/compare/matrix.hpp"
+#include "tools/compare/report.hpp"
 #include "firmware/config_reader.hpp"
 
 #include <chrono>

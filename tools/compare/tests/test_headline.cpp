@@ -9,7 +9,7 @@
 // amplitude 0.53 * 6.28 / 88,400 = 38 um, RMS 27 um. The GLC cancels the drag at the estimated flow, so
 // its error is the estimator's, about 10 um (9.5 um in the shipped-scenario figures): a ratio near 3, the
 // margin this test holds the comparison to.
-#include "firmware/compare/matrix.hpp"
+#include "tools/compare/matrix.hpp"
 
 #include <gtest/gtest.h>
 

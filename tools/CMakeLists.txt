@@ -1,0 +1,2 @@
+# tools/: programs for the people around the controller that do not run on the board.
+add_subdirectory(compare)
