@@ -31,7 +31,7 @@ struct ControlStackConfig {
 
 /// Everything one cycle decided.
 struct ControlCycle {
-  GlcStep glc;
+  LawStep law;
   CapResult cap;
   AllocationResult alloc;
   AxisVector applied_tpm = AxisVector::Zero();  ///< [T/m] what the coils will make
@@ -59,8 +59,8 @@ class ControlStack {
   const ControlCycle& step(const Reference& ref, const StateEstimate& est) {
     ControlCycle& c = cycle_;
     const bool pid = cfg_.law == ControlLawKind::kPid;
-    c.glc = pid ? pid_.compute(ref, est) : glc_.compute(ref, est);
-    c.cap = cap_.apply(c.glc.request_tpm);
+    c.law = pid ? pid_.compute(ref, est) : glc_.compute(ref, est);
+    c.cap = cap_.apply(c.law.request_tpm);
     c.non_finite = c.cap.non_finite;
     c.alloc = alloc_.allocate(c.cap.applied_tpm);
     c.applied_tpm = c.alloc.achieved_tpm;
@@ -68,10 +68,10 @@ class ControlStack {
     if (c.alloc.limited && !c.cap.saturated) {
       // Current limits reduced the request: the integrator must not wind up against them either.
       for (int k = 0; k < cfg_.axes; ++k)
-        c.cap.clipped_direction[k] = (c.glc.request_tpm[k] > 0.0) - (c.glc.request_tpm[k] < 0.0);
+        c.cap.clipped_direction[k] = (c.law.request_tpm[k] > 0.0) - (c.law.request_tpm[k] < 0.0);
     }
-    if (pid) pid_.commit(c.glc, c.cap, cfg_.dt_s);
-    else glc_.commit(c.glc, c.cap, cfg_.dt_s);
+    if (pid) pid_.commit(c.law, c.cap, cfg_.dt_s);
+    else glc_.commit(c.law, c.cap, cfg_.dt_s);
     // Authority: the steady gradient that the reference itself needs against the estimated flow.
     AxisVector ff = AxisVector::Zero();
     for (int k = 0; k < cfg_.axes; ++k)

@@ -16,7 +16,7 @@
 namespace ema::control {
 
 /// What the law computed in one cycle, before the cap.
-struct GlcStep {
+struct LawStep {
   AxisVector request_tpm = AxisVector::Zero();  ///< [T/m] u before the cap
   AxisVector error_m = AxisVector::Zero();      ///< [m] e = y_d - y
   AxisVector outer_v_m = AxisVector::Zero();    ///< [m] v of the outer loop
@@ -33,8 +33,8 @@ class GlcController {
 
   /// The request for this cycle. y_m is the position the law acts on (the estimator's, at this cycle's
   /// time). Called every cycle from the real-time thread; must not block or allocate.
-  GlcStep compute(const Reference& ref, const StateEstimate& est) const {
-    GlcStep s;
+  LawStep compute(const Reference& ref, const StateEstimate& est) const {
+    LawStep s;
     const double tau1 = gains_.tau1_s;
     const double tau2 = gains_.tau2_s2;
     for (int k = 0; k < axes_; ++k) {
@@ -54,7 +54,7 @@ class GlcController {
   /// Integrates this cycle's error over dt_s after the cap has acted. With anti-windup on, an axis that
   /// the cap clipped does not integrate in the clipped direction; a non-finite error is discarded.
   /// Called every cycle from the real-time thread; must not block or allocate.
-  void commit(const GlcStep& step, const CapResult& cap, double dt_s) {
+  void commit(const LawStep& step, const CapResult& cap, double dt_s) {
     integral_.integrate(step.error_m, cap, dt_s);
   }
 

@@ -125,7 +125,7 @@ inline std::optional<PidGains> derive_pid_gains(const PlantCoefficients& p, cons
   return g;
 }
 
-/// The PID baseline, per axis. It fills the same GlcStep record as the GLC so that the loop and the
+/// The PID baseline, per axis. It fills the same LawStep record as the GLC so that the loop and the
 /// telemetry see one shape whatever the law (outer_v_m, meaningless here, stays 0).
 class PidBaseline {
  public:
@@ -137,8 +137,8 @@ class PidBaseline {
 
   /// The request for this cycle, from the estimator's position and velocity (never its flow).
   /// Called every cycle from the real-time thread; must not block or allocate.
-  GlcStep compute(const Reference& ref, const StateEstimate& est) const {
-    GlcStep s;
+  LawStep compute(const Reference& ref, const StateEstimate& est) const {
+    LawStep s;
     for (int k = 0; k < axes_; ++k) {
       const double e = ref.position_m[k] - est.position_m[k];
       const double e_rate = ref.velocity_mps[k] - est.velocity_mps[k];
@@ -153,7 +153,7 @@ class PidBaseline {
   /// cap clipped does not integrate in the clipped direction, and nothing integrates on a non-finite
   /// request. A non-finite error is always discarded.
   /// Called every cycle from the real-time thread; must not block or allocate.
-  void commit(const GlcStep& step, const CapResult& cap, double dt_s) {
+  void commit(const LawStep& step, const CapResult& cap, double dt_s) {
     integral_.integrate(step.error_m, cap, dt_s);
   }
 

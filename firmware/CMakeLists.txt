@@ -1,28 +1,33 @@
-# firmware/: the loop, configuration, wiring of HAL objects, the executables.
+# firmware/: what runs on the board: the loop, the supervisor, the configuration, the runtime (rt/), the
+# CAN wiring (can/), and ema-controller. The simulated wiring (sim/) is the one part that links the
+# simulator; ema-controller composes both. No board library includes sim_hal/ or bench/
+# (cmake/BoardIncludes.cmake checks it on every build).
 add_library(ema_firmware STATIC
   config.cpp
   can_config.cpp
   config_reader.cpp
   controller_loop.cpp
   csv_log.cpp
+  fault_detector.cpp
   joystick_setup.cpp
   law_config.cpp
   run_summary.cpp
   runtime_config.cpp
-  sim_session.cpp
   supervisor.cpp
   supervisor_config.cpp
   wiring.cpp
 )
-target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_sim_hal ema_input_decode PkgConfig::TOMLPLUSPLUS
+target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_input_decode PkgConfig::TOMLPLUSPLUS
                       PRIVATE ema_warnings)
-
-add_executable(ema-controller main.cpp)
-target_link_libraries(ema-controller PRIVATE ema_firmware ema_warnings)
-install(TARGETS ema-controller RUNTIME DESTINATION bin)
 
 add_subdirectory(rt)
 add_subdirectory(can)
+add_subdirectory(sim)
+
+add_executable(ema-controller main.cpp)
+target_link_libraries(ema-controller PRIVATE ema_firmware_can ema_firmware_sim ema_warnings)
+install(TARGETS ema-controller RUNTIME DESTINATION bin)
+
 if(EMA_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

@@ -23,21 +23,6 @@ std::vector<std::uint8_t> node_list(Section& s, const std::string& key, std::siz
   return out;
 }
 
-void read_bench(std::optional<Section> b, int coils, BenchCoilConfig& out) {
-  const auto n = static_cast<std::size_t>(coils);
-  if (!b) {
-    // Defaults: 1 mH, 1 ohm per coil (time constant 1 ms, a fast current-regulated amplifier).
-    out.inductance_h.assign(n, 1e-3);
-    out.resistance_ohm.assign(n, 1.0);
-    return;
-  }
-  out.inductance_h = b->numbers("coil_inductance_h", Range::positive(10.0), n, n);
-  out.resistance_ohm = b->numbers("coil_resistance_ohm", Range::positive(1e3), n, n);
-  out.temperature_c = b->number_or("temperature_c", 35.0, Range::closed(-40.0, 120.0));
-  out.supply_v = b->number_or("supply_v", 48.0, Range::closed(0.0, 63.75));
-  b->finish();
-}
-
 }  // namespace
 
 void read_can(std::optional<Section> s, ControllerConfig& c) {
@@ -91,7 +76,6 @@ void read_can(std::optional<Section> s, ControllerConfig& c) {
   k.position_port = static_cast<std::uint16_t>(s->integer_or("position_port", 47000, 1, 65535));
   k.run_duration_s = s->number_or("run_duration_s", 0.0, Range::closed(0.0, 1e6));
   k.driver_wait_s = s->number_or("driver_wait_s", 1.0, Range::closed(0.01, 60.0));
-  read_bench(s->optional_table("bench"), coils, k.bench);
 
   if (const auto err = l.validate()) throw ConfigError(s->file_of("interface") + ": [can] refused: " + *err);
   s->finish();

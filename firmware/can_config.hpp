@@ -1,6 +1,5 @@
-// The [can] section: the CAN link to the coil drivers (drivers/can/can_link_config.hpp), the position
-// stream from the tracking computer (drivers/udp/) and the bench simulator's electrical model of the
-// coils ([can.bench], read by ema-bench-sim only).
+// The [can] section: the CAN link to the coil drivers (drivers/can/can_link_config.hpp) and the position
+// stream from the tracking computer (drivers/udp/).
 #pragma once
 
 #include "drivers/can/can_link_config.hpp"
@@ -9,19 +8,10 @@
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <vector>
 
 namespace ema::firmware {
 
 struct ControllerConfig;
-
-/// The emulated bench's physics of each coil and driver ([can.bench]); the controller ignores it.
-struct BenchCoilConfig {
-  std::vector<double> inductance_h;   ///< [H] per coil
-  std::vector<double> resistance_ohm; ///< [ohm] per coil; L/R is the current loop's time constant
-  double temperature_c = 35.0;        ///< [degC] output stage temperature reported in status
-  double supply_v = 48.0;             ///< [V] supply voltage reported in status
-};
 
 struct CanConfig {
   bool present = false;  ///< a [can] section was given
@@ -30,7 +20,6 @@ struct CanConfig {
   std::uint16_t position_port = 47000;      ///< [can] position_port: UDP port of the position datagrams
   double run_duration_s = 0.0;  ///< [s] controller run time; 0 = until SIGINT/SIGTERM
   double driver_wait_s = 1.0;   ///< [s] start-up: every driver's heartbeat must arrive within this
-  BenchCoilConfig bench;
 };
 
 /// Reads [can] (required when hal.kind = "can") into c.can. Needs [loop] and [coils] read first; validates

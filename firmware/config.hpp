@@ -12,15 +12,14 @@
 #include "control/tuning.hpp"
 #include "control/types.hpp"
 #include "firmware/can_config.hpp"
+#include "firmware/config_reader.hpp"
 #include "firmware/controller_loop.hpp"
 #include "firmware/joystick_setup.hpp"
 #include "firmware/law_config.hpp"
 #include "firmware/runtime_config.hpp"
 #include "firmware/supervisor_config.hpp"
-#include "sim_hal/scripted_joystick.hpp"
-#include "sim_hal/sim_coil_drivers.hpp"
-#include "sim_hal/sim_position_sensor.hpp"
-
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,23 +28,6 @@ namespace ema::firmware {
 enum class EstimatorKind { kKalman, kObserver, kTruth };
 enum class FlowKnowledge { kEstimate, kZero, kKnown };
 enum class HalKind { kSim, kCan };
-
-/// Inputs and physics of a simulated run (the [sim] section).
-struct SimulationConfig {
-  double duration_s = 20.0;
-  double substep_s = 1e-4;
-  control::FlowProfile flow;
-  int flow_axis = 0;
-  sim::SimSensorConfig sensor;
-  double coil_time_constant_s = 0.0;
-  control::AxisVector initial_position_m = control::AxisVector::Zero();
-  std::vector<sim::JoystickKeyframe> joystick;
-  sim::SimDriverFaults faults;
-  double joystick_disconnect_after_s = 1e300;  ///< fault injection: the joystick goes silent
-  /// [s] fault injection: from then on the estimator's velocity is NaN while it reports itself healthy
-  double estimate_non_finite_after_s = std::numeric_limits<double>::infinity();
-  double actuation_error = 0.0;  ///< [1] relative error of the bench's true matrix vs. the calibrated one
-};
 
 struct ControllerConfig {
   std::string file;
@@ -72,8 +54,6 @@ struct ControllerConfig {
   ReferenceMode reference_mode = ReferenceMode::kJoystick;
   std::vector<Waypoint> waypoints;
   HalKind hal = HalKind::kSim;
-  SimulationConfig sim;   ///< [sim]: required on the simulated HAL; the bench simulator reads it too
-  bool has_sim = false;   ///< a [sim] section was given
   LawConfig law;          ///< [control]   (firmware/law_config.cpp)
   CanConfig can;          ///< [can]       (firmware/can_config.cpp)
   SupervisorConfig supervisor;  ///< [supervisor] (firmware/supervisor_config.cpp)
@@ -88,7 +68,17 @@ struct ConfigOverrides {
   bool allow_unstable = false;
 };
 
-/// Reads and validates a configuration file. Throws ConfigError naming file, key, value and range.
-ControllerConfig load_config(const std::string& path, const ConfigOverrides& overrides = {});
+/// A top-level section that the board's configuration leaves to the executable that composes it (the
+/// simulation's [sim], the emulated bench's [bench]). read() gets the section, or nullopt where the file
+/// has none, once every section of the board is read; it throws ConfigError as the board's readers do.
+struct SectionReader {
+  std::string name;
+  std::function<void(std::optional<Section>, const ControllerConfig&)> read;
+};
+
+/// Reads and validates a configuration file. Throws ConfigError naming file, key, value and range. A
+/// top-level table that neither the board nor one of extra reads is refused as unknown.
+ControllerConfig load_config(const std::string& path, const ConfigOverrides& overrides = {},
+                             const std::vector<SectionReader>& extra = {});
 
 }  // namespace ema::firmware

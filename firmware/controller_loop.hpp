@@ -1,10 +1,14 @@
 // The control loop: knows only HAL interfaces and the control library, so the same code runs against the
 // simulated HAL and the board's drivers; only the wiring differs.
+//
+// Calling context: the constructor runs at start-up (it may allocate); cycle() runs every period on the
+// real-time thread and never blocks or allocates; the other methods are safe from any thread.
 #pragma once
 
 #include "control/control_stack.hpp"
 #include "control/reference_shaper.hpp"
 #include "control/state_estimator.hpp"
+#include "firmware/fault_detector.hpp"
 #include "firmware/supervisor.hpp"
 #include "hal/clock.hpp"
 #include "hal/coil_bus.hpp"
@@ -17,6 +21,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 namespace ema::firmware {
 
@@ -37,12 +42,8 @@ struct LoopConfig {
   std::array<Waypoint, kMaxWaypoints> waypoints{};
   std::size_t waypoint_count = 0;
   bool estimator_faults = true;          ///< estimator starvation/divergence is a fault (not for the truth estimator)
-  std::int64_t position_timeout_ns = 50'000'000;  ///< no new measurement for this long: fault in closed loop
-  control::AxisVector workspace_min_m = control::AxisVector::Constant(-0.05);
-  control::AxisVector workspace_max_m = control::AxisVector::Constant(0.05);
-  std::int64_t joystick_timeout_ns = 100'000'000;  ///< silent joystick: hold
-  double e2e_fault_count = 10.0;        ///< rejections in e2e_window_s that make a fault
-  double e2e_window_s = 1.0;
+  std::int64_t joystick_timeout_ns = 100'000'000;  ///< [ns] silent joystick: hold
+  FaultDetectorConfig detection;         ///< workspace, staleness and E2E limits (axes and period as above)
 };
 
 /// The HAL objects the loop talks to; owned by the wiring of each executable.
@@ -61,8 +62,7 @@ class ControllerLoop {
   ControllerLoop(const LoopConfig& cfg, const LoopPorts& ports, control::StateEstimator& estimator,
                  control::ControlStack& stack, control::ReferenceShaper& shaper);
 
-  /// One cycle: read inputs, supervise, estimate, shape the reference, run the law, write the currents,
-  /// record. Called every period from the real-time thread; must not block or allocate.
+  /// One cycle: read the inputs, estimate, supervise, act (the law's currents or zero), record.
   void cycle();
 
   /// Asks the next cycle to shut down (safe state). Async-signal-safe: only stores an atomic flag.
@@ -74,12 +74,28 @@ class ControllerLoop {
   std::uint32_t fault_flags() const { return supervisor_.latched_faults(); }
   const hal::TelemetryRecord& last_record() const { return record_; }
   std::uint64_t cycles() const { return cycles_; }
+  /// Cycles whose setpoints the coil output did not send (queue full, bus-off, interface down, error):
+  /// the drivers' report carries the reason, and the drivers' watchdogs act on a lasting loss.
+  std::uint64_t write_failures() const { return write_failures_; }
 
  private:
-  std::uint32_t detect_faults(std::int64_t now, const hal::DriverReport& drivers, bool closed_loop,
-                              bool estimator_unhealthy);
+  /// This cycle's inputs, read once at its start.
+  struct Inputs {
+    std::int64_t now_ns = 0;
+    hal::JoystickState joystick;
+    std::optional<control::PositionMeasurement> measurement;
+    const hal::DriverReport* drivers = nullptr;
+  };
+
+  Inputs read_inputs();
+  void update_estimator(const Inputs& in);
+  const SupervisorDecision& supervise(const Inputs& in);
+  /// Runs the law and writes its currents; false when it wrote nothing (a non-finite output).
+  bool act_closed_loop(const Inputs& in, const SupervisorDecision& d, const control::StateEstimate& est);
+  void record(const SupervisorDecision& d, bool energized);
   const control::AxisVector& waypoint_target(double t_s);
   void command_zero(bool safe_state);
+  void count_write(hal::WriteResult r) { write_failures_ += r == hal::WriteResult::kOk ? 0 : 1; }
 
   LoopConfig cfg_;
   LoopPorts ports_;
@@ -87,15 +103,13 @@ class ControllerLoop {
   control::ControlStack& stack_;
   control::ReferenceShaper& shaper_;
   Supervisor supervisor_;
+  FaultDetector detector_;
   std::atomic<bool> shutdown_{false};
   std::atomic<bool> overrun_{false};
   bool estimator_started_ = false;
+  bool estimator_unhealthy_ = false;  ///< this cycle: starved or diverged, and such faults are enabled
   bool pending_non_finite_ = false;  ///< the law's output was non-finite last cycle: latch the fault
-  std::int64_t last_measurement_arrival_ns_ = 0;
-  bool last_position_finite_ = true;
-  bool last_position_inside_ = true;
-  std::uint64_t last_e2e_rejected_ = 0;
-  double e2e_bucket_ = 0.0;  ///< leaky bucket of end-to-end rejections
+  std::uint64_t write_failures_ = 0;
   control::AxisVector applied_u_tpm_ = control::AxisVector::Zero();
   control::CoilVector zero_a_;
   std::size_t waypoint_index_ = 0;

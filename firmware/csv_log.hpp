@@ -1,7 +1,7 @@
-// The run log: one CSV row per cycle, columns documented in README.md.
+// The run log: one CSV row per cycle, columns documented in README.md (section Run log).
 #pragma once
 
-#include "firmware/sim_session.hpp"
+#include "firmware/log_row.hpp"
 
 #include <cstdio>
 #include <string>
@@ -16,11 +16,15 @@ class CsvLog {
   CsvLog(const CsvLog&) = delete;
   CsvLog& operator=(const CsvLog&) = delete;
 
-  void write(const SimSample& s);
+  /// One row. The columns of the plant's truth (y, e, v, vf) are empty when row.truth is.
+  void write(const LogRow& row);
   /// Flushes and closes; throws std::runtime_error if the data could not be written completely.
   void close();
 
  private:
+  void write_axes(const control::AxisVector& v);
+  void write_empty_axes();
+
   std::FILE* f_ = nullptr;
   std::string path_;
   int axes_;

@@ -33,9 +33,9 @@ void read_joystick(std::optional<Section> s, ControllerConfig& c) {
   j.present = true;
   const std::string source = s->choice_or("source", "evdev", {"evdev", "scripted"});
   j.source = source == "evdev" ? JoystickSource::kEvdev : JoystickSource::kScripted;
+  j.source_where = s->file_of("source");
   if (j.source == JoystickSource::kScripted) {
-    if (c.sim.joystick.empty())
-      s->fail("source", "= \"scripted\": needs a [sim.joystick] script to play the operator");
+    // The script itself is the scenario's ([sim.joystick]): its reader checks that there is one.
     s->finish();
     return;
   }

@@ -13,6 +13,7 @@
 #include "firmware/config_reader.hpp"
 
 #include <optional>
+#include <string>
 
 namespace ema::firmware {
 
@@ -24,9 +25,10 @@ struct JoystickSetup {
   bool present = false;  ///< a [joystick] section was given
   JoystickSource source = JoystickSource::kScripted;
   drivers::input::JoystickConfig evdev;  ///< source = "evdev"
+  std::string source_where;              ///< file:line of joystick.source, for errors found later
 };
 
-/// Reads [joystick] into c.joystick. Needs [axes], [hal] and [sim] read first.
+/// Reads [joystick] into c.joystick. Needs [axes] and [hal] read first.
 void read_joystick(std::optional<Section> s, ControllerConfig& c);
 
 }  // namespace ema::firmware

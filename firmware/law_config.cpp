@@ -14,7 +14,7 @@ void read_control_law(std::optional<Section> s, ControllerConfig& c) {
     if (!pid)
       s->fail("law", "= \"pid\": no PID gains for the same bandwidth as the GLC: the plant needs drag (a1 < 0) "
                      "and authority (a5 > 0), and the GLC tuning a finite closed-loop bandwidth");
-    c.law.law = ControlLaw::kPid;
+    c.law.law = control::ControlLawKind::kPid;
   }
   s->finish();
 }

@@ -1,6 +1,7 @@
 // The [control] section: which control law runs (the GLC, or a baseline for comparison).
 #pragma once
 
+#include "control/control_stack.hpp"
 #include "control/pid_baseline.hpp"
 #include "firmware/config_reader.hpp"
 
@@ -10,13 +11,9 @@ namespace ema::firmware {
 
 struct ControllerConfig;
 
-enum class ControlLaw {
-  kGlc,  ///< law = "glc": globally linearizing control (the default)
-  kPid,  ///< law = "pid": PID on position without linearization, for comparison (control/pid_baseline.hpp)
-};
-
 struct LawConfig {
-  ControlLaw law = ControlLaw::kGlc;
+  /// law = "glc" (the default) or "pid" (the comparison's baseline, control/pid_baseline.hpp)
+  control::ControlLawKind law = control::ControlLawKind::kGlc;
   /// Gains of the PID baseline, derived from the plant and the GLC tuning for the same closed-loop
   /// bandwidth (control/pid_baseline.hpp). Derived whatever the law, so that a comparison can switch
   /// the law of a loaded configuration; all zero when they cannot be derived.

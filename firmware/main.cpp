@@ -1,12 +1,13 @@
-// ema-controller: the controller executable. On the simulated HAL (the default) it runs a scenario in
-// virtual time and prints its summary.
+// ema-controller: the controller executable, and the one place that composes the board's wiring (CAN)
+// with the simulation's. On the simulated HAL it runs a scenario in virtual time and prints its summary.
 #include "control/tuning.hpp"
 #include "drivers/can/bus_load.hpp"
-#include "firmware/config.hpp"
 #include "firmware/can/can_session.hpp"
 #include "firmware/config_reader.hpp"
 #include "firmware/csv_log.hpp"
-#include "firmware/sim_session.hpp"
+#include "firmware/sim/scenario.hpp"
+#include "firmware/sim/sim_session.hpp"
+#include "sim_hal/scripted_joystick.hpp"
 
 #include <cstdio>
 #include <cstring>
@@ -36,7 +37,7 @@ void usage(std::FILE* out) {
       out);
 }
 
-void print_derived(const ema::firmware::ControllerConfig& c) {
+void print_derived(const ema::firmware::Scenario& c) {
   const auto& p = c.plant;
   std::printf("configuration           %s%s%s\n", c.file.c_str(), c.name.empty() ? "" : " - ", c.name.c_str());
   std::printf("plant a1..a5            a1 = %.6g 1/s, a2 = %.6g 1/m, a3 = %.6g 1/m, a4 = %.6g (s/m)^0.5, "
@@ -119,9 +120,9 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
-  ema::firmware::ControllerConfig cfg;
+  ema::firmware::Scenario cfg;
   try {
-    cfg = ema::firmware::load_config(check ? *check : *scenario, overrides);
+    cfg = ema::firmware::load_scenario(check ? *check : *scenario, overrides);
   } catch (const ema::firmware::ConfigError& e) {
     std::fprintf(stderr, "ema-controller: configuration refused: %s\n", e.what());
     return kExitConfig;
@@ -132,14 +133,20 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (!quiet) print_derived(cfg);
-  if (cfg.hal == ema::firmware::HalKind::kCan)  // the board's drivers: firmware/can/can_session.hpp
-    return ema::firmware::can::run_on_can(cfg, ema::firmware::can::CanRunOptions{log_path});
+  if (cfg.hal == ema::firmware::HalKind::kCan) {  // the board's drivers: firmware/can/can_session.hpp
+    ema::firmware::can::CanRunOptions options{log_path, {}};
+    options.scripted_operator = [&cfg](const ema::hal::Clock& clock) -> std::unique_ptr<ema::hal::Joystick> {
+      return std::make_unique<ema::sim::ScriptedJoystick>(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(),
+                                                          cfg.sim.joystick_disconnect_after_s);
+    };
+    return ema::firmware::can::run_on_can(cfg, options);
+  }
 
   try {
     std::optional<ema::firmware::CsvLog> log;
     if (log_path) log.emplace(*log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
     ema::firmware::SimCycleObserver observer;
-    if (log) observer = [&log](const ema::firmware::SimSample& s) { log->write(s); };
+    if (log) observer = [&log](const ema::firmware::LogRow& row) { log->write(row); };
     const ema::firmware::RunSummary summary = ema::firmware::run_simulation(cfg, observer);
     if (log) log->close();
     std::printf("%s", ema::firmware::format_summary(summary).c_str());

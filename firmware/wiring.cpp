@@ -15,7 +15,7 @@ control::ControlStackConfig make_stack_config(const ControllerConfig& cfg) {
   control::ControlStackConfig sc;
   sc.plant = cfg.plant;
   sc.gains = cfg.gains;
-  sc.law = cfg.law.law == ControlLaw::kPid ? control::ControlLawKind::kPid : control::ControlLawKind::kGlc;
+  sc.law = cfg.law.law;
   sc.pid = cfg.law.pid;
   sc.axes = cfg.axes;
   sc.anti_windup = cfg.anti_windup;
@@ -34,12 +34,15 @@ LoopConfig make_loop_config(const ControllerConfig& cfg) {
   lc.waypoint_count = cfg.waypoints.size();
   for (std::size_t i = 0; i < cfg.waypoints.size(); ++i) lc.waypoints[i] = cfg.waypoints[i];
   lc.estimator_faults = cfg.estimator != EstimatorKind::kTruth;
-  lc.position_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.position_timeout_s * 1e9);
-  lc.workspace_min_m = cfg.supervisor.workspace_min_m;
-  lc.workspace_max_m = cfg.supervisor.workspace_max_m;
   lc.joystick_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.joystick_timeout_s * 1e9);
-  lc.e2e_fault_count = cfg.supervisor.e2e_fault_count;
-  lc.e2e_window_s = cfg.supervisor.e2e_window_s;
+  FaultDetectorConfig& f = lc.detection;
+  f.axes = cfg.axes;
+  f.period_ns = lc.period_ns;
+  f.position_timeout_ns = static_cast<std::int64_t>(cfg.supervisor.position_timeout_s * 1e9);
+  f.workspace_min_m = cfg.supervisor.workspace_min_m;
+  f.workspace_max_m = cfg.supervisor.workspace_max_m;
+  f.e2e_fault_count = cfg.supervisor.e2e_fault_count;
+  f.e2e_window_s = cfg.supervisor.e2e_window_s;
   return lc;
 }
 

@@ -4,4 +4,3 @@ add_library(ema_sim_hal STATIC
   sim_position_sensor.cpp
 )
 target_link_libraries(ema_sim_hal PUBLIC ema_hal ema_control PRIVATE ema_warnings)
-add_subdirectory(bench)

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 
 namespace ema::sim {
 
@@ -24,7 +25,7 @@ class ScriptedJoystick final : public hal::Joystick {
 
   /// disconnect_after_s: fault injection, the device goes silent (no events, not connected) from then on.
   ScriptedJoystick(const hal::Clock& clock, const JoystickKeyframe* frames, std::size_t count,
-                   double disconnect_after_s = 1e300)
+                   double disconnect_after_s = std::numeric_limits<double>::infinity())
       : clock_(clock), count_(count < kMaxKeyframes ? count : kMaxKeyframes), disconnect_after_s_(disconnect_after_s) {
     for (std::size_t i = 0; i < count_; ++i) frames_[i] = frames[i];
   }

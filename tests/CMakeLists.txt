@@ -4,13 +4,13 @@ ema_add_gtest(ema_closed_loop_tests
           closed_loop/test_scenarios.cpp closed_loop/test_tuning_refusal.cpp closed_loop/test_anti_windup.cpp
           closed_loop/test_faults.cpp closed_loop/test_loop_no_alloc.cpp closed_loop/test_overrun.cpp
           closed_loop/test_fault_keys.cpp
-  LIBS ema_firmware ema_rt)
+  LIBS ema_firmware_sim ema_rt)
 target_compile_definitions(ema_closed_loop_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_include_directories(ema_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 ema_add_gtest(ema_config_tests
   SOURCES config/test_config_errors.cpp
-  LIBS ema_firmware)
+  LIBS ema_firmware_sim)
 target_compile_definitions(ema_config_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            EMA_CONTROLLER_EXE="$<TARGET_FILE:ema-controller>")
 add_dependencies(ema_config_tests ema-controller)

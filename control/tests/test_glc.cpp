@@ -24,7 +24,7 @@ TEST(Glc, RequestMakesTheLinearisedDynamicsExactAtTheInstant) {
   est.position_m[0] = 0.7e-3;
   est.velocity_mps[0] = 2.1e-3;
   est.flow_mps[0] = 3e-3;
-  const GlcStep s = glc.compute(ref, est);
+  const LawStep s = glc.compute(ref, est);
   const double ydd = plant_accel(f.plant, est.velocity_mps[0], est.flow_mps[0], s.request_tpm[0]);
   const double lhs = f.gains.tau2_s2 * ydd + f.gains.tau1_s * est.velocity_mps[0] + est.position_m[0];
   EXPECT_NEAR(lhs, s.outer_v_m[0], 1e-15);
@@ -34,7 +34,7 @@ TEST(Glc, RequestMakesTheLinearisedDynamicsExactAtTheInstant) {
 TEST(Glc, IntegratorRefusesToGrowInTheClippedDirection) {
   Fixture f;
   GlcController glc(f.plant, f.gains, 2, true);
-  GlcStep s;
+  LawStep s;
   s.error_m = AxisVector(1e-3, -1e-3, 0);
   CapResult cap;
   cap.saturated = true;
@@ -47,7 +47,7 @@ TEST(Glc, IntegratorRefusesToGrowInTheClippedDirection) {
 TEST(Glc, WithoutAntiWindupTheIntegratorGrowsRegardless) {
   Fixture f;
   GlcController glc(f.plant, f.gains, 1, false);
-  GlcStep s;
+  LawStep s;
   s.error_m[0] = 1e-3;
   CapResult cap;
   cap.clipped_direction[0] = 1;
@@ -58,7 +58,7 @@ TEST(Glc, WithoutAntiWindupTheIntegratorGrowsRegardless) {
 TEST(Glc, NonFiniteErrorIsDiscarded) {
   Fixture f;
   GlcController glc(f.plant, f.gains, 1, true);
-  GlcStep s;
+  LawStep s;
   s.error_m[0] = std::numeric_limits<double>::quiet_NaN();
   glc.commit(s, CapResult{}, 1e-3);
   EXPECT_EQ(glc.integral_m_s()[0], 0.0);

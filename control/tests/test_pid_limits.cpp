@@ -37,10 +37,10 @@ TEST(PidLimits, CapOnlyEverReducesThePidRequestAndKeepsItsDirection) {
   const ControlCycle& c = stack.step(ref, at(-1e-3, -0.5e-3));
   EXPECT_TRUE(c.saturated);
   EXPECT_LE(c.cap.applied_tpm.norm(), 1e-2 * (1.0 + 1e-12));
-  EXPECT_LE(c.cap.applied_tpm.norm(), c.glc.request_tpm.norm());
+  EXPECT_LE(c.cap.applied_tpm.norm(), c.law.request_tpm.norm());
   // Same direction: the applied vector is a positive multiple of the request.
-  EXPECT_NEAR(c.cap.applied_tpm[0] * c.glc.request_tpm[1] - c.cap.applied_tpm[1] * c.glc.request_tpm[0], 0.0, 1e-15);
-  EXPECT_GT(c.cap.applied_tpm.dot(c.glc.request_tpm), 0.0);
+  EXPECT_NEAR(c.cap.applied_tpm[0] * c.law.request_tpm[1] - c.cap.applied_tpm[1] * c.law.request_tpm[0], 0.0, 1e-15);
+  EXPECT_GT(c.cap.applied_tpm.dot(c.law.request_tpm), 0.0);
 }
 
 TEST(PidLimits, RequestWithinTheCapPassesUnchanged) {
@@ -49,7 +49,7 @@ TEST(PidLimits, RequestWithinTheCapPassesUnchanged) {
   // 10 um of error: about 4.7e-4 T/m, well inside the cap.
   const ControlCycle& c = stack.step(ref, at(-10e-6));
   EXPECT_FALSE(c.saturated);
-  EXPECT_DOUBLE_EQ(c.cap.applied_tpm[0], c.glc.request_tpm[0]);
+  EXPECT_DOUBLE_EQ(c.cap.applied_tpm[0], c.law.request_tpm[0]);
 }
 
 TEST(PidLimits, IntegratorDoesNotGrowWhileTheCapClipsThatWay) {
@@ -65,7 +65,7 @@ TEST(PidLimits, IntegratorUnwindsAgainstTheClippedDirection) {
   CapResult clipped_up;
   clipped_up.saturated = true;
   clipped_up.clipped_direction[0] = 1;
-  GlcStep s;
+  LawStep s;
   s.error_m[0] = -2e-6;  // error that lowers u: allowed even while clipped upward
   pid.commit(s, clipped_up, 1e-3);
   EXPECT_DOUBLE_EQ(pid.integral_m_s()[0], -2e-9);
@@ -86,7 +86,7 @@ TEST(PidLimits, WithoutAntiWindupTheIntegratorWindsUp) {
 
 TEST(PidLimits, NonFiniteErrorIsDiscarded) {
   PidBaseline pid(PidGains{1.0, 1.0, 0.0, 0.0, 0.0}, 1, true);
-  GlcStep s;
+  LawStep s;
   s.error_m[0] = std::numeric_limits<double>::quiet_NaN();
   pid.commit(s, CapResult{}, 1e-3);
   EXPECT_EQ(pid.integral_m_s()[0], 0.0);

@@ -1,7 +1,7 @@
 // Simulation speed: simulated seconds per wall second of a shipped scenario in virtual time (the whole
 // stack: plant RK4 at 10 kHz, tracker, EKF, shaper, GLC, cap, allocation, loop, summary).
-#include "firmware/config.hpp"
-#include "firmware/sim_session.hpp"
+#include "firmware/sim/scenario.hpp"
+#include "firmware/sim/sim_session.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -10,7 +10,7 @@
 namespace {
 
 void BM_SimulateScenario(benchmark::State& state, const std::string& file) {
-  const ema::firmware::ControllerConfig cfg = ema::firmware::load_config(std::string(EMA_CONFIG_DIR) + "/" + file);
+  const ema::firmware::Scenario cfg = ema::firmware::load_scenario(std::string(EMA_CONFIG_DIR) + "/" + file);
   for (auto _ : state) benchmark::DoNotOptimize(ema::firmware::run_simulation(cfg).rms_error_m);
   // Simulated seconds per wall second: iterations x duration / elapsed, as a rate counter.
   state.counters["sim_s_per_wall_s"] =

@@ -18,7 +18,6 @@
 #include "firmware/rt/telemetry_logger.hpp"
 #include "firmware/run_summary.hpp"
 #include "firmware/wiring.hpp"
-#include "sim_hal/scripted_joystick.hpp"
 
 #include <time.h>
 
@@ -38,7 +37,7 @@ namespace {
 std::atomic<bool> g_stop{false};  ///< set by SIGINT/SIGTERM (rt::StopSignals) or by the run's own end
 
 /// The logger thread's end of the telemetry ring: the exit summary and the CSV. On the board there is no
-/// truth: the summary's error is against the estimate, and the log's "true" columns hold the estimate
+/// truth: the summary's error is against the estimate, and the log's truth columns are empty
 /// (rt::CsvRecordWriter; ema-bench-sim logs the truth of an emulated bench).
 class SummaryAndLogWriter final : public rt::RecordWriter<hal::TelemetryRecord> {
  public:
@@ -116,8 +115,9 @@ struct EvdevView {
 };
 
 /// The operator's joystick as [joystick] configures it: the evdev device (opened again after a loss unless
-/// reopen_period_s = 0), or the [sim.joystick] script.
-std::unique_ptr<hal::Joystick> make_joystick(const ControllerConfig& cfg, const hal::Clock& clock, EvdevView& view) {
+/// reopen_period_s = 0), or the scripted operator the executable supplies.
+std::unique_ptr<hal::Joystick> make_joystick(const ControllerConfig& cfg, const CanRunOptions& options,
+                                             const hal::Clock& clock, EvdevView& view) {
   view = EvdevView{};
   if (cfg.joystick.source == JoystickSource::kEvdev) {
     const drivers::input::JoystickConfig& jc = cfg.joystick.evdev;
@@ -138,11 +138,12 @@ std::unique_ptr<hal::Joystick> make_joystick(const ControllerConfig& cfg, const 
                    cfg.joystick.evdev.device.c_str(), cfg.joystick.evdev.deadman_code);
     return js;
   }
+  if (!options.scripted_operator)
+    throw std::runtime_error(cfg.joystick.source_where + ": joystick.source = \"scripted\": no operator script");
   std::fprintf(stderr,
                "ema-controller: warning: joystick.source = \"scripted\": [sim.joystick] plays the operator; the "
                "coils arm without a person at the stick (bench tests only)\n");
-  return std::make_unique<sim::ScriptedJoystick>(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(),
-                                                 cfg.sim.joystick_disconnect_after_s);
+  return options.scripted_operator(clock);
 }
 
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
@@ -237,7 +238,7 @@ int run(const ControllerConfig& cfg, const CanRunOptions& options) {
   }
   // The operator's device and the log files before the bus: without them nothing may be started.
   EvdevView evdev;
-  std::unique_ptr<hal::Joystick> joystick = make_joystick(cfg, clock, evdev);
+  std::unique_ptr<hal::Joystick> joystick = make_joystick(cfg, options, clock, evdev);
   std::optional<CsvLog> log;
   std::optional<TimingLog> timing;
   if (options.log_path) {

@@ -1,17 +1,26 @@
 // Wiring of the loop to the board's drivers: CLOCK_MONOTONIC, the UDP position source, the joystick of
-// [joystick] (the evdev device, or the [sim.joystick] script on a test bench), CanCoilBus, and telemetry
+// [joystick] (the evdev device, or a scripted operator on a test bench), CanCoilBus, and telemetry
 // through a lock-free ring to a logger thread (summary and CSV), paced by the fixed-rate runner. The loop code is the same as in simulation; only this wiring differs.
 #pragma once
 
 #include "firmware/config.hpp"
+#include "hal/clock.hpp"
+#include "hal/joystick.hpp"
 
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
 namespace ema::firmware::can {
 
+/// Builds the scripted operator (joystick.source = "scripted", a bench test without a person at the stick)
+/// on the run's clock. The script is the scenario's, so the executable that reads it supplies this.
+using ScriptedOperator = std::function<std::unique_ptr<hal::Joystick>(const hal::Clock&)>;
+
 struct CanRunOptions {
-  std::optional<std::string> log_path;  ///< CSV, one row per cycle (the "true" columns hold the estimate)
+  std::optional<std::string> log_path;  ///< CSV, one row per cycle (no plant truth: those columns are empty)
+  ScriptedOperator scripted_operator;   ///< required when joystick.source = "scripted"
 };
 
 /// Runs cfg (hal.kind = "can") until SIGINT/SIGTERM or [can] run_duration_s; the loop's supervisor waits

@@ -9,24 +9,20 @@
 
 namespace ema::firmware::rt {
 
-/// On the board there is no plant truth. The CSV keeps its columns, and its "true" columns carry what the
-/// controller knew: y = the position the law used, v = the velocity estimate, vf = the flow estimate (so
-/// e = y_d - y is the tracking error the controller saw).
+/// On the board there is no plant truth: the CSV's truth columns stay empty, and yhat, vhat and vfhat carry
+/// what the controller knew.
 class CsvRecordWriter final : public RecordWriter<hal::TelemetryRecord> {
  public:
   explicit CsvRecordWriter(CsvLog& log) : log_(log) {}
   /// Logger thread only (CsvLog formats with stdio).
   void write(const hal::TelemetryRecord& r) override {
-    sample_.record = r;
-    sample_.y_true_m = r.y_m;
-    sample_.v_true_mps = r.vhat_mps;
-    sample_.vf_true_mps = r.vfhat_mps;
-    log_.write(sample_);
+    row_.record = r;
+    log_.write(row_);
   }
 
  private:
   CsvLog& log_;
-  SimSample sample_;
+  LogRow row_;  ///< truth stays empty
 };
 
 }  // namespace ema::firmware::rt

@@ -1,5 +1,5 @@
 // [control] law = "glc" | "pid": the selection reaches the loop, and anything else is refused by name.
-#include "firmware/config.hpp"
+#include "firmware/sim/scenario.hpp"
 #include "firmware/config_reader.hpp"
 
 #include <gtest/gtest.h>
@@ -19,22 +19,22 @@ std::string scenario_with(const std::string& control_section) {
 }
 
 TEST(LawConfig, GlcWhenTheSectionIsAbsent) {
-  const ControllerConfig c = load_config(std::string(EMA_CONFIG_DIR) + "/feasible_eq29_1d.toml");
-  EXPECT_EQ(c.law.law, ControlLaw::kGlc);
+  const Scenario c = load_scenario(std::string(EMA_CONFIG_DIR) + "/feasible_eq29_1d.toml");
+  EXPECT_EQ(c.law.law, control::ControlLawKind::kGlc);
   EXPECT_GT(c.law.pid.kp_tpm_per_m, 0.0);  // derived anyway, for a comparison to switch to
 }
 
 TEST(LawConfig, PidIsSelectable) {
   const std::string path = scenario_with("[control]\nlaw = \"pid\"\n");
-  const ControllerConfig c = load_config(path);
+  const Scenario c = load_scenario(path);
   std::remove(path.c_str());
-  EXPECT_EQ(c.law.law, ControlLaw::kPid);
+  EXPECT_EQ(c.law.law, control::ControlLawKind::kPid);
 }
 
 TEST(LawConfig, UnknownLawIsRefusedNamingTheKey) {
   const std::string path = scenario_with("[control]\nlaw = \"lqr\"\n");
   try {
-    load_config(path);
+    load_scenario(path);
     ADD_FAILURE() << "law = \"lqr\" was accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("law"), std::string::npos) << e.what();

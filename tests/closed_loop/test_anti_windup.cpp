@@ -12,7 +12,7 @@ namespace {
 /// Largest overshoot past the reference, upstream (e > 0 once the robot has been carried downstream,
 /// e = y_d - y < 0), after the first cycle at which the cap releases following the strong flow.
 double overshoot_after_release(bool anti_windup) {
-  firmware::ControllerConfig cfg = shipped("feasible_eq29_1d.toml");
+  firmware::Scenario cfg = shipped("feasible_eq29_1d.toml");
   cfg.estimator = firmware::EstimatorKind::kTruth;
   cfg.flow_knowledge = firmware::FlowKnowledge::kZero;  // the integral must carry the flow
   cfg.anti_windup = anti_windup;
@@ -30,7 +30,7 @@ double overshoot_after_release(bool anti_windup) {
   for (const auto& s : r.samples) {
     if (s.record.t_ns < 3'000'000'000LL) continue;
     if (!s.record.saturated) released = true;
-    if (released) overshoot = std::max(overshoot, s.record.yd_m[0] - s.y_true_m[0]);
+    if (released) overshoot = std::max(overshoot, s.record.yd_m[0] - s.truth->position_m[0]);
   }
   return overshoot;
 }

@@ -13,7 +13,7 @@ namespace ema::testing {
 namespace {
 
 TEST(ExactLinearization, ClosedLoopFollowsTheLinearModelDrivenByTheSameV) {
-  firmware::ControllerConfig cfg = shipped("feasible_eq29_1d.toml");
+  firmware::Scenario cfg = shipped("feasible_eq29_1d.toml");
   cfg.estimator = firmware::EstimatorKind::kTruth;
   cfg.flow_knowledge = firmware::FlowKnowledge::kKnown;
   cfg.rate_hz = 10000.0;  // T = 1e-4 s: holding u over a period is a small effect (bounded below)
@@ -29,11 +29,11 @@ TEST(ExactLinearization, ClosedLoopFollowsTheLinearModelDrivenByTheSameV) {
   // sub-steps, from the true state at the first closed-loop cycle.
   std::size_t first = 0;
   while (!running(r.samples[first])) ++first;
-  double y = r.samples[first].y_true_m[0], yd = r.samples[first].v_true_mps[0];
+  double y = r.samples[first].truth->position_m[0], yd = r.samples[first].truth->velocity_mps[0];
   double max_dev = 0.0, max_v = 0.0, max_a = 0.0, max_jerk = 0.0;
   const control::PlantCoefficients& c = cfg.plant;
   for (std::size_t k = first; k + 1 < r.samples.size(); ++k) {
-    const firmware::SimSample& s = r.samples[k];
+    const firmware::LogRow& s = r.samples[k];
     ASSERT_FALSE(s.record.saturated) << "the request must stay within the cap for this test";
     const double v = s.record.v_outer_m[0];
     auto f = [&](double yy, double yyd) { return (v - yy - tau1 * yyd) / tau2; };
@@ -46,14 +46,14 @@ TEST(ExactLinearization, ClosedLoopFollowsTheLinearModelDrivenByTheSameV) {
       y += h / 6 * (k1y + 2 * k2y + 2 * k3y + k4y);
       yd += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
     }
-    const firmware::SimSample& n = r.samples[k + 1];
-    max_dev = std::max(max_dev, std::abs(n.y_true_m[0] - y));
+    const firmware::LogRow& n = r.samples[k + 1];
+    max_dev = std::max(max_dev, std::abs(n.truth->position_m[0] - y));
     // Trajectory figures for the bound: y', y'' and y''' = f'(w) w' (u is held within a period).
-    const double acc = (n.v_true_mps[0] - s.v_true_mps[0]) / T;
-    const double dw = acc - (n.vf_true_mps[0] - s.vf_true_mps[0]) / T;
-    max_v = std::max(max_v, std::abs(s.v_true_mps[0]));
+    const double acc = (n.truth->velocity_mps[0] - s.truth->velocity_mps[0]) / T;
+    const double dw = acc - (n.truth->flow_mps[0] - s.truth->flow_mps[0]) / T;
+    max_v = std::max(max_v, std::abs(s.truth->velocity_mps[0]));
     max_a = std::max(max_a, std::abs(acc));
-    max_jerk = std::max(max_jerk, std::abs(control::drag_accel_slope(c, s.v_true_mps[0] - s.vf_true_mps[0]) * dw));
+    max_jerk = std::max(max_jerk, std::abs(control::drag_accel_slope(c, s.truth->velocity_mps[0] - s.truth->flow_mps[0]) * dw));
   }
   // Bound: with eps = y - y_lin, tau2 eps'' + tau1 eps' + eps = tau2 [y''(t) - y''(t_k)] + tau1 [y'(t) - y'(t_k)]
   // + [y(t) - y(t_k)] within each period, because the law makes the identity exact at t_k. That forcing is

@@ -1,6 +1,6 @@
 // The fault injections of the closed-loop tests come from [sim.faults] in a scenario file: each key is read
 // into the simulated HAL's configuration and range-checked like its neighbours.
-#include "firmware/config.hpp"
+#include "firmware/sim/scenario.hpp"
 #include "firmware/config_reader.hpp"
 #include "tests/support/config_error.hpp"
 
@@ -30,7 +30,7 @@ TEST(FaultsConfig, InjectionKeysReachTheSimulatedHal) {
   const std::string path = with_faults(
       "estimate_non_finite_after_s = 2.5\nposition_non_finite_after_s = 3.5\n"
       "e2e_rejections_per_s = 40.0\ne2e_rejections_after_s = 4.5\ndriver_not_operational_after_s = 1.5\n");
-  const firmware::ControllerConfig c = firmware::load_config(path);
+  const firmware::Scenario c = firmware::load_scenario(path);
   fs::remove(path);
   EXPECT_EQ(c.sim.estimate_non_finite_after_s, 2.5);
   EXPECT_EQ(c.sim.sensor.non_finite_after_s, 3.5);
@@ -41,7 +41,7 @@ TEST(FaultsConfig, InjectionKeysReachTheSimulatedHal) {
 
 TEST(FaultsConfig, WithoutTheKeysNothingIsInjected) {
   const std::string path = with_faults("");
-  const firmware::ControllerConfig c = firmware::load_config(path);
+  const firmware::Scenario c = firmware::load_scenario(path);
   fs::remove(path);
   EXPECT_TRUE(std::isinf(c.sim.estimate_non_finite_after_s));
   EXPECT_TRUE(std::isinf(c.sim.sensor.non_finite_after_s));

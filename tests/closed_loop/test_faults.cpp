@@ -19,21 +19,21 @@ using firmware::SupervisorState;
 
 constexpr std::int64_t kInjectNs = 5'000'000'000;  // every fault is injected at t = 5 s
 
-firmware::ControllerConfig base() {
-  firmware::ControllerConfig cfg = shipped("feasible_eq29_1d.toml");
+firmware::Scenario base() {
+  firmware::Scenario cfg = shipped("feasible_eq29_1d.toml");
   cfg.sim.duration_s = 6.0;
   return cfg;
 }
 
 /// The first cycle at which `bit` is latched, or nullptr.
-const firmware::SimSample* first_with(const SimRun& r, std::uint32_t bit) {
+const firmware::LogRow* first_with(const SimRun& r, std::uint32_t bit) {
   for (const auto& s : r.samples)
     if (s.record.fault_flags & bit) return &s;
   return nullptr;
 }
 
 /// From the first faulted cycle on, every cycle commands zero current in the fault state.
-void expect_safe_from(const SimRun& r, const firmware::SimSample* first) {
+void expect_safe_from(const SimRun& r, const firmware::LogRow* first) {
   bool after = false;
   for (const auto& s : r.samples) {
     if (&s == first) after = true;
@@ -52,7 +52,7 @@ TEST(Faults, TrackingRunsUntilTheInjectionWithoutAnyFault) {
 }
 
 TEST(Faults, DriverHeartbeatLossLatchesAndZeroesCurrentInTheSameCycle) {
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   cfg.sim.faults.heartbeat_stop_after_s = 5.0;
   const SimRun r = run(cfg);
   const auto* f = first_with(r, firmware::kFaultDriverHeartbeat);
@@ -63,7 +63,7 @@ TEST(Faults, DriverHeartbeatLossLatchesAndZeroesCurrentInTheSameCycle) {
 }
 
 TEST(Faults, DriverEmergencyLatches) {
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   cfg.sim.faults.emergency_after_s = 5.0;
   const SimRun r = run(cfg);
   const auto* f = first_with(r, firmware::kFaultDriverEmergency);
@@ -73,7 +73,7 @@ TEST(Faults, DriverEmergencyLatches) {
 }
 
 TEST(Faults, DriverThatLeavesOperationalWithoutAnEmergencyLatches) {
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   cfg.sim.faults.not_operational_after_s = 5.0;
   const SimRun r = run(cfg);
   const auto* f = first_with(r, firmware::kFaultDriverNotOperational);
@@ -86,7 +86,7 @@ TEST(Faults, DriverThatLeavesOperationalWithoutAnEmergencyLatches) {
 }
 
 TEST(Faults, BusOffLatches) {
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   cfg.sim.faults.bus_off_after_s = 5.0;
   const SimRun r = run(cfg);
   const auto* f = first_with(r, firmware::kFaultBus);
@@ -96,10 +96,10 @@ TEST(Faults, BusOffLatches) {
 }
 
 TEST(Faults, TrackerThatStopsIsDetectedWithinThePositionTimeout) {
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   cfg.sim.sensor.stop_after_s = 5.0;
   const SimRun r = run(cfg);
-  const firmware::SimSample* f = nullptr;
+  const firmware::LogRow* f = nullptr;
   for (const auto& s : r.samples)
     if (s.record.fault_flags) { f = &s; break; }
   ASSERT_NE(f, nullptr);
@@ -113,7 +113,7 @@ TEST(Faults, TrackerThatStopsIsDetectedWithinThePositionTimeout) {
 }
 
 TEST(Faults, PositionOutsideTheWorkspaceLatches) {
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   // The script drives the robot 1 s x 2 mm/s = 2 mm upstream from 1 s on: a 1 mm box is left at ~1.5 s.
   cfg.supervisor.workspace_min_m[0] = -1e-3;
   cfg.supervisor.workspace_max_m[0] = 1e-3;
@@ -129,12 +129,12 @@ TEST(Faults, NonFiniteControlOutputZeroesCurrentAtOnceAndLatchesNextCycle) {
   // The estimator blows up numerically at 5 s (NaN velocity) and still reports itself healthy, so only
   // the law's guard can catch it: the NaN request is refused in the cycle that computes it and the fault
   // latches in the supervisor's next step, one loop period later.
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   cfg.sim.estimate_non_finite_after_s = 5.0;
   const SimRun r = run(cfg);
   const std::int64_t period_ns = firmware::loop_period_ns(cfg);
   for (const auto& s : r.samples) ASSERT_TRUE(s.record.current_a.allFinite()) << s.record.t_ns;
-  const firmware::SimSample* at = nullptr;
+  const firmware::LogRow* at = nullptr;
   for (const auto& s : r.samples)
     if (s.record.t_ns >= kInjectNs) { at = &s; break; }
   ASSERT_NE(at, nullptr);
@@ -151,7 +151,7 @@ TEST(Faults, NonFiniteControlOutputZeroesCurrentAtOnceAndLatchesNextCycle) {
 }
 
 TEST(Faults, NonFinitePositionLatchesWhenTheFirstNaNFrameArrives) {
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   cfg.sim.sensor.non_finite_after_s = 5.0;
   const SimRun r = run(cfg);
   // The first frame imaged at or after 5 s (frames every 1 / rate_hz from t = 0: 10 ms at 100 Hz, so the
@@ -179,7 +179,7 @@ TEST(Faults, EndToEndRejectionsBelowTheLeakRateNeverFault) {
   // The bucket drains e2e_fault_count per e2e_window_s (10 per 1 s). A steady 9 rejections/s from t = 0
   // comes 1/9 s apart, longer than the 0.1 s one rejection takes to drain: the bucket never holds more
   // than 1, far from more than 10.
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   const double leak_per_s = cfg.supervisor.e2e_fault_count / cfg.supervisor.e2e_window_s;
   cfg.sim.faults.e2e_rejections_per_s = 0.9 * leak_per_s;
   const SimRun r = run(cfg);
@@ -199,7 +199,7 @@ TEST(Faults, EndToEndBurstFaultsAtTheCycleTheBucketOverflows) {
   // = 10 x 1 ms / 1 s = 0.01 and takes f = 1: empty before, it holds b_n = f + (n - 1)(f - L) at the n-th
   // cycle after 5 s (n >= 1), which first exceeds count = 10 at n = floor((count - f) / (f - L)) + 2
   // = floor(9 / 0.99) + 2 = 11 (b_10 = 9.91, b_11 = 10.9): the fault is at 5.011 s.
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   cfg.sim.faults.e2e_rejections_per_s = cfg.rate_hz;
   cfg.sim.faults.e2e_rejections_after_s = 5.0;
   const SimRun r = run(cfg);
@@ -216,7 +216,7 @@ TEST(Faults, EndToEndBurstFaultsAtTheCycleTheBucketOverflows) {
 }
 
 TEST(Faults, LostJoystickHoldsWithoutFault) {
-  firmware::ControllerConfig cfg = base();
+  firmware::Scenario cfg = base();
   cfg.sim.joystick_disconnect_after_s = 5.0;
   const SimRun r = run(cfg);
   EXPECT_EQ(r.summary.fault_flags, 0u);
@@ -234,12 +234,12 @@ TEST(Faults, LostJoystickHoldsWithoutFault) {
 
 TEST(Faults, HoldBringsTheReferenceToAStop) {
   // The shipped script releases the deadman at 17 s: by 20 s the reference is at rest and the robot held.
-  firmware::ControllerConfig cfg = shipped("feasible_eq29_1d.toml");
+  firmware::Scenario cfg = shipped("feasible_eq29_1d.toml");
   const SimRun r = run(cfg);
   const auto& last = r.samples.back();
   EXPECT_EQ(static_cast<SupervisorState>(last.record.state), SupervisorState::kHold);
   EXPECT_LT(std::abs(last.record.yd_dot_mps[0]), 1e-9);
-  EXPECT_LT(std::abs(last.record.yd_m[0] - last.y_true_m[0]), 100e-6);
+  EXPECT_LT(std::abs(last.record.yd_m[0] - last.truth->position_m[0]), 100e-6);
 }
 
 }  // namespace

@@ -10,11 +10,11 @@
 namespace ema::testing {
 namespace {
 
-long allocations_during_cycles(const firmware::ControllerConfig& cfg, std::uint64_t* cycles) {
+long allocations_during_cycles(const firmware::Scenario& cfg, std::uint64_t* cycles) {
   long worst = 0;
   long last = -1;
   std::uint64_t n = 0;
-  firmware::run_simulation(cfg, [&](const firmware::SimSample&) {
+  firmware::run_simulation(cfg, [&](const firmware::LogRow&) {
     const long now = allocations();
     if (last >= 0) worst = std::max(worst, now - last);
     last = allocations();  // after the reads above, which allocate nothing either
@@ -26,7 +26,7 @@ long allocations_during_cycles(const firmware::ControllerConfig& cfg, std::uint6
 }
 
 TEST(LoopNoAlloc, EveryCycleOfAFeasibleRunAllocatesNothing) {
-  firmware::ControllerConfig cfg = shipped("feasible_eq29_2d.toml");
+  firmware::Scenario cfg = shipped("feasible_eq29_2d.toml");
   cfg.sim.duration_s = 5.0;
   std::uint64_t cycles = 0;
   EXPECT_EQ(allocations_during_cycles(cfg, &cycles), 0);
@@ -34,7 +34,7 @@ TEST(LoopNoAlloc, EveryCycleOfAFeasibleRunAllocatesNothing) {
 }
 
 TEST(LoopNoAlloc, TheFaultPathAllocatesNothing) {
-  firmware::ControllerConfig cfg = shipped("feasible_eq29_1d.toml");
+  firmware::Scenario cfg = shipped("feasible_eq29_1d.toml");
   cfg.sim.duration_s = 3.0;
   cfg.sim.faults.heartbeat_stop_after_s = 1.5;  // tracking, then the latched fault and zero current
   std::uint64_t cycles = 0;
@@ -45,7 +45,7 @@ TEST(LoopNoAlloc, TheFaultPathAllocatesNothing) {
 TEST(LoopNoAlloc, TheInjectedFaultPathsAllocateNothing) {
   // A stream of end-to-end rejections below the leak, then the estimator's NaN velocity (refused by the
   // law's guard, latched), then NaN positions from the tracker while in the fault state.
-  firmware::ControllerConfig cfg = shipped("feasible_eq29_1d.toml");
+  firmware::Scenario cfg = shipped("feasible_eq29_1d.toml");
   cfg.sim.duration_s = 3.0;
   cfg.sim.faults.e2e_rejections_per_s = 5.0;
   cfg.sim.estimate_non_finite_after_s = 1.5;
@@ -57,10 +57,10 @@ TEST(LoopNoAlloc, TheInjectedFaultPathsAllocateNothing) {
 
 TEST(LoopNoAlloc, TheCounterSeesAnAllocationInACycle) {
   // Not vacuous: an observer that allocates once per cycle is seen.
-  firmware::ControllerConfig cfg = shipped("feasible_eq29_1d.toml");
+  firmware::Scenario cfg = shipped("feasible_eq29_1d.toml");
   cfg.sim.duration_s = 0.05;
   long worst = 0, last = -1;
-  firmware::run_simulation(cfg, [&](const firmware::SimSample&) {
+  firmware::run_simulation(cfg, [&](const firmware::LogRow&) {
     const long now = allocations();
     if (last >= 0) worst = std::max(worst, now - last);
     delete new int(1);

@@ -4,9 +4,9 @@
 // stalled loop would. The runner's report reaches the loop the way the CAN wiring forwards it
 // (firmware/can/can_session.cpp). Every assertion is on behaviour (which cycle faulted, what it commanded),
 // none on a timing figure.
-#include "firmware/config.hpp"
+#include "firmware/sim/scenario.hpp"
 #include "firmware/rt/fixed_rate_runner.hpp"
-#include "firmware/sim_session.hpp"
+#include "firmware/sim/sim_session.hpp"
 #include "firmware/supervisor.hpp"
 #include "firmware/wiring.hpp"
 
@@ -30,12 +30,12 @@ using firmware::SupervisorState;
 
 /// The shipped 1-axis scenario with a 200 Hz loop. A 5 ms period is long against a normal cycle (well
 /// under 1 ms even in a debug build), so a scheduler hiccup is unlikely to make a normal cycle overrun.
-firmware::ControllerConfig scenario_at_200_hz() {
+firmware::Scenario scenario_at_200_hz() {
   const fs::path p = fs::temp_directory_path() / ("ema_overrun_" + std::to_string(::getpid()) + ".toml");
   std::ofstream(p) << "include = \"" << EMA_CONFIG_DIR << "/feasible_eq29_1d.toml\"\n"
                    << "[loop]\nrate_hz = 200\n"
                    << "[runtime]\npriority = 0\nlock_memory = false\nhold_cpu_dma_latency = false\n";
-  firmware::ControllerConfig cfg = firmware::load_config(p.string());
+  firmware::Scenario cfg = firmware::load_scenario(p.string());
   fs::remove(p);
   return cfg;
 }
@@ -90,10 +90,10 @@ struct BurstRun {
 constexpr std::uint64_t kBurstFrom = 40;  // 200 ms: tracking since the first measurement (cycle 2, 10 ms)
 constexpr std::uint64_t kCycles = 60;
 
-BurstRun run_with_burst(const firmware::ControllerConfig& cfg, std::uint64_t burst_len) {
+BurstRun run_with_burst(const firmware::Scenario& cfg, std::uint64_t burst_len) {
   BurstRun r;
   r.records.reserve(kCycles);
-  firmware::SimSession session(cfg, [&r](const firmware::SimSample& s) { r.records.push_back(s.record); });
+  firmware::SimSession session(cfg, [&r](const firmware::LogRow& s) { r.records.push_back(s.record); });
   BurstTask task(session, firmware::loop_period_ns(cfg), kBurstFrom, burst_len, kCycles);
   rt::RunnerConfig rc;
   rc.period_ns = firmware::loop_period_ns(cfg);
@@ -129,7 +129,7 @@ void expect_tracking_before_burst(const BurstRun& r) {
 }
 
 TEST(Overrun, BurstOfConsecutiveOverrunsLatchesAndZeroesCurrentTheNextCycle) {
-  const firmware::ControllerConfig cfg = scenario_at_200_hz();
+  const firmware::Scenario cfg = scenario_at_200_hz();
   const auto burst = static_cast<std::uint64_t>(cfg.supervisor.overrun_fault_count);  // 3 by default
   const BurstRun r = run_with_burst(cfg, burst);
   expect_tracking_before_burst(r);
@@ -151,7 +151,7 @@ TEST(Overrun, BurstOfConsecutiveOverrunsLatchesAndZeroesCurrentTheNextCycle) {
 }
 
 TEST(Overrun, OneOverrunFewerThanTheLimitThenANormalCycleIsNoFault) {
-  const firmware::ControllerConfig cfg = scenario_at_200_hz();
+  const firmware::Scenario cfg = scenario_at_200_hz();
   ASSERT_GE(cfg.supervisor.overrun_fault_count, 2);
   const auto burst = static_cast<std::uint64_t>(cfg.supervisor.overrun_fault_count - 1);
   // The claim needs the burst to stay one short of the limit. On a shared host a normal cycle next to it

@@ -34,10 +34,10 @@ TEST(Scenarios, ThereAreSeedAndFeasibleScenariosIn1dAnd2d) {
 
 TEST(Scenarios, AppliedGradientNeverExceedsTheCapAtAnyCycle) {
   for (const std::string& name : shipped_scenarios()) {
-    const firmware::ControllerConfig cfg = shipped(name);
+    const firmware::Scenario cfg = shipped(name);
     std::uint64_t cycles = 0;
     double worst = 0.0;
-    firmware::run_simulation(cfg, [&](const firmware::SimSample& s) {
+    firmware::run_simulation(cfg, [&](const firmware::LogRow& s) {
       ++cycles;
       worst = std::max(worst, s.record.u_tpm.norm());
     });

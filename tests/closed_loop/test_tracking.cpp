@@ -9,8 +9,8 @@
 namespace ema::testing {
 namespace {
 
-firmware::ControllerConfig truth(firmware::FlowKnowledge flow) {
-  firmware::ControllerConfig cfg = shipped("feasible_eq29_1d.toml");
+firmware::Scenario truth(firmware::FlowKnowledge flow) {
+  firmware::Scenario cfg = shipped("feasible_eq29_1d.toml");
   cfg.estimator = firmware::EstimatorKind::kTruth;
   cfg.flow_knowledge = flow;
   return cfg;
@@ -33,7 +33,7 @@ TEST(Tracking, FlowUnknownIsRejectedByThePiWithoutDrift) {
   int n = 0;
   for (const auto& s : r.samples)
     if (s.record.t_ns >= 18'000'000'000LL) {
-      sum += s.record.yd_m[0] - s.y_true_m[0];
+      sum += s.record.yd_m[0] - s.truth->position_m[0];
       ++n;
     }
   const double mean = sum / n;

@@ -25,7 +25,7 @@ std::string paper_rule_file() {
 
 TEST(TuningRefusal, PaperLiteralRuleIsRefusedAtLoadNamingTheNumbers) {
   try {
-    firmware::load_config(paper_rule_file());
+    firmware::load_scenario(paper_rule_file());
     FAIL() << "an unstable tuning was accepted";
   } catch (const firmware::ConfigError& e) {
     const std::string m = e.what();
@@ -39,10 +39,10 @@ TEST(TuningRefusal, PaperLiteralRuleIsRefusedAtLoadNamingTheNumbers) {
 TEST(TuningRefusal, WithTheOverrideTheSimulationOscillates) {
   firmware::ConfigOverrides o;
   o.allow_unstable = true;
-  firmware::ControllerConfig cfg = firmware::load_config(paper_rule_file(), o);
+  firmware::Scenario cfg = firmware::load_scenario(paper_rule_file(), o);
   cfg.sim.duration_s = 10.0;
   const SimRun bad = run(cfg);
-  firmware::ControllerConfig good_cfg = cfg;
+  firmware::Scenario good_cfg = cfg;
   good_cfg.tuning.rule = control::IntegralRule::kImc;
   good_cfg.gains = control::derive_gains(good_cfg.tuning);
   const SimRun good = run(good_cfg);

@@ -1,6 +1,6 @@
 // Bad configuration: every error names the file, the key, the value and the allowed range; the
 // executable exits non-zero and runs nothing (no log is written).
-#include "firmware/config.hpp"
+#include "firmware/sim/scenario.hpp"
 #include "firmware/config_reader.hpp"
 #include "tests/support/config_error.hpp"
 

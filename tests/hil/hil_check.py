@@ -44,7 +44,7 @@ FAULT_NAMES = {FAULT_BIT_HEARTBEAT: "driver-heartbeat", FAULT_BIT_POSITION_NON_F
                FAULT_BIT_NOT_OPERATIONAL: "driver-not-operational"}
 NMT_PRE_OPERATIONAL = 0x7F   # heartbeat state byte (docs/can-protocol.md)
 SYNC_ID = 0x080
-BENCH_TICK_S = 1e-3   # the bench's node/plant/tracker tick (firmware/can/bench_main.cpp kTickNs)
+BENCH_TICK_S = 1e-3   # the bench's node/plant/tracker tick (bench/main.cpp kTickNs)
 BENCH_STALL_S = 5e-3  # a tick later than this is the bench's own stall, forgiven to its watchdogs (kStallNs)
 # [supervisor] defaults (firmware/supervisor_config.hpp) where the scenario leaves them out.
 E2E_FAULT_COUNT_DEFAULT = 10

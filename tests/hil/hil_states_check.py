@@ -70,7 +70,7 @@ class Run(hil_check.Run):
         self.state = [int(r["state"]) for r in rows]
         self.faults = [int(r["faults"]) for r in rows]
         self.yd = [float(r["yd0_m"]) for r in rows]
-        self.y = [float(r["y0_m"]) for r in rows]
+        self.y = [float(r["yhat0_m"]) for r in rows]  # the position the law used (no truth on the CAN HAL)
         self.current = [[float(r[k]) for k in r if re.fullmatch(r"i\d+_a", k)] for r in rows]
         cap = [(self.capture_to_loop(ts), i, d) for ts, i, d in self.frames]
         self.cap = cap

@@ -21,7 +21,7 @@ if [[ ${3:-} != --inside ]]; then
 fi
 
 controller="$build/firmware/ema-controller"
-bench="$build/firmware/can/ema-bench-sim"
+bench="$build/bench/ema-bench-sim"
 scenario="$root/config/hil_feasible_eq29_1d.toml"
 py=/usr/bin/python3
 check=("$py" "$here/hil_check.py")

@@ -1,7 +1,7 @@
-// The message with which load_config() refuses a configuration file, for tests of its errors.
+// The message with which load_scenario() refuses a configuration file, for tests of its errors.
 #pragma once
 
-#include "firmware/config.hpp"
+#include "firmware/sim/scenario.hpp"
 #include "firmware/config_reader.hpp"
 
 #include <string>
@@ -11,7 +11,7 @@ namespace ema::testing {
 /// ConfigError::what() of loading path, or "" when the file is accepted.
 inline std::string config_error(const std::string& path) {
   try {
-    firmware::load_config(path);
+    firmware::load_scenario(path);
   } catch (const firmware::ConfigError& e) {
     return e.what();
   }

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
     compare::Variant variant = compare::Variant::kEkfFlow;
     if (!parse_trace(trace_spec, cell, variant)) return usage();
     try {
-      const auto base = firmware::load_config(config_dir + (cell.axes == 1 ? "/feasible_eq29_1d.toml"
+      const auto base = firmware::load_scenario(config_dir + (cell.axes == 1 ? "/feasible_eq29_1d.toml"
                                                                             : "/feasible_eq29_2d.toml"));
       const compare::Result r = compare::trace_cell(base, cell, variant, trace_path);
       std::printf("%s: %s; fault flags 0x%x; wrote %s\n", trace_spec.c_str(), compare::figures(r).c_str(),
@@ -90,8 +90,8 @@ int main(int argc, char** argv) {
   if (md_path.empty() || csv_path.empty() || jobs < 1) return usage();
 
   try {
-    const firmware::ControllerConfig base1d = firmware::load_config(config_dir + "/feasible_eq29_1d.toml");
-    const firmware::ControllerConfig base2d = firmware::load_config(config_dir + "/feasible_eq29_2d.toml");
+    const firmware::Scenario base1d = firmware::load_scenario(config_dir + "/feasible_eq29_1d.toml");
+    const firmware::Scenario base2d = firmware::load_scenario(config_dir + "/feasible_eq29_2d.toml");
     const std::vector<compare::Cell> cells = compare::matrix_cells();
 
     const auto t0 = std::chrono::steady_clock::now();

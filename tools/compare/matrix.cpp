@@ -1,6 +1,6 @@
 #include "tools/compare/matrix.hpp"
 
-#include "firmware/sim_session.hpp"
+#include "firmware/sim/sim_session.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -65,9 +65,9 @@ Cell headline_cell(int axes) {
   return c;  // the defaults are the headline: 100 Hz, 10 ms, 10 um, eq. 29 at 3 mm/s
 }
 
-firmware::ControllerConfig configure(const firmware::ControllerConfig& base, const Cell& cell, Variant v) {
+firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, Variant v) {
   if (base.axes != cell.axes) throw std::runtime_error("compare: base configuration has the wrong axis count");
-  firmware::ControllerConfig c = base;
+  firmware::Scenario c = base;
 
   // The simulated tracker and blood flow of the cell. The noise seed is the same for every variant, so
   // the variants of a cell see the same measurements as long as their trajectories agree.
@@ -105,7 +105,7 @@ firmware::ControllerConfig configure(const firmware::ControllerConfig& base, con
   k.max_position_sigma_m = 3e-3;
   k.gate_nis = 100.0;
 
-  c.law.law = firmware::ControlLaw::kGlc;
+  c.law.law = control::ControlLawKind::kGlc;
   switch (v) {
     case Variant::kTruth:
       c.estimator = firmware::EstimatorKind::kTruth;
@@ -116,7 +116,7 @@ firmware::ControllerConfig configure(const firmware::ControllerConfig& base, con
       c.estimator = firmware::EstimatorKind::kKalman;
       c.flow_knowledge = firmware::FlowKnowledge::kEstimate;
       k.flow_model = control::estimation::FlowModel::kPeriodic;
-      if (v == Variant::kPid) c.law.law = firmware::ControlLaw::kPid;
+      if (v == Variant::kPid) c.law.law = control::ControlLawKind::kPid;
       break;
     case Variant::kEkfZeroFlow:
       c.estimator = firmware::EstimatorKind::kKalman;
@@ -138,14 +138,14 @@ firmware::ControllerConfig configure(const firmware::ControllerConfig& base, con
       k.gate_nis = 1e3;
       break;
   }
-  if (c.law.law == firmware::ControlLaw::kPid && !(c.law.pid.kp_tpm_per_m > 0.0))
+  if (c.law.law == control::ControlLawKind::kPid && !(c.law.pid.kp_tpm_per_m > 0.0))
     throw std::runtime_error("compare: no PID gains could be derived for " + base.file);
   if (auto err = k.validate()) throw std::runtime_error("compare: " + err->message());
   return c;
 }
 
-Result run_cell(const firmware::ControllerConfig& base, const Cell& cell, Variant v) {
-  const firmware::ControllerConfig cfg = configure(base, cell, v);
+Result run_cell(const firmware::Scenario& base, const Cell& cell, Variant v) {
+  const firmware::Scenario cfg = configure(base, cell, v);
   Result r;
   r.cell = cell;
   r.variant = v;
@@ -156,18 +156,18 @@ Result run_cell(const firmware::ControllerConfig& base, const Cell& cell, Varian
   return r;
 }
 
-Result trace_cell(const firmware::ControllerConfig& base, const Cell& cell, Variant v, const std::string& path) {
-  const firmware::ControllerConfig cfg = configure(base, cell, v);
+Result trace_cell(const firmware::Scenario& base, const Cell& cell, Variant v, const std::string& path) {
+  const firmware::Scenario cfg = configure(base, cell, v);
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + path);
   std::fprintf(f, "t_s,y_true_m,yd_m,yhat_m,v_true_mps,vhat_mps,vf_true_mps,vfhat_mps,u_tpm,state,faults\n");
   Result r;
   r.cell = cell;
   r.variant = v;
-  r.summary = firmware::run_simulation(cfg, [f](const firmware::SimSample& s) {
+  r.summary = firmware::run_simulation(cfg, [f](const firmware::LogRow& s) {
     const hal::TelemetryRecord& t = s.record;
     std::fprintf(f, "%.4f,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%u\n", control::to_seconds(t.t_ns),
-                 s.y_true_m[0], t.yd_m[0], t.y_m[0], s.v_true_mps[0], t.vhat_mps[0], s.vf_true_mps[0],
+                 s.truth->position_m[0], t.yd_m[0], t.y_m[0], s.truth->velocity_mps[0], t.vhat_mps[0], s.truth->flow_mps[0],
                  t.vfhat_mps[0], t.u_tpm[0], static_cast<int>(t.state), t.fault_flags);
   });
   std::fclose(f);
@@ -177,7 +177,7 @@ Result trace_cell(const firmware::ControllerConfig& base, const Cell& cell, Vari
   return r;
 }
 
-std::vector<Result> run_matrix(const firmware::ControllerConfig& base1d, const firmware::ControllerConfig& base2d,
+std::vector<Result> run_matrix(const firmware::Scenario& base1d, const firmware::Scenario& base2d,
                                const std::vector<Cell>& cells, int workers) {
   const std::size_t jobs = cells.size() * kVariantCount;
   std::vector<Result> results(jobs);

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "control/flow.hpp"
-#include "firmware/config.hpp"
+#include "firmware/sim/scenario.hpp"
 #include "firmware/run_summary.hpp"
 
 #include <string>
@@ -49,7 +49,7 @@ Cell headline_cell(int axes);
 /// the flow, the EKF's tracker figures (rate, noise, latency: a bench configures its tracker), the
 /// estimator kind and flow knowledge, and the law. Throws std::runtime_error when the estimator
 /// configuration that results is invalid (names the field).
-firmware::ControllerConfig configure(const firmware::ControllerConfig& base, const Cell& cell, Variant v);
+firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, Variant v);
 
 /// One run's figures.
 struct Result {
@@ -62,15 +62,15 @@ struct Result {
 };
 
 /// Runs one cell/variant in virtual time.
-Result run_cell(const firmware::ControllerConfig& base, const Cell& cell, Variant v);
+Result run_cell(const firmware::Scenario& base, const Cell& cell, Variant v);
 
 /// Runs one cell/variant and writes every cycle (time, true and estimated state, flow, gradient, fault
 /// flags) of axis 0 as CSV to path, for investigating a cell. Throws std::runtime_error naming the path.
-Result trace_cell(const firmware::ControllerConfig& base, const Cell& cell, Variant v, const std::string& path);
+Result trace_cell(const firmware::Scenario& base, const Cell& cell, Variant v, const std::string& path);
 
 /// Runs every (cell, variant) of the list on `workers` threads; results in the order cell-major,
 /// variant-minor (index = cell * kVariantCount + variant). base1d/base2d are read-only while running.
-std::vector<Result> run_matrix(const firmware::ControllerConfig& base1d, const firmware::ControllerConfig& base2d,
+std::vector<Result> run_matrix(const firmware::Scenario& base1d, const firmware::Scenario& base2d,
                                const std::vector<Cell>& cells, int workers);
 
 /// The targets of issue 5 as verdicts, each with its figures.

@@ -76,7 +76,7 @@ void write_csv(const std::string& path, const std::vector<Result>& results) {
 }
 
 void write_markdown(const std::string& path, const std::vector<Result>& results, const std::vector<Verdict>& verdicts,
-                    const firmware::ControllerConfig& base1d, const RunInfo& info) {
+                    const firmware::Scenario& base1d, const RunInfo& info) {
   std::ostringstream md;
   const control::GlcGains& g = base1d.gains;
   const control::PidGains& p = base1d.law.pid;

@@ -22,7 +22,7 @@ void write_csv(const std::string& path, const std::vector<Result>& results);
 /// The Markdown report: setup, PID design, verdicts, headline, one table per (axes, flow).
 /// base1d supplies the tuning figures (GLC gains, PID gains). Throws std::runtime_error naming the path.
 void write_markdown(const std::string& path, const std::vector<Result>& results, const std::vector<Verdict>& verdicts,
-                    const firmware::ControllerConfig& base1d, const RunInfo& info);
+                    const firmware::Scenario& base1d, const RunInfo& info);
 
 /// "RMS 9.5 um, max 113 um, at the cap 0.0 %" for one run.
 std::string figures(const Result& r);

@@ -1,5 +1,5 @@
 // [can] parsing: the shipped HIL scenario loads, and bad values are refused naming file, key and value.
-#include "firmware/config.hpp"
+#include "firmware/sim/scenario.hpp"
 #include "firmware/config_reader.hpp"
 #include "tests/support/config_error.hpp"
 
@@ -12,7 +12,7 @@
 
 namespace {
 
-using ema::firmware::load_config;
+using ema::firmware::load_scenario;
 
 // A scenario file in the test's temporary directory that includes the shipped feasible scenario.
 class TempScenario {
@@ -36,7 +36,7 @@ std::string refusal(const std::string& can_section) {
 }
 
 TEST(firmware_can_Config, ShippedHilScenarioLoadsWithItsLink) {
-  const auto c = load_config(std::string(EMA_CONFIG_DIR) + "/hil_feasible_eq29_1d.toml");
+  const auto c = load_scenario(std::string(EMA_CONFIG_DIR) + "/hil_feasible_eq29_1d.toml");
   ASSERT_TRUE(c.can.present);
   EXPECT_EQ(c.can.link.interface_name, "vcan0");
   ASSERT_EQ(c.can.link.node_ids.size(), 2U);
@@ -44,7 +44,6 @@ TEST(firmware_can_Config, ShippedHilScenarioLoadsWithItsLink) {
   EXPECT_EQ(c.can.link.coils[1].node_id, 2);
   EXPECT_EQ(c.can.link.coils[1].channel, 0);  // first coil of its node
   EXPECT_EQ(c.can.link.loop_rate_hz, c.rate_hz);
-  EXPECT_EQ(c.can.bench.inductance_h.size(), 2U);
 }
 
 TEST(firmware_can_Config, MissingCanSectionIsRefused) {

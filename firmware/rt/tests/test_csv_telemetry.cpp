@@ -63,7 +63,7 @@ TEST(rt_CsvTelemetry, TheLoggerThreadWritesTheRunLogFromTheRing) {
   std::ifstream in(path);
   std::string header;
   ASSERT_TRUE(std::getline(in, header));
-  EXPECT_EQ(header.rfind("t_s,y0_m,yd0_m,e0_m,", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("t_s,y0_m,yhat0_m,yd0_m,e0_m,v0_mps,vhat0_mps,vf0_mps,", 0), 0u) << header;
   EXPECT_NE(header.find(",i0_a,i1_a"), std::string::npos) << header;
   std::string row;
   std::size_t rows = 0;
@@ -73,8 +73,9 @@ TEST(rt_CsvTelemetry, TheLoggerThreadWritesTheRunLogFromTheRing) {
     ++rows;
   }
   EXPECT_EQ(rows + dropped, 100u);
-  // Cycle 1 at 1 ms: y = 1 mm, y_d = 1.5 mm, so e = y_d - y = 0.5 mm.
-  EXPECT_EQ(second.rfind("0.001000,0.001,0.0015,0.0005,", 0), 0u) << second;
+  // Cycle 1 at 1 ms: the law used y = 1 mm with y_d = 1.5 mm. The board has no truth, so the true position,
+  // the true error and (after the velocity estimate) the true velocity and flow are empty, never the estimate.
+  EXPECT_EQ(second.rfind("0.001000,,0.001,0.0015,,,", 0), 0u) << second;
   std::remove(path.c_str());
 }
 

@@ -19,8 +19,8 @@ namespace ema::compare {
 namespace {
 
 TEST(CompareHeadline, GlcWithEkfWithin25umAndThreeTimesBetterThanPid) {
-  const firmware::ControllerConfig base =
-      firmware::load_config(std::string(EMA_CONFIG_DIR) + "/feasible_eq29_1d.toml");
+  const firmware::Scenario base =
+      firmware::load_scenario(std::string(EMA_CONFIG_DIR) + "/feasible_eq29_1d.toml");
   const Cell cell = headline_cell(1);
   const Result glc = run_cell(base, cell, Variant::kEkfFlow);
   const Result pid = run_cell(base, cell, Variant::kPid);

@@ -1,5 +1,5 @@
 // The tracker's injected faults: when they start, what they change, and what they leave alone.
-#include "sim_hal/bench/tracker_faults.hpp"
+#include "bench/tracker_faults.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 namespace {
 
 using ema::drivers::udp::PositionDatagram;
-using ema::sim::bench::TrackerFaultConfig;
-using ema::sim::bench::TrackerFaultInjector;
+using ema::bench::TrackerFaultConfig;
+using ema::bench::TrackerFaultInjector;
 
 PositionDatagram two_axes() {
   PositionDatagram d;
@@ -20,7 +20,7 @@ PositionDatagram two_axes() {
   return d;
 }
 
-TEST(sim_bench_TrackerFaults, NoneConfiguredChangesNothing) {
+TEST(bench_TrackerFaults, NoneConfiguredChangesNothing) {
   TrackerFaultInjector inj(TrackerFaultConfig{});
   PositionDatagram d = two_axes();
   inj.apply(1'000'000'000'000, d);
@@ -28,7 +28,7 @@ TEST(sim_bench_TrackerFaults, NoneConfiguredChangesNothing) {
   EXPECT_EQ(inj.counters().offset + inj.counters().nan, 0U);
 }
 
-TEST(sim_bench_TrackerFaults, OffsetShiftsAxisZeroFromItsStartOn) {
+TEST(bench_TrackerFaults, OffsetShiftsAxisZeroFromItsStartOn) {
   TrackerFaultConfig c;
   c.offset_from_ns = 2'000;
   c.offset_m = 0.2;
@@ -44,7 +44,7 @@ TEST(sim_bench_TrackerFaults, OffsetShiftsAxisZeroFromItsStartOn) {
   EXPECT_EQ(inj.counters().offset, 1U);
 }
 
-TEST(sim_bench_TrackerFaults, NanReplacesEveryCarriedAxisAndWinsOverTheOffset) {
+TEST(bench_TrackerFaults, NanReplacesEveryCarriedAxisAndWinsOverTheOffset) {
   TrackerFaultConfig c;
   c.offset_from_ns = 0;
   c.offset_m = 0.2;

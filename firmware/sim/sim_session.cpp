@@ -1,4 +1,4 @@
-#include "firmware/sim_session.hpp"
+#include "firmware/sim/sim_session.hpp"
 
 #include "control/control_stack.hpp"
 #include "firmware/controller_loop.hpp"
@@ -25,19 +25,17 @@ class SimTelemetry final : public hal::TelemetrySink {
       : plant_(plant), summary_(summary), observer_(observer) {}
 
   void record(const hal::TelemetryRecord& r) override {
-    sample_.record = r;
-    sample_.y_true_m = plant_.position_m();
-    sample_.v_true_mps = plant_.velocity_mps();
-    sample_.vf_true_mps = plant_.flow_mps();
-    summary_.add(r, sample_.y_true_m);
-    if (observer_) observer_(sample_);
+    row_.record = r;
+    row_.truth = PlantTruth{plant_.position_m(), plant_.velocity_mps(), plant_.flow_mps()};
+    summary_.add(r, row_.truth->position_m);
+    if (observer_) observer_(row_);
   }
 
  private:
   const sim::SimPlant& plant_;
   SummaryAccumulator& summary_;
   const SimCycleObserver& observer_;
-  SimSample sample_;
+  LogRow row_;
 };
 
 std::unique_ptr<control::StateEstimator> make_estimator(const ControllerConfig& cfg, const sim::SimPlant& plant) {
@@ -48,7 +46,7 @@ std::unique_ptr<control::StateEstimator> make_estimator(const ControllerConfig& 
 
 }  // namespace
 
-sim::SimPlantConfig plant_config(const ControllerConfig& cfg) {
+sim::SimPlantConfig plant_config(const Scenario& cfg) {
   sim::SimPlantConfig pc;
   pc.plant = cfg.plant;
   pc.axes = cfg.axes;
@@ -63,7 +61,7 @@ sim::SimPlantConfig plant_config(const ControllerConfig& cfg) {
 
 /// Everything the session owns, in construction order: each part is built from the ones above it.
 struct SimSession::Parts {
-  Parts(const ControllerConfig& cfg, SimCycleObserver on_cycle)
+  Parts(const Scenario& cfg, SimCycleObserver on_cycle)
       : observer(std::move(on_cycle)),
         period_ns(loop_period_ns(cfg)),
         plant(plant_config(cfg)),
@@ -100,7 +98,7 @@ struct SimSession::Parts {
   std::int64_t cycle = 0;          ///< cycles run so far
 };
 
-SimSession::SimSession(const ControllerConfig& cfg, SimCycleObserver on_cycle)
+SimSession::SimSession(const Scenario& cfg, SimCycleObserver on_cycle)
     : parts_(std::make_unique<Parts>(cfg, std::move(on_cycle))) {}
 
 SimSession::~SimSession() = default;
@@ -125,7 +123,7 @@ ControllerLoop& SimSession::loop() { return parts_->loop; }
 
 RunSummary SimSession::summary() const { return parts_->summary.finish(); }
 
-RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& on_cycle) {
+RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle) {
   SimSession session(cfg, on_cycle);
   const auto cycles = static_cast<std::int64_t>(std::llround(cfg.sim.duration_s * cfg.rate_hz));
   for (std::int64_t k = 0; k <= cycles; ++k) session.step();

@@ -1,8 +1,8 @@
-#include "sim_hal/bench/frame_faults.hpp"
+#include "bench/frame_faults.hpp"
 
 #include "drivers/can/protocol.hpp"
 
-namespace ema::sim::bench {
+namespace ema::bench {
 
 using namespace drivers::can;
 
@@ -73,4 +73,4 @@ void FrameFaultInjector::due(std::int64_t now_ns, std::vector<Frame>& out) {
   }
 }
 
-}  // namespace ema::sim::bench
+}  // namespace ema::bench

@@ -1,5 +1,5 @@
 // The frame fault injector: shares, determinism by seed, and that unprotected frames pass untouched.
-#include "sim_hal/bench/frame_faults.hpp"
+#include "bench/frame_faults.hpp"
 
 #include "drivers/can/protocol.hpp"
 
@@ -8,8 +8,8 @@
 namespace {
 
 using namespace ema::drivers::can;
-using ema::sim::bench::FrameFaultConfig;
-using ema::sim::bench::FrameFaultInjector;
+using ema::bench::FrameFaultConfig;
+using ema::bench::FrameFaultInjector;
 
 Frame status_frame() {
   Status s;
@@ -17,7 +17,7 @@ Frame status_frame() {
   return encode(s);
 }
 
-TEST(sim_bench_FrameFaults, SharesAreMetWithinBinomialSpread) {
+TEST(bench_FrameFaults, SharesAreMetWithinBinomialSpread) {
   FrameFaultConfig c;
   c.drop_share = 0.1;
   c.corrupt_share = 0.05;
@@ -32,7 +32,7 @@ TEST(sim_bench_FrameFaults, SharesAreMetWithinBinomialSpread) {
   EXPECT_EQ(static_cast<std::uint64_t>(bad), inj.counters().corrupted);
 }
 
-TEST(sim_bench_FrameFaults, RepeatDeliversTheSameFrameTwice) {
+TEST(bench_FrameFaults, RepeatDeliversTheSameFrameTwice) {
   FrameFaultConfig c;
   c.repeat_share = 1.0;
   FrameFaultInjector inj(c);
@@ -42,7 +42,7 @@ TEST(sim_bench_FrameFaults, RepeatDeliversTheSameFrameTwice) {
   EXPECT_EQ(out[0].data, out[1].data);
 }
 
-TEST(sim_bench_FrameFaults, DelayedFrameComesOutWhenDue) {
+TEST(bench_FrameFaults, DelayedFrameComesOutWhenDue) {
   FrameFaultConfig c;
   c.delay_share = 1.0;
   c.delay_ns = 2'000'000;
@@ -56,7 +56,7 @@ TEST(sim_bench_FrameFaults, DelayedFrameComesOutWhenDue) {
   EXPECT_EQ(out.size(), 1U);
 }
 
-TEST(sim_bench_FrameFaults, SyncAndNmtPassUntouched) {
+TEST(bench_FrameFaults, SyncAndNmtPassUntouched) {
   FrameFaultConfig c;
   c.drop_share = 1.0;
   FrameFaultInjector inj(c);
@@ -67,7 +67,7 @@ TEST(sim_bench_FrameFaults, SyncAndNmtPassUntouched) {
   EXPECT_EQ(inj.counters().frames, 0U);
 }
 
-TEST(sim_bench_FrameFaults, BurstInvertsTheCrcOfEveryProtectedFrameInItsWindowOnly) {
+TEST(bench_FrameFaults, BurstInvertsTheCrcOfEveryProtectedFrameInItsWindowOnly) {
   FrameFaultConfig c;
   c.burst_from_ns = 1'000;
   c.burst_to_ns = 2'000;
@@ -90,7 +90,7 @@ TEST(sim_bench_FrameFaults, BurstInvertsTheCrcOfEveryProtectedFrameInItsWindowOn
   EXPECT_EQ(inj.counters().corrupted, 0U);
 }
 
-TEST(sim_bench_FrameFaults, BurstLeavesSyncAndNmtAlone) {
+TEST(bench_FrameFaults, BurstLeavesSyncAndNmtAlone) {
   FrameFaultConfig c;
   c.burst_from_ns = 0;
   c.burst_to_ns = 1'000;

@@ -1,10 +1,10 @@
 // Wiring of the loop to the simulated HAL, run in virtual time as fast as the CPU allows.
 #pragma once
 
-#include "firmware/config.hpp"
 #include "firmware/controller_loop.hpp"
+#include "firmware/log_row.hpp"
 #include "firmware/run_summary.hpp"
-#include "hal/telemetry.hpp"
+#include "firmware/sim/scenario.hpp"
 #include "sim_hal/sim_plant.hpp"
 
 #include <cstdint>
@@ -13,20 +13,13 @@
 
 namespace ema::firmware {
 
-/// One cycle as the simulation saw it: what the loop recorded plus the plant's truth.
-struct SimSample {
-  hal::TelemetryRecord record;
-  control::AxisVector y_true_m = control::AxisVector::Zero();     ///< [m] true position
-  control::AxisVector v_true_mps = control::AxisVector::Zero();   ///< [m/s] true velocity
-  control::AxisVector vf_true_mps = control::AxisVector::Zero();  ///< [m/s] true flow
-};
-
-using SimCycleObserver = std::function<void(const SimSample&)>;
+/// Sees every cycle of a simulated run: what the loop recorded, with the plant's truth.
+using SimCycleObserver = std::function<void(const LogRow&)>;
 
 /// The simulated plant that cfg's [plant], [coils] and [sim] describe (the bench's true actuation matrix is
 /// the calibrated one times 1 + sim.actuation_error). Shared with ema-bench-sim, which sets the coil
 /// model off because its driver nodes carry the coils' L/R.
-sim::SimPlantConfig plant_config(const ControllerConfig& cfg);
+sim::SimPlantConfig plant_config(const Scenario& cfg);
 
 /// The simulated bench (plant, tracker, joystick script, coil drivers, estimator with its injected faults)
 /// and the loop wired to it. Each step() advances the bench by one loop period of virtual time and runs one
@@ -35,7 +28,7 @@ sim::SimPlantConfig plant_config(const ControllerConfig& cfg);
 class SimSession {
  public:
   /// Builds everything cfg names; on_cycle (copied) sees every cycle. Start-up only: allocates.
-  explicit SimSession(const ControllerConfig& cfg, SimCycleObserver on_cycle = {});
+  explicit SimSession(const Scenario& cfg, SimCycleObserver on_cycle = {});
   ~SimSession();
   SimSession(const SimSession&) = delete;
   SimSession& operator=(const SimSession&) = delete;
@@ -56,6 +49,6 @@ class SimSession {
 };
 
 /// Runs the configured scenario for sim.duration_s and returns its summary; on_cycle sees every cycle.
-RunSummary run_simulation(const ControllerConfig& cfg, const SimCycleObserver& on_cycle = {});
+RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle = {});
 
 }  // namespace ema::firmware

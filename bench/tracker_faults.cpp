@@ -1,6 +1,6 @@
-#include "sim_hal/bench/tracker_faults.hpp"
+#include "bench/tracker_faults.hpp"
 
-namespace ema::sim::bench {
+namespace ema::bench {
 
 void TrackerFaultInjector::apply(std::int64_t now_ns, drivers::udp::PositionDatagram& d) {
   if (now_ns >= c_.nan_from_ns) {
@@ -15,4 +15,4 @@ void TrackerFaultInjector::apply(std::int64_t now_ns, drivers::udp::PositionData
   }
 }
 
-}  // namespace ema::sim::bench
+}  // namespace ema::bench

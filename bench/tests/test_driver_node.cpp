@@ -1,6 +1,6 @@
 // The emulated driver node against the driver-side rules of docs/can-protocol.md. Expected values come
 // from the protocol (periods, watchdog cycles, counters) and from the first-order coil model.
-#include "sim_hal/bench/driver_node.hpp"
+#include "bench/driver_node.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 namespace {
 
 using namespace ema::drivers::can;
-using ema::sim::bench::DriverNode;
-using ema::sim::bench::NodeConfig;
+using ema::bench::DriverNode;
+using ema::bench::NodeConfig;
 
 constexpr std::int64_t kMs = 1'000'000;
 
@@ -59,7 +59,7 @@ DriverNode started_node(std::int64_t t = 0) {
   return n;
 }
 
-TEST(sim_bench_DriverNode, PowerOnSendsBootUpHeartbeatAndWaitsPreOperational) {
+TEST(bench_DriverNode, PowerOnSendsBootUpHeartbeatAndWaitsPreOperational) {
   DriverNode n(two_coil_node());
   n.power_on(0);
   const auto out = n.take_outbox();
@@ -70,7 +70,7 @@ TEST(sim_bench_DriverNode, PowerOnSendsBootUpHeartbeatAndWaitsPreOperational) {
   EXPECT_EQ(n.state(), NodeState::kPreOperational);
 }
 
-TEST(sim_bench_DriverNode, SetpointsBeforeNmtStartAreNotApplied) {
+TEST(bench_DriverNode, SetpointsBeforeNmtStartAreNotApplied) {
   DriverNode n(two_coil_node());
   n.power_on(0);
   Bus b;
@@ -79,7 +79,7 @@ TEST(sim_bench_DriverNode, SetpointsBeforeNmtStartAreNotApplied) {
   EXPECT_EQ(n.counters().syncs_applied, 0U);
 }
 
-TEST(sim_bench_DriverNode, SyncAppliesTheSetpointAndCurrentFollowsFirstOrder) {
+TEST(bench_DriverNode, SyncAppliesTheSetpointAndCurrentFollowsFirstOrder) {
   DriverNode n = started_node();
   Bus b;
   b.cycle(n, 0, 2.0, -1.0);
@@ -90,13 +90,13 @@ TEST(sim_bench_DriverNode, SyncAppliesTheSetpointAndCurrentFollowsFirstOrder) {
   EXPECT_NEAR(n.current_a(1), -1.0 * (1.0 - std::exp(-1.0)), 1e-12);
 }
 
-TEST(sim_bench_DriverNode, SetpointWithoutItsSyncChangesNothing) {
+TEST(bench_DriverNode, SetpointWithoutItsSyncChangesNothing) {
   DriverNode n = started_node();
   n.on_frame(Bus{}.setpoint(2.0, 2.0), 0);
   EXPECT_EQ(n.target_a(0), 0.0);
 }
 
-TEST(sim_bench_DriverNode, SyncWithAnotherCounterKeepsThePreviousCurrents) {
+TEST(bench_DriverNode, SyncWithAnotherCounterKeepsThePreviousCurrents) {
   DriverNode n = started_node();
   Bus b;
   b.cycle(n, 0, 1.0, 1.0);
@@ -106,7 +106,7 @@ TEST(sim_bench_DriverNode, SyncWithAnotherCounterKeepsThePreviousCurrents) {
   EXPECT_EQ(n.counters().syncs_skipped, 1U);
 }
 
-TEST(sim_bench_DriverNode, CorruptedSetpointIsRejectedAsWrongCrcAndNotApplied) {
+TEST(bench_DriverNode, CorruptedSetpointIsRejectedAsWrongCrcAndNotApplied) {
   DriverNode n = started_node();
   Bus b;
   b.cycle(n, 0, 1.0, 1.0);
@@ -118,7 +118,7 @@ TEST(sim_bench_DriverNode, CorruptedSetpointIsRejectedAsWrongCrcAndNotApplied) {
   EXPECT_DOUBLE_EQ(n.target_a(0), 1.0);
 }
 
-TEST(sim_bench_DriverNode, RepeatedSetpointIsCountedAndTheOriginalStillApplies) {
+TEST(bench_DriverNode, RepeatedSetpointIsCountedAndTheOriginalStillApplies) {
   DriverNode n = started_node();
   Bus b;
   const Frame f = b.setpoint(1.5, 0.5);
@@ -129,7 +129,7 @@ TEST(sim_bench_DriverNode, RepeatedSetpointIsCountedAndTheOriginalStillApplies) 
   EXPECT_DOUBLE_EQ(n.target_a(0), 1.5);
 }
 
-TEST(sim_bench_DriverNode, CorruptedAndRepeatedControllerHeartbeatsAreCounted) {
+TEST(bench_DriverNode, CorruptedAndRepeatedControllerHeartbeatsAreCounted) {
   DriverNode n = started_node();
   Heartbeat h;
   h.node_id = 0x7F;
@@ -144,7 +144,7 @@ TEST(sim_bench_DriverNode, CorruptedAndRepeatedControllerHeartbeatsAreCounted) {
   EXPECT_EQ(n.counters().e2e_wrong_crc, 1U);
 }
 
-TEST(sim_bench_DriverNode, SetpointAboveTheCurrentLimitIsReducedToTheLimit) {
+TEST(bench_DriverNode, SetpointAboveTheCurrentLimitIsReducedToTheLimit) {
   DriverNode n = started_node();
   Bus b;
   b.cycle(n, 0, 8.0, -8.0);  // limit 5 A
@@ -153,7 +153,7 @@ TEST(sim_bench_DriverNode, SetpointAboveTheCurrentLimitIsReducedToTheLimit) {
   EXPECT_EQ(n.counters().currents_limited, 2U);
 }
 
-TEST(sim_bench_DriverNode, WatchdogExpiresAfterItsCyclesDeEnergizesAndLatches) {
+TEST(bench_DriverNode, WatchdogExpiresAfterItsCyclesDeEnergizesAndLatches) {
   DriverNode n = started_node();
   Bus b;
   b.cycle(n, 0, 2.0, 2.0);
@@ -175,9 +175,9 @@ TEST(sim_bench_DriverNode, WatchdogExpiresAfterItsCyclesDeEnergizesAndLatches) {
   EXPECT_EQ(n.target_a(0), 0.0);
 }
 
-TEST(sim_bench_DriverNode, OwnStallIsForgivenToTheWatchdogOnce) {
+TEST(bench_DriverNode, OwnStallIsForgivenToTheWatchdogOnce) {
   // The emulator's last tick is at 0, its next at 100 ms (its process descheduled in between): the bench
-  // forgives the lateness, 100 - 0 - 1 = 99 ms (firmware/can/bench_main.cpp), at 100 ms.
+  // forgives the lateness, 100 - 0 - 1 = 99 ms (bench/main.cpp), at 100 ms.
   constexpr std::int64_t kNext = 100 * kMs;
   constexpr std::int64_t kLate = kNext - 0 - kMs;
   {
@@ -207,7 +207,7 @@ TEST(sim_bench_DriverNode, OwnStallIsForgivenToTheWatchdogOnce) {
   }
 }
 
-TEST(sim_bench_DriverNode, WatchdogIsArmedByTheFirstAppliedSetpoint) {
+TEST(bench_DriverNode, WatchdogIsArmedByTheFirstAppliedSetpoint) {
   DriverNode n = started_node();
   n.tick(100 * kMs);  // no setpoint yet: outputs at zero, nothing to guard
   EXPECT_EQ(n.state(), NodeState::kOperational);
@@ -217,7 +217,7 @@ TEST(sim_bench_DriverNode, WatchdogIsArmedByTheFirstAppliedSetpoint) {
   EXPECT_TRUE(n.latched());
 }
 
-TEST(sim_bench_DriverNode, NmtResetClearsTheLatchAndStartResumes) {
+TEST(bench_DriverNode, NmtResetClearsTheLatchAndStartResumes) {
   DriverNode n = started_node();
   Bus{}.cycle(n, 0, 1.0, 1.0);
   n.tick(10 * kMs);
@@ -236,13 +236,13 @@ TEST(sim_bench_DriverNode, NmtResetClearsTheLatchAndStartResumes) {
   EXPECT_DOUBLE_EQ(n.target_a(0), 1.0);
 }
 
-TEST(sim_bench_DriverNode, NmtForAnotherNodeIsIgnored) {
+TEST(bench_DriverNode, NmtForAnotherNodeIsIgnored) {
   DriverNode n = started_node();
   n.on_frame(encode(Nmt{NmtCommand::kStop, 2}), 0);
   EXPECT_EQ(n.state(), NodeState::kOperational);
 }
 
-TEST(sim_bench_DriverNode, HeartbeatsComeAtTheirPeriodAndStatusPerChannel) {
+TEST(bench_DriverNode, HeartbeatsComeAtTheirPeriodAndStatusPerChannel) {
   DriverNode n(two_coil_node());
   n.power_on(0);
   n.take_outbox();
@@ -258,7 +258,7 @@ TEST(sim_bench_DriverNode, HeartbeatsComeAtTheirPeriodAndStatusPerChannel) {
 }
 
 /// A node with these faults, started and driven at 1 A for the cycles at 0..4 ms (a tick after each).
-DriverNode driven_for_5_ms(const ema::sim::bench::NodeFaults& f, Bus& b) {
+DriverNode driven_for_5_ms(const ema::bench::NodeFaults& f, Bus& b) {
   DriverNode n(two_coil_node(), f);
   n.power_on(0);
   n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 0);
@@ -269,8 +269,8 @@ DriverNode driven_for_5_ms(const ema::sim::bench::NodeFaults& f, Bus& b) {
   return n;
 }
 
-TEST(sim_bench_DriverNode, OverTemperatureAtItsTimeSendsEmcyAndDeEnergizes) {
-  ema::sim::bench::NodeFaults f;
+TEST(bench_DriverNode, OverTemperatureAtItsTimeSendsEmcyAndDeEnergizes) {
+  ema::bench::NodeFaults f;
   f.over_temperature_at_s = 0.005;
   Bus b;
   DriverNode n = driven_for_5_ms(f, b);
@@ -282,8 +282,8 @@ TEST(sim_bench_DriverNode, OverTemperatureAtItsTimeSendsEmcyAndDeEnergizes) {
   EXPECT_TRUE(n.error_flags() & error_flag::kOverTemperature);
 }
 
-TEST(sim_bench_DriverNode, DropToPreOperationalAtItsTimeTurnsTheOutputsOffWithoutEmcy) {
-  ema::sim::bench::NodeFaults f;
+TEST(bench_DriverNode, DropToPreOperationalAtItsTimeTurnsTheOutputsOffWithoutEmcy) {
+  ema::bench::NodeFaults f;
   f.pre_operational_at_s = 0.005;
   Bus b;
   DriverNode n = driven_for_5_ms(f, b);
@@ -309,8 +309,8 @@ TEST(sim_bench_DriverNode, DropToPreOperationalAtItsTimeTurnsTheOutputsOffWithou
   EXPECT_EQ(n.state(), NodeState::kOperational);
 }
 
-TEST(sim_bench_DriverNode, HeartbeatStopsAtItsTimeWhileStatusContinues) {
-  ema::sim::bench::NodeFaults f;
+TEST(bench_DriverNode, HeartbeatStopsAtItsTimeWhileStatusContinues) {
+  ema::bench::NodeFaults f;
   f.heartbeat_stop_at_s = 0.25;
   DriverNode n(two_coil_node(), f);
   n.power_on(0);
@@ -325,7 +325,7 @@ TEST(sim_bench_DriverNode, HeartbeatStopsAtItsTimeWhileStatusContinues) {
   EXPECT_EQ(st, 100);
 }
 
-TEST(sim_bench_DriverNode, LostControllerHeartbeatDeEnergizes) {
+TEST(bench_DriverNode, LostControllerHeartbeatDeEnergizes) {
   NodeConfig c = two_coil_node();
   c.watchdog_cycles = 100;  // keep the setpoint watchdog out of the way
   DriverNode n(c);
@@ -341,7 +341,7 @@ TEST(sim_bench_DriverNode, LostControllerHeartbeatDeEnergizes) {
   EXPECT_EQ(count_emcy(n.take_outbox(), emcy_code::kControllerHeartbeatLost), 1);
 }
 
-TEST(sim_bench_DriverNode, StatusReportsTheMeasuredCurrent) {
+TEST(bench_DriverNode, StatusReportsTheMeasuredCurrent) {
   DriverNode n = started_node();
   Bus b;
   b.cycle(n, 0, 2.0, 0.0);

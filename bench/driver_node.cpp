@@ -1,9 +1,9 @@
-#include "sim_hal/bench/driver_node.hpp"
+#include "bench/driver_node.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace ema::sim::bench {
+namespace ema::bench {
 
 using namespace drivers::can;
 
@@ -301,4 +301,4 @@ std::vector<Frame> DriverNode::take_outbox() {
   return out;
 }
 
-}  // namespace ema::sim::bench
+}  // namespace ema::bench

@@ -14,7 +14,7 @@
 #include <limits>
 #include <vector>
 
-namespace ema::sim::bench {
+namespace ema::bench {
 
 /// One output channel of a node: which coil of the configuration it drives and its electrical model.
 struct NodeChannel {
@@ -152,4 +152,4 @@ class DriverNode {
   NodeCounters n_{};
 };
 
-}  // namespace ema::sim::bench
+}  // namespace ema::bench

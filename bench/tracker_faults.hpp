@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <limits>
 
-namespace ema::sim::bench {
+namespace ema::bench {
 
 inline constexpr std::int64_t kNeverNs = std::numeric_limits<std::int64_t>::max();
 
@@ -39,4 +39,4 @@ class TrackerFaultInjector {
   TrackerFaultCounters n_{};
 };
 
-}  // namespace ema::sim::bench
+}  // namespace ema::bench

@@ -12,7 +12,7 @@
 #include <random>
 #include <vector>
 
-namespace ema::sim::bench {
+namespace ema::bench {
 
 struct FrameFaultConfig {
   double drop_share = 0.0;     ///< [1] frames removed
@@ -67,4 +67,4 @@ class FrameFaultInjector {
   FrameFaultCounters n_{};
 };
 
-}  // namespace ema::sim::bench
+}  // namespace ema::bench

@@ -1,0 +1,301 @@
+#include "bench/emulated_bench.hpp"
+
+#include "firmware/rt/monotonic_clock.hpp"
+#include "firmware/sim/sim_session.hpp"
+
+#include <poll.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ema::bench {
+namespace {
+
+using drivers::can::Frame;
+
+std::vector<DriverNode> make_nodes(const BenchScenario& cfg, const Options& o) {
+  const drivers::can::CanLinkConfig& l = cfg.can.link;
+  std::vector<DriverNode> nodes;
+  for (const std::uint8_t id : l.node_ids) {
+    NodeConfig nc;
+    nc.node_id = id;
+    nc.fd = l.fd;
+    nc.current_scale_a_per_count = l.current_scale_a_per_count;
+    nc.cycle_ns = static_cast<std::int64_t>(std::llround(1e9 / l.loop_rate_hz));
+    nc.watchdog_cycles = l.watchdog_cycles;
+    nc.heartbeat_period_ns = static_cast<std::int64_t>(l.heartbeat_period_s * 1e9);
+    nc.status_period_ns = static_cast<std::int64_t>(l.status_period_s * 1e9);
+    nc.controller_node_id = l.controller_node_id;
+    nc.controller_heartbeat_timeout_ns = static_cast<std::int64_t>(3.0 * l.controller_heartbeat_period_s * 1e9);
+    nc.temperature_c = cfg.bench.temperature_c;
+    nc.supply_v = cfg.bench.supply_v;
+    for (std::size_t i = 0; i < l.coils.size(); ++i) {
+      if (l.coils[i].node_id != id) continue;
+      nc.channels.push_back({l.coils[i].channel, static_cast<int>(i), cfg.bench.inductance_h[i],
+                             cfg.bench.resistance_ohm[i], cfg.current_limit_a[static_cast<int>(i)]});
+    }
+    NodeFaults nf;
+    if (o.hb_stop_node == id) nf.heartbeat_stop_at_s = o.hb_stop_at_s;
+    if (o.overtemp_node == id) nf.over_temperature_at_s = o.overtemp_at_s;
+    if (o.preop_node == id) nf.pre_operational_at_s = o.preop_at_s;
+    nodes.emplace_back(nc, nf);
+  }
+  return nodes;
+}
+
+void print_counters(const std::vector<DriverNode>& nodes, const FrameFaultInjector& rx,
+                    const FrameFaultInjector& tx, const TrackerFaultInjector& tracker,
+                    const drivers::udp::UdpPositionSender& udp, std::uint64_t bus_off_dropped) {
+  std::uint64_t rejected = 0;
+  for (const auto& n : nodes) {
+    const auto& c = n.counters();
+    rejected += c.e2e_wrong_crc + c.e2e_repeated + c.e2e_wrong_sequence;
+    std::printf("bench node %u: state 0x%02x latched %d flags 0x%04x setpoint_frames %llu e2e_ok %llu "
+                "wrong_crc %llu repeated %llu wrong_sequence %llu malformed %llu syncs %llu applied %llu skipped %llu "
+                "limited %llu watchdog_expiries %llu emergencies %llu\n",
+                n.config().node_id, static_cast<unsigned>(n.state()), n.latched() ? 1 : 0, n.error_flags(),
+                static_cast<unsigned long long>(c.setpoint_frames), static_cast<unsigned long long>(c.e2e_ok),
+                static_cast<unsigned long long>(c.e2e_wrong_crc), static_cast<unsigned long long>(c.e2e_repeated),
+                static_cast<unsigned long long>(c.e2e_wrong_sequence), static_cast<unsigned long long>(c.wrong_length),
+                static_cast<unsigned long long>(c.syncs),
+                static_cast<unsigned long long>(c.syncs_applied), static_cast<unsigned long long>(c.syncs_skipped),
+                static_cast<unsigned long long>(c.currents_limited),
+                static_cast<unsigned long long>(c.watchdog_expiries), static_cast<unsigned long long>(c.emergencies));
+  }
+  auto faults = [](const char* side, const FrameFaultCounters& c) {
+    std::printf("bench faults %s: frames %llu dropped %llu repeated %llu corrupted %llu delayed %llu\n", side,
+                static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.dropped),
+                static_cast<unsigned long long>(c.repeated), static_cast<unsigned long long>(c.corrupted),
+                static_cast<unsigned long long>(c.delayed));
+  };
+  faults("rx", rx.counters());
+  faults("tx", tx.counters());
+  std::printf("bench tx corrupt burst: %llu frames\n",
+              static_cast<unsigned long long>(tx.counters().burst_corrupted));
+  std::printf("bench bus-off frames dropped %llu\n", static_cast<unsigned long long>(bus_off_dropped));
+  std::printf("bench tracker: sent %llu errors %llu\n", static_cast<unsigned long long>(udp.counters().sent),
+              static_cast<unsigned long long>(udp.counters().errors));
+  std::printf("bench tracker faults: offset %llu nan %llu\n",
+              static_cast<unsigned long long>(tracker.counters().offset),
+              static_cast<unsigned long long>(tracker.counters().nan));
+  std::printf("bench e2e_rejected %llu\n", static_cast<unsigned long long>(rejected));
+}
+
+sim::SimPlantConfig bench_plant(const BenchScenario& cfg) {
+  // The currents come from the nodes' own L/R dynamics, so the plant's coil model is ideal.
+  sim::SimPlantConfig pc = firmware::plant_config(cfg);
+  pc.coil_time_constant_s = 0.0;
+  return pc;
+}
+
+sim::SimSensorConfig bench_tracker(const BenchScenario& cfg, const Options& o) {
+  sim::SimSensorConfig sc = cfg.sim.sensor;
+  if (o.freeze_at_s) sc.freeze_after_s = *o.freeze_at_s;
+  if (o.stop_at_s) sc.stop_after_s = *o.stop_at_s;
+  return sc;
+}
+
+FrameFaultConfig frame_faults(FrameFaultConfig c, const Options& o, std::uint64_t seed) {
+  c.delay_ns = static_cast<std::int64_t>(o.delay_ms * 1e6);
+  c.seed = seed;
+  return c;
+}
+
+FrameFaultConfig tx_frame_faults(const Options& o) {
+  FrameFaultConfig c = frame_faults(o.tx, o, o.seed + 1);
+  if (o.burst_at_s < kNever) {
+    c.burst_from_ns = static_cast<std::int64_t>(o.burst_at_s * 1e9);
+    c.burst_to_ns = c.burst_from_ns + static_cast<std::int64_t>(o.burst_for_s * 1e9);
+  }
+  return c;
+}
+
+TrackerFaultConfig tracker_faults(const Options& o) {
+  TrackerFaultConfig c;
+  if (o.offset_at_s < kNever) {
+    c.offset_from_ns = static_cast<std::int64_t>(o.offset_at_s * 1e9);
+    c.offset_m = o.offset_m;
+  }
+  if (o.nan_at_s < kNever) c.nan_from_ns = static_cast<std::int64_t>(o.nan_at_s * 1e9);
+  return c;
+}
+
+}  // namespace
+
+EmulatedBench::EmulatedBench(const BenchScenario& cfg, const Options& o)
+    : cfg_(cfg),
+      o_(o),
+      plant_(bench_plant(cfg)),
+      tracker_(bench_tracker(cfg, o)),
+      rx_faults_(frame_faults(o.rx, o, o.seed)),
+      tx_faults_(tx_frame_faults(o)),
+      tracker_faults_(tracker_faults(o)),
+      nodes_(make_nodes(cfg, o)),
+      coils_(static_cast<int>(cfg.actuation.cols())),
+      currents_(control::CoilVector::Zero(coils_)) {
+  drivers::can::CanSocketOptions so;
+  so.interface_name = o.interface_name.value_or(cfg.can.link.interface_name);
+  so.fd = cfg.can.link.fd;
+  auto sr = drivers::can::CanSocket::open(so);
+  if (!sr.socket) throw std::runtime_error(sr.error);
+  sock_.emplace(std::move(*sr.socket));
+  auto ur = drivers::udp::UdpPositionSender::create(
+      o.udp_host, static_cast<std::uint16_t>(o.udp_port > 0 ? o.udp_port : cfg.can.position_port));
+  if (!ur.sender) throw std::runtime_error(ur.error);
+  udp_ = std::move(ur.sender);
+  if (o.truth) {
+    truth_ = std::fopen(o.truth->c_str(), "w");
+    if (!truth_) throw std::runtime_error("cannot write " + *o.truth);
+    write_truth_header();
+  }
+  const double duration_s = o.duration_s.value_or(cfg.sim.duration_s);
+  end_ns_ = duration_s > 0 ? static_cast<std::int64_t>(duration_s * 1e9) : -1;
+  bus_off_from_ns_ = static_cast<std::int64_t>(std::min(o.bus_off_at_s, 1e6) * 1e9);
+  bus_off_to_ns_ = bus_off_from_ns_ + static_cast<std::int64_t>(o.bus_off_for_s * 1e9);
+}
+
+EmulatedBench::~EmulatedBench() {
+  if (truth_) std::fclose(truth_);
+}
+
+std::int64_t EmulatedBench::now() const { return firmware::rt::monotonic_now_ns() - epoch_ns_; }
+
+void EmulatedBench::run(const std::atomic<bool>& stop) {
+  epoch_ns_ = firmware::rt::monotonic_now_ns();
+  if (!o_.quiet) {
+    // The same instant on CLOCK_REALTIME, so a candump capture joins the bench's time (its truth, its stalls).
+    std::printf("ema-bench-sim: %zu nodes, %d coils on %s, datagrams to %s:%d, epoch %lld ns CLOCK_MONOTONIC, "
+                "%lld ns CLOCK_REALTIME\n",
+                nodes_.size(), coils_, sock_->interface_name().c_str(), o_.udp_host.c_str(),
+                o_.udp_port > 0 ? o_.udp_port : cfg_.can.position_port, static_cast<long long>(epoch_ns_),
+                static_cast<long long>(firmware::rt::realtime_at_ns(epoch_ns_)));
+  }
+  std::fflush(stdout);
+  for (auto& n : nodes_) n.power_on(0);
+  send_all(0);
+  while (!stop.load()) {
+    std::int64_t t = now();
+    if (end_ns_ >= 0 && t >= end_ns_) break;
+    if (t < next_tick_) {
+      wait_for_frames(next_tick_ - t);
+      t = now();
+    }
+    receive(t);
+    if (t < next_tick_) continue;
+    next_tick_ += kTickNs;
+    if (next_tick_ <= t) next_tick_ = t + kTickNs;  // after a stall: no burst of catch-up ticks
+    forgive_own_stall(t);
+    advance_physics(t);
+    send_position(t);
+    send_all(t);
+    if (truth_) write_truth(t);
+  }
+  if (truth_) {
+    const int rc = std::fclose(truth_);
+    truth_ = nullptr;
+    if (rc != 0) throw std::runtime_error("writing " + *o_.truth + " failed");
+  }
+}
+
+void EmulatedBench::wait_for_frames(std::int64_t wait_ns) {
+  pollfd p{sock_->native_handle(), POLLIN, 0};
+  const timespec ts{0, static_cast<long>(wait_ns)};
+  ppoll(&p, 1, &ts, nullptr);
+}
+
+void EmulatedBench::receive(std::int64_t t) {
+  drivers::can::Received in;
+  for (;;) {
+    const drivers::can::RecvStatus rs = sock_->receive(in);
+    if (rs == drivers::can::RecvStatus::kEmpty || rs == drivers::can::RecvStatus::kInterfaceDown ||
+        rs == drivers::can::RecvStatus::kError)
+      break;
+    if (rs != drivers::can::RecvStatus::kFrame) continue;
+    if (bus_off(t)) {
+      ++bus_off_dropped_;
+      continue;
+    }
+    rx_faults_.pass(in.frame, t, incoming_);
+  }
+  rx_faults_.due(t, incoming_);
+  for (const Frame& f : incoming_)
+    for (auto& n : nodes_) n.on_frame(f, t);
+  incoming_.clear();
+}
+
+void EmulatedBench::send_all(std::int64_t t) {
+  for (auto& n : nodes_)
+    for (const Frame& f : n.take_outbox()) tx_faults_.pass(f, t, outgoing_);
+  tx_faults_.due(t, outgoing_);
+  for (const Frame& f : outgoing_) {
+    if (bus_off(t)) ++bus_off_dropped_;
+    else sock_->send(f);  // a full queue drops the frame (counted by the socket); the bench never waits
+  }
+  outgoing_.clear();
+}
+
+void EmulatedBench::forgive_own_stall(std::int64_t t) {
+  // A tick far later than asked means this process was not running; frames that arrived meanwhile were
+  // queued and are processed by receive(), so only the emulator's own stall is forgiven.
+  const std::int64_t late_ns = t - last_tick_ - kTickNs;
+  if (last_tick_ > 0 && late_ns > kStallNs) {
+    ++stalls_;
+    stalled_ns_ += late_ns;
+    for (auto& n : nodes_) n.forgive(late_ns, t);
+  }
+  last_tick_ = t;
+}
+
+void EmulatedBench::advance_physics(std::int64_t t) {
+  // The tracker images the robot at its own frame instants.
+  while (next_frame_ <= t) {
+    plant_.advance_to(next_frame_);
+    tracker_.capture(next_frame_, plant_.position_m());
+    next_frame_ += tracker_.period_ns();
+  }
+  plant_.advance_to(t);
+  for (auto& n : nodes_) {
+    n.tick(t);
+    for (std::size_t k = 0; k < n.config().channels.size(); ++k)
+      currents_[n.config().channels[k].coil_index] = n.current_a(k);
+  }
+  plant_.set_current_setpoints(currents_);
+  tracker_.set_now(t);
+}
+
+void EmulatedBench::send_position(std::int64_t t) {
+  const auto m = tracker_.poll();
+  if (!m) return;
+  drivers::udp::PositionDatagram d;
+  d.axes = static_cast<std::uint8_t>(cfg_.axes);
+  d.sequence = m->sequence;
+  d.timestamp_ns = epoch_ns_ + m->timestamp_ns;
+  for (int k = 0; k < cfg_.axes; ++k) d.position_m[static_cast<std::size_t>(k)] = m->position_m[k];
+  d.quality = static_cast<float>(m->quality);
+  tracker_faults_.apply(t, d);
+  udp_->send(d);
+}
+
+void EmulatedBench::write_truth_header() {
+  std::fprintf(truth_, "t_mono_ns,t_s");
+  for (int k = 0; k < cfg_.axes; ++k) std::fprintf(truth_, ",y%d_m,v%d_mps,vf%d_mps", k, k, k);
+  for (int j = 0; j < coils_; ++j) std::fprintf(truth_, ",i%d_a", j);
+  std::fprintf(truth_, "\n");
+}
+
+void EmulatedBench::write_truth(std::int64_t t) {
+  const control::AxisVector y = plant_.position_m(), v = plant_.velocity_mps(), vf = plant_.flow_mps();
+  std::fprintf(truth_, "%lld,%.6f", static_cast<long long>(epoch_ns_ + t), control::to_seconds(t));
+  for (int k = 0; k < cfg_.axes; ++k) std::fprintf(truth_, ",%.9g,%.9g,%.9g", y[k], v[k], vf[k]);
+  for (int j = 0; j < coils_; ++j) std::fprintf(truth_, ",%.6g", currents_[j]);
+  std::fprintf(truth_, "\n");
+}
+
+void EmulatedBench::report() const {
+  print_counters(nodes_, rx_faults_, tx_faults_, tracker_faults_, *udp_, bus_off_dropped_);
+  std::printf("bench stalls %llu, %.3f s in total (forgiven to the watchdogs)\n",
+              static_cast<unsigned long long>(stalls_), static_cast<double>(stalled_ns_) * 1e-9);
+}
+
+}  // namespace ema::bench

@@ -1,0 +1,47 @@
+// ema-bench-sim's command line: the scenario, where the bench runs, and the faults it injects.
+#pragma once
+
+#include "bench/frame_faults.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+
+namespace ema::bench {
+
+constexpr double kNever = std::numeric_limits<double>::infinity();  ///< [s] a fault time never reached
+
+/// What the command line asks of the bench: where it runs, what it logs, which faults it injects.
+struct Options {
+  std::string scenario;
+  std::optional<std::string> interface_name, truth;
+  std::string udp_host = "127.0.0.1";
+  int udp_port = -1;
+  std::optional<double> duration_s;
+  FrameFaultConfig rx, tx;
+  double delay_ms = 2.0;
+  std::uint64_t seed = 1;
+  int hb_stop_node = -1;
+  double hb_stop_at_s = kNever;
+  int overtemp_node = -1;
+  double overtemp_at_s = kNever;
+  int preop_node = -1;
+  double preop_at_s = kNever;
+  double bus_off_at_s = kNever, bus_off_for_s = 0.0;
+  double burst_at_s = kNever, burst_for_s = 0.0;
+  std::optional<double> freeze_at_s, stop_at_s;
+  double offset_at_s = kNever, offset_m = 0.0;
+  double nan_at_s = kNever;
+  bool quiet = false;
+};
+
+/// The usage text (also printed with a usage error).
+void print_usage(std::FILE* out);
+
+/// Parses the command line. A bad option prints what was wrong and the usage to stderr and exits with 2;
+/// --help prints the usage and exits with 0.
+Options parse_options(int argc, char** argv);
+
+}  // namespace ema::bench

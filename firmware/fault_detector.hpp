@@ -1,0 +1,67 @@
+// Fault detection of the control loop: each cycle's inputs reduced to the supervisor's fault bits
+// (firmware/supervisor.hpp). Pure logic: no I/O, no allocation.
+//
+// Every method is called from the real-time thread, once per cycle or per measurement; none blocks or
+// allocates.
+#pragma once
+
+#include "control/state_estimator.hpp"
+#include "control/types.hpp"
+#include "firmware/supervisor.hpp"
+#include "hal/coil_bus.hpp"
+
+#include <cstdint>
+
+namespace ema::firmware {
+
+struct FaultDetectorConfig {
+  int axes = 1;
+  std::int64_t period_ns = 1'000'000;              ///< [ns] loop period (drains the E2E bucket)
+  std::int64_t position_timeout_ns = 50'000'000;   ///< [ns] no new measurement for this long: stale
+  control::AxisVector workspace_min_m = control::AxisVector::Constant(-0.05);
+  control::AxisVector workspace_max_m = control::AxisVector::Constant(0.05);
+  double e2e_fault_count = 10.0;                   ///< rejections within e2e_window_s that make a fault
+  double e2e_window_s = 1.0;                       ///< [s]
+};
+
+/// What else the loop saw this cycle besides the drivers.
+struct CycleEvents {
+  bool closed_loop = false;          ///< the previous cycle ran the law (tracking or hold)
+  bool estimator_unhealthy = false;  ///< starved or diverged (and such faults are enabled)
+  bool overrun = false;              ///< the runner reported its consecutive-overrun limit
+  bool non_finite_output = false;    ///< the law's output was non-finite in the previous cycle
+};
+
+class FaultDetector {
+ public:
+  explicit FaultDetector(const FaultDetectorConfig& cfg) : cfg_(cfg) {}
+
+  /// Notes a measurement that arrived at now_ns: whether it is finite and inside the workspace box. A
+  /// non-finite coordinate is its own fault, not also "outside".
+  void on_measurement(std::int64_t now_ns, const control::PositionMeasurement& m);
+
+  /// The newest measurement is finite and inside the workspace.
+  bool position_acceptable() const { return last_finite_ && last_inside_; }
+  /// A measurement arrived within the position timeout and it is acceptable.
+  bool position_valid(std::int64_t now_ns) const {
+    return now_ns - last_arrival_ns_ <= cfg_.position_timeout_ns && position_acceptable();
+  }
+
+  /// This cycle's fault bits, given the drivers' report, the supervisor's state before this cycle and the
+  /// loop's events. Feeds the E2E leaky bucket, so call it exactly once per cycle.
+  std::uint32_t detect(std::int64_t now_ns, const hal::DriverReport& drivers, SupervisorState state,
+                       const CycleEvents& events);
+
+ private:
+  std::uint32_t driver_faults(const hal::DriverReport& drivers, SupervisorState state) const;
+  std::uint32_t e2e_fault(std::uint64_t rejected_total);
+
+  FaultDetectorConfig cfg_;
+  std::int64_t last_arrival_ns_ = 0;
+  bool last_finite_ = true;
+  bool last_inside_ = true;
+  std::uint64_t last_e2e_rejected_ = 0;
+  double e2e_bucket_ = 0.0;  ///< leaky bucket of end-to-end rejections
+};
+
+}  // namespace ema::firmware

@@ -1,0 +1,53 @@
+// A scenario: a configuration plus what the simulation needs to play it ([sim]: the plant's flow and
+// start, the tracker, the operator's script, the injected faults). The board's configuration
+// (firmware/config.hpp) knows nothing of it; the executables that simulate compose the two.
+#pragma once
+
+#include "control/flow.hpp"
+#include "control/types.hpp"
+#include "firmware/config.hpp"
+#include "sim_hal/scripted_joystick.hpp"
+#include "sim_hal/sim_coil_drivers.hpp"
+#include "sim_hal/sim_position_sensor.hpp"
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace ema::firmware {
+
+/// Inputs and physics of a simulated run (the [sim] section).
+struct SimulationConfig {
+  double duration_s = 20.0;   ///< [s] virtual time the run lasts
+  double substep_s = 1e-4;    ///< [s] the plant's integration step
+  control::FlowProfile flow;
+  int flow_axis = 0;
+  sim::SimSensorConfig sensor;
+  double coil_time_constant_s = 0.0;  ///< [s] first-order lag of the simulated coil currents
+  control::AxisVector initial_position_m = control::AxisVector::Zero();
+  std::vector<sim::JoystickKeyframe> joystick;  ///< the operator's script ([sim.joystick])
+  sim::SimDriverFaults faults;
+  /// [s] fault injection: the joystick goes silent from then on (never by default)
+  double joystick_disconnect_after_s = std::numeric_limits<double>::infinity();
+  /// [s] fault injection: from then on the estimator's velocity is NaN while it reports itself healthy
+  double estimate_non_finite_after_s = std::numeric_limits<double>::infinity();
+  double actuation_error = 0.0;  ///< [1] relative error of the bench's true matrix vs. the calibrated one
+};
+
+/// A configuration plus the simulation's inputs: what ema-controller runs on the simulated HAL, what
+/// ema-bench-sim emulates, what the comparison varies.
+struct Scenario : ControllerConfig {
+  SimulationConfig sim;
+  bool has_sim = false;  ///< a [sim] section was given (required on the simulated HAL)
+};
+
+/// The reader of [sim] for load_config(), filling out. Refuses a simulated HAL without [sim], and a
+/// scripted operator (joystick.source = "scripted") without a [sim.joystick] script.
+SectionReader sim_section_reader(Scenario& out);
+
+/// Reads and validates a scenario file (the board's sections, [sim], and the readers in extra). [bench]
+/// is left to ema-bench-sim unless extra reads it. Throws ConfigError naming file, key, value and range.
+Scenario load_scenario(const std::string& path, const ConfigOverrides& overrides = {},
+                       std::vector<SectionReader> extra = {});
+
+}  // namespace ema::firmware
