@@ -1,2 +1,3 @@
 # tools/: programs for the people around the controller that do not run on the board.
 add_subdirectory(compare)
+add_subdirectory(vcan-run)
