@@ -43,7 +43,7 @@ foreach(case help bad_mode no_command bad_interface bad_values host_failure nati
   add_test(NAME tools.vcan_run.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/vcan_run_test.sh ${case})
   set_tests_properties(tools.vcan_run.${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 30)
 endforeach()
-foreach(case uml_exit_status uml_timeout uml_guest_failure uml_interfaces uml_stdio_cwd uml_standalone)
+foreach(case uml_exit_status uml_timeout uml_guest_failure uml_interfaces uml_stdio_cwd)
   add_test(NAME tools.vcan_run.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/vcan_run_test.sh ${case}
                    $<TARGET_FILE:vcan_run_xstate_pad>)

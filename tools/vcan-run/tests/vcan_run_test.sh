@@ -4,7 +4,7 @@
 #   bash tools/vcan-run/tests/vcan_run_test.sh CASE [XSTATE_HELPER_SO]
 #
 # The uml_* cases boot a real User-Mode Linux (--mode uml, about 4 s each on an
-# idle machine) with the given prebuilt helper; uml_standalone goes through
+# idle machine) with the given prebuilt helper; uml_exit_status goes through
 # scripts/vcan-run and builds the helper from source into an empty cache.
 # Exit status 0: pass; 1: a check failed; 77: skipped (no UML, or a host that
 # has native vcan for the native-refusal case).
@@ -120,11 +120,6 @@ native_refused)
 	expect_rc 125
 	expect_err "the host kernel cannot provide vcan here"
 	;;
-uml_exit_status)
-	need_uml
-	run "$tool" --mode uml -- sh -c 'exit 7'
-	expect_rc 7
-	;;
 uml_timeout)
 	need_uml
 	start=$SECONDS
@@ -186,14 +181,16 @@ uml_stdio_cwd)
 	[[ $(cat "$dir/created" 2>/dev/null) == made ]] && pass "file written in the working directory" ||
 		fail "no file written in $dir"
 	;;
-uml_standalone)
-	# Through scripts/vcan-run, no prebuilt helper: built from xstate-pad.c
-	# into the (empty) cache, and used.
+uml_exit_status)
+	# The command's own status, through scripts/vcan-run as the other tests
+	# call it: no prebuilt helper, so it is built from xstate-pad.c into the
+	# (empty) cache, and used.
 	need_uml
 	unset VCAN_RUN_XSTATE_HELPER
 	export VCAN_RUN_CACHE=$work/cache
-	run "$entry" --verbose --mode uml -- true
-	expect_rc 0
+	run "$entry" --verbose --mode uml -- sh -c 'exit 7'
+	expect_rc 7
+	expect_err "command exited with status 7"
 	so=$(compgen -G "$work/cache/xstate-pad-*.so")
 	[[ -n $so && -s $so ]] && pass "helper built into the cache: ${so##*/}" || fail "no helper in $work/cache"
 	expect_err "XSTATE helper: $work/cache/xstate-pad-"
