@@ -2,6 +2,18 @@
 add_test(NAME hil.vcan_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_smoke_test.sh)
 set_tests_properties(hil.vcan_smoke PROPERTIES TIMEOUT 300)
 
+# The supervisor's fault bits and their names, written by the firmware's own code (fault_bits_main.cpp)
+# into the build directory for the checkers, so that they need no copy of firmware/supervisor.hpp.
+add_executable(ema-hil-fault-bits fault_bits_main.cpp)
+target_link_libraries(ema-hil-fault-bits PRIVATE ema_firmware ema_warnings)
+set(EMA_HIL_FAULT_BITS ${CMAKE_CURRENT_BINARY_DIR}/fault_bits.json)
+add_custom_command(OUTPUT ${EMA_HIL_FAULT_BITS}
+                   COMMAND ema-hil-fault-bits ${EMA_HIL_FAULT_BITS}
+                   DEPENDS ema-hil-fault-bits
+                   COMMENT "Writing the supervisor's fault bits for the HIL checkers"
+                   VERBATIM)
+add_custom_target(ema_hil_fault_bits ALL DEPENDS ${EMA_HIL_FAULT_BITS})
+
 # ema-controller and ema-bench-sim as separate processes over vcan0 on the feasible scenario
 # (config/hil_feasible_eq29_1d.toml); each case is one vcan-run (one UML boot) and judges its own capture
 # with hil_check.py. About 15-25 s each.
