@@ -3,7 +3,8 @@ add_test(NAME hil.vcan_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_smoke
 set_tests_properties(hil.vcan_smoke PROPERTIES TIMEOUT 300)
 
 # The supervisor's fault bits and their names, written by the firmware's own code (fault_bits_main.cpp)
-# into the build directory for the checkers, so that they need no copy of firmware/supervisor.hpp.
+# into the build directory, where hil_test.sh points the checkers at it: they hold no copy of
+# firmware/supervisor.hpp.
 add_executable(ema-hil-fault-bits fault_bits_main.cpp)
 target_link_libraries(ema-hil-fault-bits PRIVATE ema_firmware ema_warnings)
 set(EMA_HIL_FAULT_BITS ${CMAKE_CURRENT_BINARY_DIR}/fault_bits.json)
@@ -13,10 +14,14 @@ add_custom_command(OUTPUT ${EMA_HIL_FAULT_BITS}
                    COMMENT "Writing the supervisor's fault bits for the HIL checkers"
                    VERBATIM)
 add_custom_target(ema_hil_fault_bits ALL DEPENDS ${EMA_HIL_FAULT_BITS})
+# The table as the checkers load it: every bit they use is named there, one bit each, and no name they
+# look for in a summary is part of another name.
+add_test(NAME hil.fault_bits COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hil_check.py fault_bits)
+set_tests_properties(hil.fault_bits PROPERTIES ENVIRONMENT "HIL_FAULT_BITS=${EMA_HIL_FAULT_BITS}")
 
 # ema-controller and ema-bench-sim as separate processes over vcan0 on the feasible scenario
 # (config/hil_feasible_eq29_1d.toml); each case is one vcan-run (one UML boot) and judges its own capture
-# with hil_check.py. About 15-25 s each.
+# with hil_check.py (the judgements are in hilcheck/, one module per case). About 15-25 s each.
 # states: the operator on the evdev joystick (a FIFO of struct input_event), two runs judged by
 # hil_states_check.py, about 25-40 s.
 foreach(case tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input states)

@@ -7,7 +7,9 @@
 # Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
 # both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
 # are slow inside UML) and copied to BUILD_DIR/tests/hil/CASE/ for inspection; tests/hil/hil_check.py
-# judges them (tests/hil/hil_states_check.py the states case). Exit status: the test's own (0 pass).
+# judges them (tests/hil/hil_states_check.py the states case; the judgements are in tests/hil/hilcheck/),
+# with the fault bits the build wrote from the firmware (BUILD_DIR/tests/hil/fault_bits.json, target
+# ema_hil_fault_bits). Exit status: the test's own (0 pass).
 set -u -o pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)
@@ -25,6 +27,7 @@ bench="$build/firmware/can/ema-bench-sim"
 scenario="$root/config/hil_feasible_eq29_1d.toml"
 py=/usr/bin/python3
 check=("$py" "$here/hil_check.py")
+export HIL_FAULT_BITS="$build/tests/hil/fault_bits.json"
 out="$build/tests/hil/$case_name"
 mkdir -p "$out"
 rm -f "$out"/*
@@ -124,13 +127,13 @@ variant() {
 patient=$'[can]\nheartbeat_timeout_factor = 5'
 
 # One run of the case and its judgement: 0 passed, 1 failed, 77 not judged (the checker showed from the
-# run's own logs that a stall of this host broke a precondition; hil_check.py INCONCLUSIVE).
+# run's own logs that a stall of this host broke a precondition; INCONCLUSIVE in tests/hil/hilcheck/).
 run_case() {
 case $case_name in
 tracking)
 	# 10 s of closed loop (the joystick script's upstream run, its hold and the start of its downstream
-	# run), so that the cycles a stalled host leaves undisturbed are enough to judge (hil_check.py); the
-	# same scenario in process (simulated HAL, virtual time) for the reference accuracy.
+	# run), so that the cycles a stalled host leaves undisturbed are enough to judge (hilcheck/tracking.py);
+	# the same scenario in process (simulated HAL, virtual time) for the reference accuracy.
 	long=$(variant long "$patient"$'\nrun_duration_s = 10')
 	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 10')
 	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; return 1; }
