@@ -8,7 +8,8 @@ import re
 
 from . import fault_bits
 from .report import done, fail, ok
-from .run import explain_fault, first_all_zero_after, latched_faults, read_csv, read_dump, scenario, summary_value
+from .run import (explain_fault, first_all_zero_after, gap_before_row, latched_faults, read_csv, read_dump, scenario,
+                  summary_value)
 
 
 def case_bench_faults(work, scenario_path):
@@ -50,8 +51,7 @@ def case_bench_faults(work, scenario_path):
         fail("stale position: no stale-position or estimator fault in the log")
     else:
         t_fault = float(rows[first]["t_s"])
-        ts = [float(r["t_s"]) for r in rows[max(0, first - 200):first + 1]]
-        gap = max((b - a for a, b in zip(ts, ts[1:])), default=period)
+        gap = gap_before_row(rows, first, period)
         bound = timeout + 2 * period + gap
         (ok if t_stop <= t_fault <= t_stop + bound else fail)(
             f"stale position: stream stopped at loop time {t_stop:.3f} s, fault 0x{int(rows[first]['faults']):x} "

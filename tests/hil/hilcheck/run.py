@@ -163,14 +163,20 @@ class Run:
         return None
 
 
+def gap_before_row(rows, k, default):
+    """The largest gap between the logged cycles from 200 before row k up to it: a stalled host shows as a
+    gap of many periods."""
+    ts = [float(x["t_s"]) for x in rows[max(0, k - 200):k + 1]]
+    return max((b - a for a, b in zip(ts, ts[1:])), default=default)
+
+
 def explain_fault(work, name):
     """Where the first fault of the controller's log came from in time, with the largest gap between its
     cycles just before: a stalled host shows as a gap of many periods."""
     rows = read_csv(os.path.join(work, name + ".ctrl.csv"))
     for k, r in enumerate(rows):
         if r["faults"] != "0":
-            ts = [float(x["t_s"]) for x in rows[max(0, k - 200):k + 1]]
-            gap = max((b - a for a, b in zip(ts, ts[1:])), default=0.0)
+            gap = gap_before_row(rows, k, 0.0)
             print(f"  first fault 0x{int(r['faults']):x} at t = {r['t_s']} s (cycle {k}); largest gap between "
                   f"the 200 cycles before it: {gap * 1e3:.1f} ms")
             return
