@@ -1,20 +1,23 @@
 #include "bench/bench_config.hpp"
 
+#include "bench/bench_settings.hpp"
+
 namespace ema::bench {
 namespace {
 
 void read_bench(std::optional<firmware::Section> b, int coils, BenchCoilConfig& out) {
   const auto n = static_cast<std::size_t>(coils);
   if (!b) {
-    // Defaults: 1 mH, 1 ohm per coil (time constant 1 ms, a fast current-regulated amplifier).
-    out.inductance_h.assign(n, 1e-3);
-    out.resistance_ohm.assign(n, 1.0);
+    // The defaults of the table: 1 mH and 1 ohm per coil (time constant 1 ms, a fast current-regulated
+    // amplifier).
+    out.inductance_h.assign(n, settings::bench::coil_inductance_h.fallback);
+    out.resistance_ohm.assign(n, settings::bench::coil_resistance_ohm.fallback);
     return;
   }
-  out.inductance_h = b->numbers("coil_inductance_h", firmware::Range::positive(10.0), n, n);
-  out.resistance_ohm = b->numbers("coil_resistance_ohm", firmware::Range::positive(1e3), n, n);
-  out.temperature_c = b->number_or("temperature_c", 35.0, firmware::Range::closed(-40.0, 120.0));
-  out.supply_v = b->number_or("supply_v", 48.0, firmware::Range::closed(0.0, 63.75));
+  out.inductance_h = b->numbers(settings::bench::coil_inductance_h, n, n);
+  out.resistance_ohm = b->numbers(settings::bench::coil_resistance_ohm, n, n);
+  out.temperature_c = b->number(settings::bench::temperature_c);
+  out.supply_v = b->number(settings::bench::supply_v);
   b->finish();
 }
 

@@ -3,18 +3,18 @@
 # simulator; ema-controller composes both. No board library includes sim_hal/ or bench/
 # (cmake/BoardIncludes.cmake checks it on every build).
 add_library(ema_firmware STATIC
-  config.cpp
-  can_config.cpp
-  config_reader.cpp
+  config/config.cpp
+  config/can_config.cpp
+  config/config_reader.cpp
+  config/joystick_setup.cpp
+  config/law_config.cpp
+  config/runtime_config.cpp
+  config/supervisor_config.cpp
   controller_loop.cpp
   csv_log.cpp
   fault_detector.cpp
-  joystick_setup.cpp
-  law_config.cpp
   run_summary.cpp
-  runtime_config.cpp
   supervisor.cpp
-  supervisor_config.cpp
   wiring.cpp
 )
 target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_input_decode PkgConfig::TOMLPLUSPLUS
@@ -34,4 +34,5 @@ endif()
 
 if(EMA_BUILD_TESTS)
   add_subdirectory(tests)
+  add_subdirectory(config/tests)
 endif()

@@ -3,7 +3,7 @@
 #include "control/tuning.hpp"
 #include "drivers/can/bus_load.hpp"
 #include "firmware/can/can_session.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 #include "firmware/csv_log.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "firmware/sim/sim_session.hpp"

@@ -4,7 +4,7 @@
 
 #include "control/control_stack.hpp"
 #include "control/state_estimator.hpp"
-#include "firmware/config.hpp"
+#include "firmware/config/config.hpp"
 #include "firmware/controller_loop.hpp"
 
 #include <memory>

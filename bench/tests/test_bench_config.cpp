@@ -1,6 +1,6 @@
 // The [bench] section: read by the emulated bench from the scenario file the controller also runs.
 #include "bench/bench_config.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 
 #include <gtest/gtest.h>
 

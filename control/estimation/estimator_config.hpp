@@ -13,6 +13,11 @@ namespace ema::control::estimation {
 /// Largest number of loop cycles the latency history can hold (128 ms at 1 kHz).
 inline constexpr int kMaxHistory = 128;
 
+/// Defaults of the filter's tuning, shared with the configuration's settings table.
+inline constexpr double kDefaultAccelNoisePsd = 1e-6;      ///< [m^2/s^3]
+inline constexpr double kDefaultFlowNoisePsd = 2e-8;       ///< [m^2/s^3] mean flow and each harmonic
+inline constexpr double kDefaultMaxPositionSigmaM = 1e-3;  ///< [m]
+
 /// How the filter models the blood velocity along each axis.
 enum class FlowModel {
   kZero,        ///< flow pinned to 0 (the estimator of the seed paper's setting, for comparison)
@@ -46,9 +51,9 @@ struct EstimatorConfig {
   int flow_axis = -1;
   double heart_rate_hz = 1.0;        ///< [Hz] cardiac frequency of the periodic flow model
 
-  double accel_noise_psd = 1e-6;       ///< [m^2/s^3] white acceleration: drag and gain model error
-  double flow_mean_noise_psd = 2e-8;   ///< [m^2/s^3] random walk of the mean flow m
-  double flow_pulse_noise_psd = 2e-8;  ///< [m^2/s^3] random walk of each harmonic component h1, h2
+  double accel_noise_psd = kDefaultAccelNoisePsd;       ///< [m^2/s^3] white acceleration: drag and gain model error
+  double flow_mean_noise_psd = kDefaultFlowNoisePsd;   ///< [m^2/s^3] random walk of the mean flow m
+  double flow_pulse_noise_psd = kDefaultFlowNoisePsd;  ///< [m^2/s^3] random walk of each harmonic component h1, h2
 
   double velocity_prior_sigma_mps = 0.02;  ///< [m/s] 1-sigma of the velocity at reset (mean 0: at rest)
   double flow_prior_mps = 0.0;             ///< [m/s] mean flow assumed at reset
@@ -58,7 +63,7 @@ struct EstimatorConfig {
   double starvation_periods = 3.0;  ///< [measurement periods] no accepted measurement this long: starved
   double gate_nis = 0.0;  ///< [1] innovation gate on the NIS; 0 selects the 99.9 % chi-square point
   int max_consecutive_outliers = 5;    ///< [1] this many gated measurements in a row: diverged
-  double max_position_sigma_m = 1e-3;  ///< [m] position 1-sigma beyond this: diverged
+  double max_position_sigma_m = kDefaultMaxPositionSigmaM;  ///< [m] position 1-sigma beyond this: diverged
 
   PlantCoefficients plant = coefficients(PhysicalParams{});  ///< a1..a5 of the plant model
 

@@ -1,13 +1,8 @@
 # firmware/can/: the controller wired to the CAN link, the UDP position source and the evdev joystick.
 
-# [can] parsing (firmware/can_config.cpp) validates the link with the protocol library.
+# [can] parsing (firmware/config/can_config.cpp) validates the link with the protocol library.
 target_link_libraries(ema_firmware PUBLIC ema_can_protocol)
 
 # ema-controller dispatches to it for hal.kind = "can".
 add_library(ema_firmware_can STATIC can_session.cpp link_summary.cpp operator_joystick.cpp timing_log.cpp)
 target_link_libraries(ema_firmware_can PUBLIC ema_firmware ema_can_socket ema_udp ema_rt ema_input PRIVATE ema_warnings)
-
-if(EMA_BUILD_TESTS)
-  ema_add_gtest(firmware_can_config_test SOURCES tests/test_can_config.cpp LIBS ema_firmware_sim)
-  target_compile_definitions(firmware_can_config_test PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-endif()

@@ -3,7 +3,7 @@
 // through a lock-free ring to a logger thread (summary and CSV), paced by the fixed-rate runner. The loop code is the same as in simulation; only this wiring differs.
 #pragma once
 
-#include "firmware/config.hpp"
+#include "firmware/config/config.hpp"
 #include "hal/clock.hpp"
 #include "hal/joystick.hpp"
 

@@ -1,10 +1,10 @@
-// The operator's joystick on the CAN HAL, as [joystick] configures it (firmware/joystick_setup.hpp).
+// The operator's joystick on the CAN HAL, as [joystick] configures it (firmware/config/joystick_setup.hpp).
 #pragma once
 
 #include "drivers/input/evdev_joystick.hpp"
 #include "drivers/input/reopening_joystick.hpp"
 #include "firmware/can/can_session.hpp"
-#include "firmware/config.hpp"
+#include "firmware/config/config.hpp"
 #include "hal/clock.hpp"
 #include "hal/joystick.hpp"
 

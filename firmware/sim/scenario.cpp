@@ -1,11 +1,15 @@
 #include "firmware/sim/scenario.hpp"
 
+#include "firmware/sim/sim_settings.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 namespace ema::firmware {
 namespace {
+
+namespace st = settings;
 
 std::string num(double v) {
   std::ostringstream os;
@@ -14,38 +18,37 @@ std::string num(double v) {
 }
 
 void read_sim(Section s, const ControllerConfig& c, SimulationConfig& m) {
-  m.duration_s = s.number("duration_s", Range{0.0, 3600.0, true, false});
-  m.substep_s = s.number_or("substep_s", 1e-4, Range{1e-7, c.period_s(), false, false});
-  m.coil_time_constant_s = s.number_or("coil_time_constant_s", 0.0, Range{0.0, 1.0, false, false});
-  m.actuation_error = s.number_or("actuation_error", 0.0, Range{-0.5, 0.5, false, false});
-  const auto p0 = s.numbers("initial_position_m", Range{-1.0, 1.0, false, false}, static_cast<std::size_t>(c.axes),
-                            static_cast<std::size_t>(c.axes));
+  m.duration_s = s.number(st::sim::duration_s);
+  m.substep_s = s.number(st::sim::substep_s, Range::closed(1e-7, c.period_s()));
+  m.coil_time_constant_s = s.number(st::sim::coil_time_constant_s);
+  m.actuation_error = s.number(st::sim::actuation_error);
+  const auto p0 = s.numbers(st::sim::initial_position_m, static_cast<std::size_t>(c.axes), static_cast<std::size_t>(c.axes));
   for (int k = 0; k < c.axes; ++k) m.initial_position_m[k] = p0[static_cast<std::size_t>(k)];
 
   Section f = s.table("flow");
-  const std::string profile = f.choice("profile", {"constant", "eq29", "eq30"});
+  const std::string profile = f.choice(st::sim_flow::profile);
   m.flow.kind = profile == "constant" ? control::FlowKind::kConstant
                 : profile == "eq29"   ? control::FlowKind::kPulsatile
                                       : control::FlowKind::kPulsatileHalved;
-  m.flow.mean_mps = f.number("mean_mps", Range{-1.0, 1.0, false, false});
-  m.flow.pulse_amplitude = f.number_or("pulse_amplitude", 1.15, Range{0.0, 10.0, false, false});
-  m.flow.pulse_frequency_hz = f.number_or("pulse_frequency_hz", 1.0, Range{0.0, 10.0, true, false});
-  m.flow.halve_after_s = f.number_or("halve_after_s", 12.0, Range{0.0, 3600.0, false, false});
-  m.flow_axis = f.integer_or("axis", 0, 0, c.axes - 1);
+  m.flow.mean_mps = f.number(st::sim_flow::mean_mps);
+  m.flow.pulse_amplitude = f.number(st::sim_flow::pulse_amplitude);
+  m.flow.pulse_frequency_hz = f.number(st::sim_flow::pulse_frequency_hz);
+  m.flow.halve_after_s = f.number(st::sim_flow::halve_after_s);
+  m.flow_axis = f.integer(st::sim_flow::axis, 0, c.axes - 1);
   f.finish();
 
   Section n = s.table("sensor");
   m.sensor.axes = c.axes;
-  m.sensor.rate_hz = n.number("rate_hz", Range{1.0, 10000.0, false, false});
-  m.sensor.latency_s = n.number("latency_s", Range{0.0, 1.0, false, false});
-  m.sensor.noise_sigma_m = n.number("noise_sigma_m", Range{0.0, 1e-2, false, false});
-  m.sensor.seed = static_cast<std::uint64_t>(n.integer_or("seed", 1, 0, 1 << 30));
-  m.sensor.stop_after_s = n.number_or("stop_after_s", INFINITY, Range::at_least(0.0));
-  m.sensor.freeze_after_s = n.number_or("freeze_after_s", INFINITY, Range::at_least(0.0));
+  m.sensor.rate_hz = n.number(st::sim_sensor::rate_hz);
+  m.sensor.latency_s = n.number(st::sim_sensor::latency_s);
+  m.sensor.noise_sigma_m = n.number(st::sim_sensor::noise_sigma_m);
+  m.sensor.seed = static_cast<std::uint64_t>(n.integer(st::sim_sensor::seed));
+  m.sensor.stop_after_s = n.number(st::sim_sensor::stop_after_s);
+  m.sensor.freeze_after_s = n.number(st::sim_sensor::freeze_after_s);
   n.finish();
 
   if (auto jt = s.optional_table("joystick")) {
-    const auto rows = jt->rows("script", 1, sim::ScriptedJoystick::kMaxKeyframes);
+    const auto rows = jt->rows(st::sim_joystick::script, 1, sim::ScriptedJoystick::kMaxKeyframes);
     double last_t = -1.0;
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const auto& r = rows[i];
@@ -73,15 +76,15 @@ void read_sim(Section s, const ControllerConfig& c, SimulationConfig& m) {
     s.fail("joystick", "missing: the simulated operator needs a [sim.joystick] script (the deadman arms the loop)");
 
   if (auto ft = s.optional_table("faults")) {
-    m.faults.heartbeat_stop_after_s = ft->number_or("heartbeat_stop_after_s", INFINITY, Range::at_least(0.0));
-    m.faults.emergency_after_s = ft->number_or("emergency_after_s", INFINITY, Range::at_least(0.0));
-    m.faults.not_operational_after_s = ft->number_or("driver_not_operational_after_s", INFINITY, Range::at_least(0.0));
-    m.faults.bus_off_after_s = ft->number_or("bus_off_after_s", INFINITY, Range::at_least(0.0));
-    m.joystick_disconnect_after_s = ft->number_or("joystick_disconnect_after_s", INFINITY, Range::at_least(0.0));
-    m.estimate_non_finite_after_s = ft->number_or("estimate_non_finite_after_s", INFINITY, Range::at_least(0.0));
-    m.sensor.non_finite_after_s = ft->number_or("position_non_finite_after_s", INFINITY, Range::at_least(0.0));
-    m.faults.e2e_rejections_per_s = ft->number_or("e2e_rejections_per_s", 0.0, Range{0.0, 1e5, false, false});
-    m.faults.e2e_rejections_after_s = ft->number_or("e2e_rejections_after_s", 0.0, Range::at_least(0.0));
+    m.faults.heartbeat_stop_after_s = ft->number(st::sim_faults::heartbeat_stop_after_s);
+    m.faults.emergency_after_s = ft->number(st::sim_faults::emergency_after_s);
+    m.faults.not_operational_after_s = ft->number(st::sim_faults::driver_not_operational_after_s);
+    m.faults.bus_off_after_s = ft->number(st::sim_faults::bus_off_after_s);
+    m.joystick_disconnect_after_s = ft->number(st::sim_faults::joystick_disconnect_after_s);
+    m.estimate_non_finite_after_s = ft->number(st::sim_faults::estimate_non_finite_after_s);
+    m.sensor.non_finite_after_s = ft->number(st::sim_faults::position_non_finite_after_s);
+    m.faults.e2e_rejections_per_s = ft->number(st::sim_faults::e2e_rejections_per_s);
+    m.faults.e2e_rejections_after_s = ft->number(st::sim_faults::e2e_rejections_after_s);
     ft->finish();
   }
   s.finish();

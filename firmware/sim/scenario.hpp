@@ -1,11 +1,11 @@
 // A scenario: a configuration plus what the simulation needs to play it ([sim]: the plant's flow and
 // start, the tracker, the operator's script, the injected faults). The board's configuration
-// (firmware/config.hpp) knows nothing of it; the executables that simulate compose the two.
+// (firmware/config/config.hpp) knows nothing of it; the executables that simulate compose the two.
 #pragma once
 
 #include "control/flow.hpp"
 #include "control/types.hpp"
-#include "firmware/config.hpp"
+#include "firmware/config/config.hpp"
 #include "sim_hal/scripted_joystick.hpp"
 #include "sim_hal/sim_coil_drivers.hpp"
 #include "sim_hal/sim_position_sensor.hpp"

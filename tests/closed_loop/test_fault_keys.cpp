@@ -1,7 +1,7 @@
 // The fault injections of the closed-loop tests come from [sim.faults] in a scenario file: each key is read
 // into the simulated HAL's configuration and range-checked like its neighbours.
 #include "firmware/sim/scenario.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 #include "tests/support/config_error.hpp"
 
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 // refused at load, and with the override the simulation oscillates.
 #include "closed_loop/sim_fixture.hpp"
 
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Bad configuration: every error names the file, the key, the value and the allowed range; the
 // executable exits non-zero and runs nothing (no log is written).
 #include "firmware/sim/scenario.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 #include "tests/support/config_error.hpp"
 
 #include <gtest/gtest.h>

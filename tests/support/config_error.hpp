@@ -2,7 +2,7 @@
 #pragma once
 
 #include "firmware/sim/scenario.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 
 #include <string>
 

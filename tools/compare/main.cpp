@@ -10,7 +10,7 @@
 // are met (they are benchmarks, reported), 2 on a usage or configuration error.
 #include "tools/compare/matrix.hpp"
 #include "tools/compare/report.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 
 #include <chrono>
 #include <cstdio>

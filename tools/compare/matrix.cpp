@@ -78,7 +78,7 @@ firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, V
   c.sim.flow.mean_mps = cell.flow_mean_mps;
 
   // The EKF told what the tracker delivers, as a bench configures it; the history then covers the
-  // latency plus two frame periods (as firmware/config.cpp derives it).
+  // latency plus two frame periods (as firmware/config/config.cpp derives it).
   auto& k = c.kalman;
   k.measurement_rate_hz = cell.tracker_rate_hz;
   k.measurement_sigma_m = cell.noise_sigma_m;
@@ -89,7 +89,7 @@ firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, V
   // reset with the first frame's capture time, so a window shorter than latency + one period would
   // declare a healthy late tracker starved right after acquisition.
   k.starvation_periods = 3.0 + cell.latency_s * cell.tracker_rate_hz;
-  // The supervisor's stale-position check follows the tracker too (firmware/supervisor_config.cpp's rule).
+  // The supervisor's stale-position check follows the tracker too (firmware/config/supervisor_config.cpp's rule).
   c.supervisor.position_timeout_s = std::max(3.0 / cell.tracker_rate_hz, 0.05);
 
   // Two settings of the filter's health checks, the same for every Kalman variant, found by running the

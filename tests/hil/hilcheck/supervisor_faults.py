@@ -14,7 +14,7 @@ from .run import (BENCH_TICK_S, SYNC_ID, TRACKING, Run, explain_fault, first_all
                   setpoint_counts, summary_value, unexpected_fault)
 
 NMT_PRE_OPERATIONAL = 0x7F   # heartbeat state byte (docs/can-protocol.md)
-# [supervisor] defaults (firmware/supervisor_config.hpp) where the scenario leaves them out.
+# [supervisor] defaults (firmware/config/supervisor_config.hpp) where the scenario leaves them out.
 E2E_FAULT_COUNT_DEFAULT = 10
 E2E_WINDOW_S_DEFAULT = 1.0
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "drivers/can/can_link_config.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 
 #include <cstdint>
 #include <optional>

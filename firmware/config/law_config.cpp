@@ -1,6 +1,7 @@
-#include "firmware/law_config.hpp"
+#include "firmware/config/law_config.hpp"
 
-#include "firmware/config.hpp"
+#include "firmware/config/config.hpp"
+#include "firmware/config/settings.hpp"
 
 namespace ema::firmware {
 
@@ -9,7 +10,7 @@ void read_control_law(std::optional<Section> s, ControllerConfig& c) {
   const std::optional<control::PidGains> pid = control::derive_pid_gains(c.plant, c.gains);
   if (pid) c.law.pid = *pid;
   if (!s) return;
-  const std::string law = s->choice_or("law", "glc", {"glc", "pid"});
+  const std::string law = s->choice(settings::control_section::law);
   if (law == "pid") {
     if (!pid)
       s->fail("law", "= \"pid\": no PID gains for the same bandwidth as the GLC: the plant needs drag (a1 < 0) "

@@ -1,6 +1,7 @@
-#include "firmware/joystick_setup.hpp"
+#include "firmware/config/joystick_setup.hpp"
 
-#include "firmware/config.hpp"
+#include "firmware/config/config.hpp"
+#include "firmware/config/settings.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -9,18 +10,23 @@
 namespace ema::firmware {
 namespace {
 
+namespace joystick = settings::joystick;
+namespace joystick_axes = settings::joystick_axes;
+static_assert(settings::kEvdevKeyMax == KEY_MAX && settings::kEvdevAbsMax == ABS_MAX,
+              "the settings table's evdev code ranges are <linux/input.h>'s");
+
 // Default evdev codes of the controlled axes x, y, z: ABS_X, ABS_Y, ABS_Z.
 constexpr std::array<int, 3> kDefaultAxisCodes{ABS_X, ABS_Y, ABS_Z};
 
 void read_axis(Section a, drivers::input::AxisConfig& out) {
-  out.code = a.integer_or("code", out.code, 0, ABS_MAX);
-  if (a.has("min") || a.has("max")) {
-    out.min = a.integer("min", INT32_MIN, INT32_MAX);
-    out.max = a.integer("max", INT32_MIN, INT32_MAX);
+  out.code = a.integer_or(joystick_axes::code, out.code);
+  if (a.has(joystick_axes::min) || a.has(joystick_axes::max)) {
+    out.min = a.integer(joystick_axes::min);
+    out.max = a.integer(joystick_axes::max);
   }
-  if (a.has("center")) out.center = a.integer("center", INT32_MIN, INT32_MAX);
-  out.dead_zone = a.number_or("dead_zone", out.dead_zone, Range::closed(0.0, 0.9));
-  out.invert = a.boolean_or("invert", out.invert);
+  if (a.has(joystick_axes::center)) out.center = a.integer(joystick_axes::center);
+  out.dead_zone = a.number(joystick_axes::dead_zone);
+  out.invert = a.boolean(joystick_axes::invert);
   a.finish();
 }
 
@@ -31,7 +37,7 @@ void read_joystick(std::optional<Section> s, ControllerConfig& c) {
   j = JoystickSetup{};
   if (!s) return;
   j.present = true;
-  const std::string source = s->choice_or("source", "evdev", {"evdev", "scripted"});
+  const std::string source = s->choice(joystick::source);
   j.source = source == "evdev" ? JoystickSource::kEvdev : JoystickSource::kScripted;
   j.source_where = s->file_of("source");
   if (j.source == JoystickSource::kScripted) {
@@ -43,7 +49,7 @@ void read_joystick(std::optional<Section> s, ControllerConfig& c) {
     s->fail("source", "= \"evdev\": the simulated HAL runs in virtual time and takes its operator from "
                       "[sim.joystick]; an evdev joystick needs hal.kind = \"can\"");
   drivers::input::JoystickConfig& e = j.evdev;
-  e.device = s->string_or("device", e.device);
+  e.device = s->text(joystick::device);
   // One [[joystick.axes]] entry per controlled axis, in order x, y, z; by default ABS_X, ABS_Y, ABS_Z with
   // the device's own calibration.
   for (std::size_t k = 0; k < e.axes.size(); ++k) {
@@ -56,13 +62,13 @@ void read_joystick(std::optional<Section> s, ControllerConfig& c) {
     axes = s->tables("axes", n, n);
     for (std::size_t k = 0; k < axes.size(); ++k) read_axis(axes[k], e.axes[k]);
   }
-  e.deadman_code = s->integer_or("deadman_code", e.deadman_code, 0, KEY_MAX);
-  e.reset_code = s->integer_or("reset_code", e.reset_code, -1, KEY_MAX);
-  e.use_device_calibration = s->boolean_or("use_device_calibration", e.use_device_calibration);
-  const double silence_s = s->number_or("silence_timeout_s", 0.0, Range::closed(0.0, 10.0));
+  e.deadman_code = s->integer(joystick::deadman_code);
+  e.reset_code = s->integer(joystick::reset_code);
+  e.use_device_calibration = s->boolean(joystick::use_device_calibration);
+  const double silence_s = s->number(joystick::silence_timeout_s);
   e.silence_timeout_ns = static_cast<std::int64_t>(silence_s * 1e9);
   // 0 = off (a loss is latched until a restart), else at least 10 ms: each attempt opens a file.
-  const double reopen_s = s->number_or("reopen_period_s", 0.5, Range::closed(0.0, 60.0));
+  const double reopen_s = s->number(joystick::reopen_period_s);
   if (reopen_s != 0.0 && reopen_s < 0.01) {
     char value[32];
     std::snprintf(value, sizeof value, "%g", reopen_s);

@@ -1,6 +1,6 @@
 // [can] parsing: the shipped HIL scenario loads, and bad values are refused naming file, key and value.
 #include "firmware/sim/scenario.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 #include "tests/support/config_error.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // The [runtime] section: how the real-time thread runs on the board (firmware/rt/).
 #pragma once
 
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 
 #include <optional>
 

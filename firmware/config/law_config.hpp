@@ -3,7 +3,7 @@
 
 #include "control/control_stack.hpp"
 #include "control/pid_baseline.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 
 #include <optional>
 

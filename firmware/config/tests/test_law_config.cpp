@@ -1,6 +1,6 @@
 // [control] law = "glc" | "pid": the selection reaches the loop, and anything else is refused by name.
 #include "firmware/sim/scenario.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 
 #include <gtest/gtest.h>
 

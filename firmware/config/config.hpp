@@ -1,7 +1,7 @@
 // The configuration of one bench or one scenario (a scenario is a configuration plus scripted inputs).
 //
 // Loaded from TOML and validated completely before anything is energized; every error names the file,
-// the key, the value and the allowed range (firmware/config_reader.hpp).
+// the key, the value and the allowed range (firmware/config/config_reader.hpp).
 #pragma once
 
 #include "control/flow.hpp"
@@ -11,13 +11,13 @@
 #include "control/reference_shaper.hpp"
 #include "control/tuning.hpp"
 #include "control/types.hpp"
-#include "firmware/can_config.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/can_config.hpp"
+#include "firmware/config/config_reader.hpp"
 #include "firmware/controller_loop.hpp"
-#include "firmware/joystick_setup.hpp"
-#include "firmware/law_config.hpp"
-#include "firmware/runtime_config.hpp"
-#include "firmware/supervisor_config.hpp"
+#include "firmware/config/joystick_setup.hpp"
+#include "firmware/config/law_config.hpp"
+#include "firmware/config/runtime_config.hpp"
+#include "firmware/config/supervisor_config.hpp"
 #include <functional>
 #include <optional>
 #include <string>
@@ -54,11 +54,12 @@ struct ControllerConfig {
   ReferenceMode reference_mode = ReferenceMode::kJoystick;
   std::vector<Waypoint> waypoints;
   HalKind hal = HalKind::kSim;
-  LawConfig law;          ///< [control]   (firmware/law_config.cpp)
-  CanConfig can;          ///< [can]       (firmware/can_config.cpp)
-  SupervisorConfig supervisor;  ///< [supervisor] (firmware/supervisor_config.cpp)
-  RuntimeConfig runtime;        ///< [runtime]    (firmware/runtime_config.cpp)
-  JoystickSetup joystick;       ///< [joystick]   (firmware/joystick_setup.cpp)
+  LawConfig law;          ///< [control]   (firmware/config/law_config.cpp)
+  CanConfig can;          ///< [can]       (firmware/config/can_config.cpp)
+  SupervisorConfig supervisor;  ///< [supervisor] (firmware/config/supervisor_config.cpp)
+  RuntimeConfig runtime;        ///< [runtime]    (firmware/config/runtime_config.cpp)
+  JoystickSetup joystick;       ///< [joystick]   (firmware/config/joystick_setup.cpp)
+  std::vector<SettingValue> values;  ///< every setting as read, given or defaulted, in reading order
 
   double period_s() const { return 1.0 / rate_hz; }
 };

@@ -10,7 +10,7 @@
 #pragma once
 
 #include "drivers/input/joystick_config.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 
 #include <optional>
 #include <string>

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "control/types.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
 
 #include <optional>
 

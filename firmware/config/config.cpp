@@ -1,15 +1,18 @@
-#include "firmware/config.hpp"
+#include "firmware/config/config.hpp"
 
 #include "control/allocation.hpp"
 #include "control/authority.hpp"
 #include "control/gradient_cap.hpp"
-#include "firmware/config_reader.hpp"
+#include "firmware/config/config_reader.hpp"
+#include "firmware/config/settings.hpp"
 
 #include <cmath>
 #include <sstream>
 
 namespace ema::firmware {
 namespace {
+
+namespace st = settings;
 
 std::string num(double v) {
   std::ostringstream os;
@@ -19,23 +22,23 @@ std::string num(double v) {
 
 void read_plant(Section s, ControllerConfig& c) {
   auto& p = c.physical;
-  p.radius_m = s.number("radius_m", Range{1e-7, 1e-2, false, false});
-  p.fluid_density_kg_m3 = s.number("fluid_density_kg_m3", Range{100.0, 1e5, false, false});
-  p.viscosity_pa_s = s.number("viscosity_pa_s", Range{1e-5, 10.0, false, false});
-  p.robot_density_kg_m3 = s.number("robot_density_kg_m3", Range{100.0, 1e5, false, false});
-  p.magnetization_a_m = s.number("magnetization_a_m", Range{1.0, 1e8, false, false});
+  p.radius_m = s.number(st::plant::radius_m);
+  p.fluid_density_kg_m3 = s.number(st::plant::fluid_density_kg_m3);
+  p.viscosity_pa_s = s.number(st::plant::viscosity_pa_s);
+  p.robot_density_kg_m3 = s.number(st::plant::robot_density_kg_m3);
+  p.magnetization_a_m = s.number(st::plant::magnetization_a_m);
   s.finish();
   c.plant = control::coefficients(p);
 }
 
 void read_tuning(Section s, ControllerConfig& c, const ConfigOverrides& o) {
-  c.tuning.g1_s = s.number("g1_s", Range{0.0, 10.0, true, false});
-  c.tuning.g2_s = s.number("g2_s", Range{0.0, 10.0, true, false});
-  c.tuning.tau_s = s.number("tau_s", Range{0.0, 100.0, true, false});
-  const std::string rule = s.choice_or("integral_rule", "imc", {"imc", "paper"});
+  c.tuning.g1_s = s.number(st::tuning::g1_s);
+  c.tuning.g2_s = s.number(st::tuning::g2_s);
+  c.tuning.tau_s = s.number(st::tuning::tau_s);
+  const std::string rule = s.choice(st::tuning::integral_rule);
   c.tuning.rule = rule == "imc" ? control::IntegralRule::kImc : control::IntegralRule::kPaperLiteral;
-  c.anti_windup = s.boolean_or("anti_windup", true);
-  const bool allow_unstable = s.boolean_or("allow_unstable", false) || o.allow_unstable;
+  c.anti_windup = s.boolean(st::tuning::anti_windup);
+  const bool allow_unstable = s.boolean(st::tuning::allow_unstable) || o.allow_unstable;
   c.gains = control::derive_gains(c.tuning);
   c.stability = control::check_stability(c.gains);
   if (!c.stability.stable && !allow_unstable)
@@ -47,54 +50,54 @@ void read_tuning(Section s, ControllerConfig& c, const ConfigOverrides& o) {
 }
 
 void read_limits(Section s, ControllerConfig& c) {
-  c.cap_tpm = s.number("gradient_cap_tpm", Range{0.0, control::kMaxGradientTPerM, true, false});
+  c.cap_tpm = s.number(st::limits::gradient_cap_tpm);
   c.max_relative_speed_mps = control::max_relative_speed_mps(c.plant, c.cap_tpm);
-  c.shaper.max_speed_mps = s.number("max_speed_mps", Range{0.0, c.max_relative_speed_mps, true, false});
+  c.shaper.max_speed_mps = s.number(st::limits::max_speed_mps, Range::above(0.0, c.max_relative_speed_mps));
   // The reference may not ask for more acceleration than the cap gives with no drag at all (a5 * cap).
-  c.shaper.max_accel_mps2 = s.number("max_accel_mps2", Range{0.0, c.plant.a5 * c.cap_tpm, true, false});
+  c.shaper.max_accel_mps2 = s.number(st::limits::max_accel_mps2, Range::above(0.0, c.plant.a5 * c.cap_tpm));
   s.finish();
 }
 
 void read_coils(Section s, ControllerConfig& c) {
-  const auto rows = s.rows("actuation_tpm_per_a", static_cast<std::size_t>(c.axes), static_cast<std::size_t>(c.axes));
-  const std::size_t coils = rows[0].size();
-  if (coils < 1 || coils > static_cast<std::size_t>(control::kMaxCoils))
-    s.fail("actuation_tpm_per_a", "has " + std::to_string(coils) + " columns (coils), allowed 1.." +
+  const auto rows = s.rows(st::coils::actuation_tpm_per_a, static_cast<std::size_t>(c.axes), static_cast<std::size_t>(c.axes));
+  const std::size_t n = rows[0].size();  // coils
+  if (n < 1 || n > static_cast<std::size_t>(control::kMaxCoils))
+    s.fail("actuation_tpm_per_a", "has " + std::to_string(n) + " columns (coils), allowed 1.." +
                                       std::to_string(control::kMaxCoils));
-  c.actuation = control::ActuationMatrix::Zero(c.axes, static_cast<int>(coils));
+  c.actuation = control::ActuationMatrix::Zero(c.axes, static_cast<int>(n));
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (rows[i].size() != coils)
+    if (rows[i].size() != n)
       s.fail("actuation_tpm_per_a", "row " + std::to_string(i) + " has " + std::to_string(rows[i].size()) +
-                                        " entries, row 0 has " + std::to_string(coils) + "; rows must match");
-    for (std::size_t j = 0; j < coils; ++j) c.actuation(static_cast<int>(i), static_cast<int>(j)) = rows[i][j];
+                                        " entries, row 0 has " + std::to_string(n) + "; rows must match");
+    for (std::size_t j = 0; j < n; ++j) c.actuation(static_cast<int>(i), static_cast<int>(j)) = rows[i][j];
   }
-  const auto limits = s.numbers("current_limit_a", Range{0.0, 100.0, true, false}, coils, coils);
-  c.current_limit_a = control::CoilVector::Zero(static_cast<int>(coils));
-  for (std::size_t j = 0; j < coils; ++j) c.current_limit_a[static_cast<int>(j)] = limits[j];
-  c.max_condition = s.number_or("max_condition", 1e3, Range{1.0, 1e6, false, false});
+  const auto limit_a = s.numbers(st::coils::current_limit_a, n, n);
+  c.current_limit_a = control::CoilVector::Zero(static_cast<int>(n));
+  for (std::size_t j = 0; j < n; ++j) c.current_limit_a[static_cast<int>(j)] = limit_a[j];
+  c.max_condition = s.number(st::coils::max_condition);
   if (auto err = control::Allocator::validate(c.actuation, c.current_limit_a, c.max_condition))
     s.fail("actuation_tpm_per_a", ": " + *err);
   s.finish();
 }
 
 void read_estimator(Section s, ControllerConfig& c) {
-  const std::string kind = s.choice("kind", {"kalman", "observer", "truth"});
+  const std::string kind = s.choice(st::estimator::kind);
   c.estimator = kind == "kalman" ? EstimatorKind::kKalman
                 : kind == "truth" ? EstimatorKind::kTruth
                                   : EstimatorKind::kObserver;
-  const std::string flow = s.choice_or("flow", "estimate", {"estimate", "zero", "known"});
+  const std::string flow = s.choice(st::estimator::flow);
   c.flow_knowledge = flow == "estimate" ? FlowKnowledge::kEstimate
                      : flow == "zero"   ? FlowKnowledge::kZero
                                         : FlowKnowledge::kKnown;
   if (c.flow_knowledge == FlowKnowledge::kKnown && c.estimator != EstimatorKind::kTruth)
     s.fail("flow", "= \"known\": only the simulation's truth estimator can know the flow (estimator.kind = \"truth\")");
-  const double starvation_s = s.number_or("starvation_s", 0.05, Range{0.0, 10.0, true, false});
+  const double starvation_s = s.number(st::estimator::starvation_s);
 
   // The simple observer (estimator.kind = "observer").
   c.observer.plant = c.plant;
   c.observer.axes = c.axes;
-  c.observer.position_gain = s.number_or("position_gain", 0.5, Range{0.0, 1.0, true, false});
-  c.observer.velocity_gain = s.number_or("velocity_gain", 0.1, Range{0.0, 2.0, true, true});
+  c.observer.position_gain = s.number(st::estimator::position_gain);
+  c.observer.velocity_gain = s.number(st::estimator::velocity_gain);
   c.observer.starvation_s = starvation_s;
   c.observer.estimate_flow = c.flow_knowledge == FlowKnowledge::kEstimate;
 
@@ -103,12 +106,12 @@ void read_estimator(Section s, ControllerConfig& c) {
   k.axes = c.axes;
   k.plant = c.plant;
   k.loop_rate_hz = c.rate_hz;
-  k.measurement_rate_hz = s.number_or("measurement_rate_hz", 100.0, Range{20.0, 200.0, false, false});
-  k.measurement_sigma_m = s.number_or("measurement_sigma_m", 10e-6, Range{1e-7, 1e-3, false, false});
-  k.max_latency_s = s.number_or("max_latency_s", 0.030, Range{0.0, 0.1, false, false});
-  k.heart_rate_hz = s.number_or("heart_rate_hz", 1.0, Range{0.3, 4.0, false, false});
-  k.flow_axis = s.integer_or("flow_axis", -1, -1, c.axes - 1);
-  const std::string model = s.choice_or("flow_model", "periodic", {"periodic", "random_walk"});
+  k.measurement_rate_hz = s.number(st::estimator::measurement_rate_hz);
+  k.measurement_sigma_m = s.number(st::estimator::measurement_sigma_m);
+  k.max_latency_s = s.number(st::estimator::max_latency_s);
+  k.heart_rate_hz = s.number(st::estimator::heart_rate_hz);
+  k.flow_axis = s.integer(st::estimator::flow_axis, -1, c.axes - 1);
+  const std::string model = s.choice(st::estimator::flow_model);
   k.flow_model = c.flow_knowledge == FlowKnowledge::kZero ? control::estimation::FlowModel::kZero
                  : model == "periodic"                   ? control::estimation::FlowModel::kPeriodic
                                                          : control::estimation::FlowModel::kRandomWalk;
@@ -117,11 +120,11 @@ void read_estimator(Section s, ControllerConfig& c) {
                                 static_cast<int>(std::ceil((k.max_latency_s + 2.0 / k.measurement_rate_hz) * c.rate_hz)) + 4);
   k.starvation_periods = starvation_s * k.measurement_rate_hz;
   // Process noise of the filter (one-sided PSDs) and its gates, for benches whose plant departs from the model.
-  k.accel_noise_psd = s.number_or("accel_noise_psd", k.accel_noise_psd, Range{1e-14, 1.0, false, false});
-  k.flow_mean_noise_psd = s.number_or("flow_mean_noise_psd", k.flow_mean_noise_psd, Range{1e-16, 1.0, false, false});
-  k.flow_pulse_noise_psd = s.number_or("flow_pulse_noise_psd", k.flow_pulse_noise_psd, Range{1e-16, 1.0, false, false});
-  k.gate_nis = s.number_or("gate_nis", k.gate_nis, Range{0.0, 1e3, false, false});
-  k.max_position_sigma_m = s.number_or("max_position_sigma_m", k.max_position_sigma_m, Range{1e-6, 1.0, false, false});
+  k.accel_noise_psd = s.number(st::estimator::accel_noise_psd);
+  k.flow_mean_noise_psd = s.number(st::estimator::flow_mean_noise_psd);
+  k.flow_pulse_noise_psd = s.number(st::estimator::flow_pulse_noise_psd);
+  k.gate_nis = s.number(st::estimator::gate_nis);
+  k.max_position_sigma_m = s.number(st::estimator::max_position_sigma_m);
   if (c.estimator == EstimatorKind::kKalman) {
     if (auto err = k.validate()) s.fail("kind", "= \"kalman\": " + err->message());
   }
@@ -129,10 +132,10 @@ void read_estimator(Section s, ControllerConfig& c) {
 }
 
 void read_reference(Section s, ControllerConfig& c) {
-  const std::string mode = s.choice("mode", {"joystick", "waypoints"});
+  const std::string mode = s.choice(st::reference::mode);
   c.reference_mode = mode == "joystick" ? ReferenceMode::kJoystick : ReferenceMode::kWaypoints;
   if (c.reference_mode == ReferenceMode::kWaypoints) {
-    const auto rows = s.rows("waypoints", 1, kMaxWaypoints);
+    const auto rows = s.rows(st::reference::waypoints, 1, kMaxWaypoints);
     double last_t = -1.0;
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const auto& r = rows[i];
@@ -156,23 +159,24 @@ void read_reference(Section s, ControllerConfig& c) {
 ControllerConfig load_config(const std::string& path, const ConfigOverrides& overrides,
                              const std::vector<SectionReader>& extra) {
   const toml::table root_table = load_toml_with_includes(path);
-  Section root(root_table, "", path);
+  auto values = std::make_shared<std::vector<SettingValue>>();
+  Section root(root_table, path, values);
   ControllerConfig c;
   c.file = path;
 
   if (auto sc = root.optional_table("scenario")) {
-    c.name = sc->string_or("name", "");
-    c.description = sc->string_or("description", "");
+    c.name = sc->text(st::scenario::name);
+    c.description = sc->text(st::scenario::description);
     sc->finish();
   }
   {
     Section s = root.table("loop");
-    c.rate_hz = s.number("rate_hz", Range{10.0, 20000.0, false, false});
+    c.rate_hz = s.number(st::loop::rate_hz);
     s.finish();
   }
   {
     Section s = root.table("axes");
-    c.axes = s.integer("count", 1, control::kMaxAxes);
+    c.axes = s.integer(st::axes::count);
     s.finish();
   }
   read_plant(root.table("plant"), c);
@@ -183,7 +187,7 @@ ControllerConfig load_config(const std::string& path, const ConfigOverrides& ove
   read_reference(root.table("reference"), c);
   {
     Section s = root.table("hal");
-    c.hal = s.choice("kind", {"sim", "can"}) == "sim" ? HalKind::kSim : HalKind::kCan;
+    c.hal = s.choice(st::hal_section::kind) == "sim" ? HalKind::kSim : HalKind::kCan;
     s.finish();
   }
   if (c.estimator == EstimatorKind::kTruth && c.hal != HalKind::kSim)
@@ -200,6 +204,7 @@ ControllerConfig load_config(const std::string& path, const ConfigOverrides& ove
                           "operator's device, or \"scripted\" to play [sim.joystick] on a test bench)");
   for (const SectionReader& r : extra) r.read(root.optional_table(r.name), c);
   root.finish();
+  c.values = *values;
   return c;
 }
 

@@ -1,0 +1,102 @@
+// Strict reading of TOML configuration: every key is typed, range-checked and accounted for.
+//
+// Errors name the file, the key, the value and what is allowed. Unknown keys are errors, so a misspelt
+// key cannot silently fall back to a default. Every value is read through its Setting (its kind, range and
+// default come from the settings table) and recorded, so --check-config can print what was read.
+// Start-up only: allocates freely.
+#pragma once
+
+#include "firmware/config/setting.hpp"
+
+#include <toml++/toml.h>
+
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ema::firmware {
+
+/// A configuration problem; what() names file, key, value and the allowed range.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One value as it was read: given in the file, or the default.
+struct SettingValue {
+  const Setting* setting = nullptr;
+  std::string path;   ///< dotted, with the table's index for [[tables]]: "joystick.axes[0].code"
+  std::string value;  ///< as TOML would write it
+  bool defaulted = false;
+};
+
+/// Loads a TOML file. A top-level key `include = "other.toml"` (relative to the file) names a base file
+/// whose tables the including file overrides key by key.
+toml::table load_toml_with_includes(const std::string& path);
+
+/// One table of the configuration, with its dotted path.
+class Section {
+ public:
+  /// The root of a file; what is read from it and from its sub-tables is recorded into values.
+  Section(const toml::table& table, std::string file, std::shared_ptr<std::vector<SettingValue>> values);
+
+  bool has(const Setting& s) const { return has(s.key); }
+  bool has(const std::string& key) const;
+
+  /// A number in the table's range; the table's default when absent (ConfigError when it is required).
+  double number(const Setting& s) { return number(s, s.range); }
+  /// A number in r: the table's range narrowed by other settings (the setting's range_note says how).
+  double number(const Setting& s, const Range& r);
+  /// A number whose default derives from other settings (the setting's default_note says how).
+  double number_or(const Setting& s, double fallback);
+  /// A whole number in the table's range (or in [lo, hi] where other settings bound it).
+  int integer(const Setting& s) { return integer(s, static_cast<int>(s.range.lo), static_cast<int>(s.range.hi)); }
+  int integer(const Setting& s, int lo, int hi);
+  int integer_or(const Setting& s, int fallback);
+  bool boolean(const Setting& s);
+  /// A string; a default given as a quoted word in default_note when absent.
+  std::string text(const Setting& s);
+  /// One of the words of s.choices.
+  std::string choice(const Setting& s);
+  /// An array of min_len..max_len numbers, each in the table's range; absent, max_len copies of the
+  /// table's default where it has one.
+  std::vector<double> numbers(const Setting& s, std::size_t min_len, std::size_t max_len);
+  /// An array of min_rows..max_rows arrays of finite numbers (a matrix or a script).
+  std::vector<std::vector<double>> rows(const Setting& s, std::size_t min_rows, std::size_t max_rows);
+
+  Section table(const std::string& key);
+  std::optional<Section> optional_table(const std::string& key);
+  /// An array of tables ([[key]] in TOML) of min_len..max_len entries; entry i is named key[i].
+  std::vector<Section> tables(const std::string& key, std::size_t min_len, std::size_t max_len);
+
+  /// Fails on any key of this table that was not read. Call once the section is fully read.
+  void finish() const;
+
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string file_of(const std::string& key) const;
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  [[noreturn]] void fail(const Setting& s, const std::string& what) const { fail(s.key, what); }
+
+ private:
+  Section(const toml::table& table, std::string path, std::string file,
+          std::shared_ptr<std::vector<SettingValue>> values);
+  const toml::node* get(const std::string& key);
+  const toml::node& require(const Setting& s);
+  /// Absent and not required: records the default and returns true.
+  bool defaulted(const Setting& s, const std::string& value_text);
+  void record(const Setting& s, const std::string& value_text, bool is_default);
+
+  const toml::table* table_;
+  std::string path_;
+  std::string file_;
+  std::set<std::string> used_;
+  std::shared_ptr<std::vector<SettingValue>> values_;
+};
+
+/// Shortest text that reads back as the same double (0.05, not 0.050000000000000003).
+std::string number_text(double v);
+
+}  // namespace ema::firmware

@@ -1,0 +1,37 @@
+#include "firmware/config/supervisor_config.hpp"
+
+#include "firmware/config/config.hpp"
+#include "firmware/config/settings.hpp"
+
+#include <algorithm>
+
+namespace ema::firmware {
+
+namespace supervisor = settings::supervisor;
+
+void read_supervisor(std::optional<Section> s, ControllerConfig& c) {
+  SupervisorConfig& v = c.supervisor;
+  v = SupervisorConfig{};
+  // Default stale limit: three tracker periods, but never below 50 ms (docs/physics.md, Sensing).
+  v.position_timeout_s = std::max(3.0 / c.kalman.measurement_rate_hz, 0.05);
+  if (!s) return;
+  v.position_timeout_s = s->number_or(supervisor::position_timeout_s, v.position_timeout_s);
+  if (s->has(supervisor::workspace_min_m) || s->has(supervisor::workspace_max_m)) {
+    const auto n = static_cast<std::size_t>(c.axes);
+    const auto lo = s->numbers(supervisor::workspace_min_m, n, n);
+    const auto hi = s->numbers(supervisor::workspace_max_m, n, n);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!(lo[k] < hi[k]))
+        s->fail("workspace_max_m", "[" + std::to_string(k) + "] must exceed workspace_min_m[" + std::to_string(k) + "]");
+      v.workspace_min_m[static_cast<int>(k)] = lo[k];
+      v.workspace_max_m[static_cast<int>(k)] = hi[k];
+    }
+  }
+  v.joystick_timeout_s = s->number(supervisor::joystick_timeout_s);
+  v.e2e_fault_count = s->integer(supervisor::e2e_fault_count);
+  v.e2e_window_s = s->number(supervisor::e2e_window_s);
+  v.overrun_fault_count = s->integer(supervisor::overrun_fault_count);
+  s->finish();
+}
+
+}  // namespace ema::firmware
