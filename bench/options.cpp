@@ -1,5 +1,8 @@
 #include "bench/options.hpp"
 
+#include "bench/bench_settings.hpp"
+#include "firmware/config/settings_text.hpp"
+
 #include <cmath>
 #include <cstdlib>
 
@@ -16,6 +19,7 @@ void print_usage(std::FILE* out) {
       "  --truth FILE.csv       log the truth every tick: t_mono_ns, t_s, y, v, flow per axis, coil currents\n"
       "  --seed N               seed of the frame faults (the sensor noise uses [sim.sensor] seed)\n"
       "  --quiet                print only the counters at exit\n"
+      "  --settings-table       print the [bench] settings table as Markdown and exit\n"
       "fault injection (shares are 0..1 of the end-to-end protected frames):\n"
       "  --rx-drop|--rx-repeat|--rx-corrupt|--rx-delay SHARE   setpoint frames as the nodes receive them\n"
       "  --tx-drop|--tx-repeat|--tx-corrupt|--tx-delay SHARE   heartbeat/status/EMCY frames the nodes send\n"
@@ -142,7 +146,11 @@ Options parse_options(int argc, char** argv) {
       parse_pair(a, value(), "T:DX (T seconds >= 0, DX metres, non-zero, -10 <= DX <= 10)", kTime, o.offset_at_s,
                  kShift, o.offset_m);
     else if (a == "--position-nan") o.nan_at_s = parse_time(a, value());
-    else if (a == "--help" || a == "-h") {
+    else if (a == "--settings-table") {
+      // The [bench] settings as Markdown (the README's key table).
+      std::fputs(firmware::settings_markdown(settings::kBenchSettings).c_str(), stdout);
+      std::exit(0);
+    } else if (a == "--help" || a == "-h") {
       print_usage(stdout);
       std::exit(0);
     } else usage_error("unknown argument '" + a + "'");

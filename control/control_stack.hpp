@@ -23,7 +23,7 @@ struct ControlStackConfig {
   PidGains pid;  ///< used when law == kPid (derive_pid_gains())
   int axes = 1;
   bool anti_windup = true;
-  double cap_tpm = kMaxGradientTPerM;  ///< [T/m] at most kMaxGradientTPerM
+  double gradient_cap_tpm = kGradientCapLimitTpm;  ///< [T/m] at most kGradientCapLimitTpm
   double dt_s = 1e-3;                  ///< [s] loop period
   ActuationMatrix actuation = ActuationMatrix::Zero(1, 1);  ///< [T/m/A] axes x coils
   CoilVector current_limit_a = CoilVector::Ones(1);          ///< [A] per coil
@@ -47,7 +47,7 @@ class ControlStack {
       : cfg_(cfg),
         glc_(cfg.plant, cfg.gains, cfg.axes, cfg.anti_windup),
         pid_(cfg.pid, cfg.axes, cfg.anti_windup),
-        cap_(cfg.cap_tpm),
+        cap_(cfg.gradient_cap_tpm),
         alloc_(cfg.actuation, cfg.current_limit_a) {}
 
   void reset() {

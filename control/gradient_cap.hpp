@@ -8,7 +8,7 @@
 namespace ema::control {
 
 /// [T/m] The hard cap of the product. Configuration may lower it, never raise it.
-inline constexpr double kMaxGradientTPerM = 1e-2;
+inline constexpr double kGradientCapLimitTpm = 1e-2;
 
 /// What the cap did to one request.
 struct CapResult {
@@ -23,7 +23,7 @@ struct CapResult {
 /// Limits the magnitude of the gradient vector and keeps its direction.
 class GradientCap {
  public:
-  /// cap_tpm must lie in (0, kMaxGradientTPerM]; the configuration loader refuses anything else.
+  /// cap_tpm must lie in (0, kGradientCapLimitTpm]; the configuration loader refuses anything else.
   explicit GradientCap(double cap_tpm) : cap_tpm_(cap_tpm) {}
 
   double cap_tpm() const { return cap_tpm_; }

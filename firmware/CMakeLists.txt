@@ -9,6 +9,7 @@ add_library(ema_firmware STATIC
   config/joystick_setup.cpp
   config/law_config.cpp
   config/runtime_config.cpp
+  config/settings_text.cpp
   config/supervisor_config.cpp
   controller_loop.cpp
   csv_log.cpp

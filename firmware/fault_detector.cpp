@@ -40,7 +40,7 @@ std::uint32_t FaultDetector::e2e_fault(std::uint64_t rejected_total) {
   // counted), a burst over the threshold is a fault.
   const double fresh = static_cast<double>(rejected_total - std::min(rejected_total, last_e2e_rejected_));
   last_e2e_rejected_ = rejected_total;
-  const double leak = cfg_.e2e_fault_count * control::to_seconds(cfg_.period_ns) / cfg_.e2e_window_s;
+  const double leak = cfg_.e2e_fault_count * static_cast<double>(cfg_.period_ns) / static_cast<double>(cfg_.e2e_window_ns);
   e2e_bucket_ = std::max(0.0, e2e_bucket_ - leak) + fresh;
   return e2e_bucket_ > cfg_.e2e_fault_count ? kFaultE2e : 0u;
 }

@@ -20,8 +20,8 @@ struct FaultDetectorConfig {
   std::int64_t position_timeout_ns = 50'000'000;   ///< [ns] no new measurement for this long: stale
   control::AxisVector workspace_min_m = control::AxisVector::Constant(-0.05);
   control::AxisVector workspace_max_m = control::AxisVector::Constant(0.05);
-  double e2e_fault_count = 10.0;                   ///< rejections within e2e_window_s that make a fault
-  double e2e_window_s = 1.0;                       ///< [s]
+  double e2e_fault_count = 10.0;                   ///< rejections within e2e_window_ns that make a fault
+  std::int64_t e2e_window_ns = 1'000'000'000;       ///< [ns] window of the E2E leaky bucket
 };
 
 /// What else the loop saw this cycle besides the drivers.

@@ -4,9 +4,12 @@
 #include "drivers/can/bus_load.hpp"
 #include "firmware/can/can_session.hpp"
 #include "firmware/config/config_reader.hpp"
+#include "firmware/config/settings.hpp"
+#include "firmware/config/settings_text.hpp"
 #include "firmware/csv_log.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "firmware/sim/sim_session.hpp"
+#include "firmware/sim/sim_settings.hpp"
 #include "sim_hal/scripted_joystick.hpp"
 
 #include <cstdio>
@@ -26,10 +29,13 @@ void usage(std::FILE* out) {
   std::fputs(
       "usage: ema-controller --scenario FILE [--log FILE.csv] [--allow-unstable] [--quiet]\n"
       "       ema-controller --check-config FILE [--allow-unstable]\n"
+      "       ema-controller --settings-table board|sim\n"
       "\n"
       "  --scenario FILE     run the configuration/scenario FILE (TOML) on the HAL it names\n"
       "  --log FILE.csv      write one CSV row per cycle (columns: README.md, section Run log)\n"
-      "  --check-config FILE validate FILE completely and print the derived values; energizes nothing\n"
+      "  --check-config FILE validate FILE completely, print the derived values and every setting as read;\n"
+      "                      energizes nothing\n"
+      "  --settings-table T  print the settings table of the controller (board) or of [sim] (sim) as Markdown\n"
       "  --allow-unstable    run a tuning that fails the Routh-Hurwitz check (reproduction only)\n"
       "  --quiet             print only the summary\n"
       "\n"
@@ -50,9 +56,9 @@ void print_derived(const ema::firmware::Scenario& c) {
   for (int i = 0; i < 3; ++i) std::printf("%s%.5g%+.5gi 1/s", i ? ", " : "", poles.re[i], poles.im[i]);
   std::printf("\nRouth-Hurwitz           tau1 (1 + Kc) = %.6g vs tau2 Ki = %.6g: %s\n", c.stability.lhs,
               c.stability.rhs, c.stability.stable ? "stable" : "UNSTABLE");
-  std::printf("gradient cap            %.6g T/m (hard limit 1e-2 T/m)\n", c.cap_tpm);
+  std::printf("gradient cap            %.6g T/m (hard limit 1e-2 T/m)\n", c.gradient_cap_tpm);
   std::printf("authority at the cap    %.6g m/s largest speed relative to the blood, %.6g m/s^2 largest "
-              "acceleration\n", c.max_relative_speed_mps, c.plant.a5 * c.cap_tpm);
+              "acceleration\n", c.max_relative_speed_mps, c.plant.a5 * c.gradient_cap_tpm);
   std::printf("reference limits        %.6g m/s, %.6g m/s^2\n", c.shaper.max_speed_mps, c.shaper.max_accel_mps2);
   std::printf("coils                   %d coils for %d axes\n", static_cast<int>(c.actuation.cols()), c.axes);
   std::printf("supervisor              position timeout %.3g s, joystick timeout %.3g s, workspace",
@@ -105,6 +111,16 @@ int main(int argc, char** argv) {
     if (a == "--scenario" || a == "--config") scenario = value("--scenario");
     else if (a == "--log") log_path = value("--log");
     else if (a == "--check-config") check = value("--check-config");
+    else if (a == "--settings-table") {
+      const std::string t = value("--settings-table");
+      if (t == "board") std::fputs(ema::firmware::settings_markdown(ema::firmware::settings::kBoardSettings).c_str(), stdout);
+      else if (t == "sim") std::fputs(ema::firmware::settings_markdown(ema::firmware::settings::kSimSettings).c_str(), stdout);
+      else {
+        std::fprintf(stderr, "ema-controller: --settings-table %s: expected board or sim\n", t.c_str());
+        return kExitUsage;
+      }
+      return kExitOk;
+    }
     else if (a == "--allow-unstable") overrides.allow_unstable = true;
     else if (a == "--quiet") quiet = true;
     else if (a == "--help" || a == "-h") { usage(stdout); return kExitOk; }
@@ -129,6 +145,7 @@ int main(int argc, char** argv) {
   }
   if (check) {
     print_derived(cfg);
+    std::printf("settings as read:\n%s", ema::firmware::values_text(cfg.values).c_str());
     std::printf("configuration valid\n");
     return kExitOk;
   }

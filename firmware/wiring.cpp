@@ -19,7 +19,7 @@ control::ControlStackConfig make_stack_config(const ControllerConfig& cfg) {
   sc.pid = cfg.law.pid;
   sc.axes = cfg.axes;
   sc.anti_windup = cfg.anti_windup;
-  sc.cap_tpm = cfg.cap_tpm;
+  sc.gradient_cap_tpm = cfg.gradient_cap_tpm;
   sc.dt_s = cfg.period_s();
   sc.actuation = cfg.actuation;
   sc.current_limit_a = cfg.current_limit_a;
@@ -42,7 +42,7 @@ LoopConfig make_loop_config(const ControllerConfig& cfg) {
   f.workspace_min_m = cfg.supervisor.workspace_min_m;
   f.workspace_max_m = cfg.supervisor.workspace_max_m;
   f.e2e_fault_count = cfg.supervisor.e2e_fault_count;
-  f.e2e_window_s = cfg.supervisor.e2e_window_s;
+  f.e2e_window_ns = static_cast<std::int64_t>(std::llround(cfg.supervisor.e2e_window_s * 1e9));
   return lc;
 }
 

@@ -9,8 +9,8 @@ target_compile_definitions(ema_closed_loop_tests PRIVATE EMA_CONFIG_DIR="${PROJE
 target_include_directories(ema_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 ema_add_gtest(ema_config_tests
-  SOURCES config/test_config_errors.cpp
-  LIBS ema_firmware_sim)
+  SOURCES config/test_config_errors.cpp config/test_settings_table.cpp
+  LIBS ema_bench_sim)
 target_compile_definitions(ema_config_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            EMA_CONTROLLER_EXE="$<TARGET_FILE:ema-controller>")
 add_dependencies(ema_config_tests ema-controller)
@@ -21,3 +21,8 @@ add_subdirectory(hil)
 add_test(NAME fuzz.decoders COMMAND bash ${PROJECT_SOURCE_DIR}/drivers/fuzz/run_fuzzers.sh 5)
 set_tests_properties(fuzz.decoders PROPERTIES TIMEOUT 1200
                      ENVIRONMENT "EMA_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
+
+# The README's key table is the one the settings tables generate (scripts/readme-settings.sh).
+add_test(NAME docs.readme_settings_table
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/readme-settings.sh $<TARGET_FILE:ema-controller>
+                 $<TARGET_FILE:ema-bench-sim>)

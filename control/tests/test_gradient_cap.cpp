@@ -9,7 +9,7 @@ namespace ema::control {
 namespace {
 
 TEST(GradientCap, PassesRequestsWithinTheCapUnchanged) {
-  const GradientCap cap(kMaxGradientTPerM);
+  const GradientCap cap(kGradientCapLimitTpm);
   const AxisVector r(3e-3, -4e-3, 0.0);  // |r| = 5e-3 < 1e-2
   const CapResult c = cap.apply(r);
   EXPECT_FALSE(c.saturated);
@@ -17,7 +17,7 @@ TEST(GradientCap, PassesRequestsWithinTheCapUnchanged) {
 }
 
 TEST(GradientCap, LimitsMagnitudeAndKeepsDirection) {
-  const GradientCap cap(kMaxGradientTPerM);
+  const GradientCap cap(kGradientCapLimitTpm);
   const AxisVector r(0.03, -0.04, 0.0);  // |r| = 0.05: scaled by 0.2 to (6e-3, -8e-3)
   const CapResult c = cap.apply(r);
   EXPECT_TRUE(c.saturated);
@@ -43,7 +43,7 @@ TEST(GradientCap, OnlyEverReducesARequest) {
 }
 
 TEST(GradientCap, NonFiniteRequestGivesZero) {
-  const GradientCap cap(kMaxGradientTPerM);
+  const GradientCap cap(kGradientCapLimitTpm);
   const CapResult c = cap.apply(AxisVector(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0));
   EXPECT_TRUE(c.non_finite);
   EXPECT_EQ(c.applied_tpm, AxisVector::Zero());

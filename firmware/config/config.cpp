@@ -50,11 +50,11 @@ void read_tuning(Section s, ControllerConfig& c, const ConfigOverrides& o) {
 }
 
 void read_limits(Section s, ControllerConfig& c) {
-  c.cap_tpm = s.number(st::limits::gradient_cap_tpm);
-  c.max_relative_speed_mps = control::max_relative_speed_mps(c.plant, c.cap_tpm);
+  c.gradient_cap_tpm = s.number(st::limits::gradient_cap_tpm);
+  c.max_relative_speed_mps = control::max_relative_speed_mps(c.plant, c.gradient_cap_tpm);
   c.shaper.max_speed_mps = s.number(st::limits::max_speed_mps, Range::above(0.0, c.max_relative_speed_mps));
   // The reference may not ask for more acceleration than the cap gives with no drag at all (a5 * cap).
-  c.shaper.max_accel_mps2 = s.number(st::limits::max_accel_mps2, Range::above(0.0, c.plant.a5 * c.cap_tpm));
+  c.shaper.max_accel_mps2 = s.number(st::limits::max_accel_mps2, Range::above(0.0, c.plant.a5 * c.gradient_cap_tpm));
   s.finish();
 }
 

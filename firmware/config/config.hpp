@@ -41,7 +41,7 @@ struct ControllerConfig {
   control::GlcGains gains;           ///< derived from tuning
   control::StabilityReport stability;
   bool anti_windup = true;
-  double cap_tpm = 1e-2;
+  double gradient_cap_tpm = control::kGradientCapLimitTpm;  ///< [T/m] limits.gradient_cap_tpm
   control::ShaperLimits shaper;
   double max_relative_speed_mps = 0.0;  ///< derived: authority at the cap
   control::ActuationMatrix actuation;

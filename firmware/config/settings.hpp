@@ -69,7 +69,7 @@ inline constexpr Setting allow_unstable{.table = "tuning", .key = "allow_unstabl
 
 namespace limits {
 inline constexpr Setting gradient_cap_tpm{.table = "limits", .key = "gradient_cap_tpm",
-    .kind = SettingKind::kNumber, .unit = "T/m", .range = Range::above(0.0, control::kMaxGradientTPerM),
+    .kind = SettingKind::kNumber, .unit = "T/m", .range = Range::above(0.0, control::kGradientCapLimitTpm),
     .help = "magnitude cap of the gradient vector (hard limit 1e-2 T/m)"};
 inline constexpr Setting max_speed_mps{.table = "limits", .key = "max_speed_mps", .kind = SettingKind::kNumber,
     .unit = "m/s", .range = Range::above(0.0, std::numeric_limits<double>::infinity()),

@@ -19,7 +19,7 @@ FaultDetectorConfig config() {
   c.workspace_min_m = control::AxisVector::Constant(-0.01);
   c.workspace_max_m = control::AxisVector::Constant(0.01);
   c.e2e_fault_count = 10.0;  // more than 10 rejections within 1 s
-  c.e2e_window_s = 1.0;
+  c.e2e_window_ns = 1000 * kMs;
   return c;
 }
 

@@ -43,8 +43,8 @@ TEST(Scenarios, AppliedGradientNeverExceedsTheCapAtAnyCycle) {
     });
     EXPECT_GT(cycles, 0u) << name;
     // The applied gradient is A i after the cap and current scaling; rounding in A A+ allows 1e-12.
-    EXPECT_LE(worst, cfg.cap_tpm * (1 + 1e-12)) << name;
-    EXPECT_LE(cfg.cap_tpm, control::kMaxGradientTPerM) << name;
+    EXPECT_LE(worst, cfg.gradient_cap_tpm * (1 + 1e-12)) << name;
+    EXPECT_LE(cfg.gradient_cap_tpm, control::kGradientCapLimitTpm) << name;
   }
 }
 
