@@ -1,4 +1,7 @@
 // Gradient to coil currents through the calibrated actuation matrix (DESIGN.md section 6).
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/types.hpp"
@@ -30,7 +33,6 @@ class Allocator {
 
   /// Currents for a gradient request. If any coil would exceed its limit the whole vector is scaled down
   /// uniformly, which keeps the gradient's direction (clipping coils one by one would turn it).
-  /// Called every cycle from the real-time thread; must not block or allocate.
   AllocationResult allocate(const AxisVector& gradient_tpm) const;
 
   int coils() const { return static_cast<int>(limits_a_.size()); }

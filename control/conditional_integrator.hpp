@@ -1,6 +1,9 @@
 // The integral of the tracking error with anti-windup driven by the saturation stage (STYLE.md habit 8):
 // an axis the cap (or a current limit) clipped does not integrate in the clipped direction, nothing
 // integrates on a non-finite request, and a non-finite error is always discarded.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/gradient_cap.hpp"
@@ -18,7 +21,6 @@ class ConditionalIntegrator {
 
   /// Adds error_m * dt_s per axis, as the cap allows. The integral must enter the request with a positive
   /// factor (Ki > 0), so error of the clipped sign would push the request further past the cap.
-  /// Called every cycle from the real-time thread; must not block or allocate.
   void integrate(const AxisVector& error_m, const CapResult& cap, double dt_s) {
     for (int k = 0; k < axes_; ++k) {
       const double e = error_m[k];

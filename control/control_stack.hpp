@@ -1,5 +1,8 @@
 // One cycle of the control path after estimation: the law (GLC, or the PID baseline for comparison),
 // gradient cap, allocation, anti-windup.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/allocation.hpp"
@@ -55,7 +58,6 @@ class ControlStack {
     pid_.reset();
   }
 
-  /// Called every cycle from the real-time thread; must not block or allocate.
   const ControlCycle& step(const Reference& ref, const StateEstimate& est) {
     ControlCycle& c = cycle_;
     const bool pid = cfg_.law == ControlLawKind::kPid;

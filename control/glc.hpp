@@ -4,6 +4,9 @@
 //   u = [v - y - tau1 x2^ - tau2 (a1 w^ + a2 |w^| w^ + a3 |w^| w^ / (1 + a4 sqrt|w^|))] / (tau2 a5),
 //   w^ = x2^ - v_f^.
 // Outer loop (eq. 22): v = tau2 y_d'' + tau1 y_d' + y_d + Kc e + Ki integral(e),  e = y_d - y.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/conditional_integrator.hpp"
@@ -32,7 +35,7 @@ class GlcController {
   void reset() { integral_.reset(); }
 
   /// The request for this cycle. y_m is the position the law acts on (the estimator's, at this cycle's
-  /// time). Called every cycle from the real-time thread; must not block or allocate.
+  /// time).
   LawStep compute(const Reference& ref, const StateEstimate& est) const {
     LawStep s;
     const double tau1 = gains_.tau1_s;
@@ -53,7 +56,6 @@ class GlcController {
 
   /// Integrates this cycle's error over dt_s after the cap has acted. With anti-windup on, an axis that
   /// the cap clipped does not integrate in the clipped direction; a non-finite error is discarded.
-  /// Called every cycle from the real-time thread; must not block or allocate.
   void commit(const LawStep& step, const CapResult& cap, double dt_s) {
     integral_.integrate(step.error_m, cap, dt_s);
   }

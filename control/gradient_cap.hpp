@@ -1,4 +1,7 @@
 // The hard cap on the magnetic field gradient.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/types.hpp"
@@ -28,7 +31,6 @@ class GradientCap {
 
   double cap_tpm() const { return cap_tpm_; }
 
-  /// Called every cycle from the real-time thread; must not block or allocate.
   CapResult apply(const AxisVector& request_tpm) const {
     CapResult r;
     if (!request_tpm.allFinite()) {

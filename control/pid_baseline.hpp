@@ -35,6 +35,9 @@
 // Anti-windup: the same conditional integration as the GLC (glc.hpp): the integral enters u with the
 // positive gain Ki, so an axis the cap clipped does not integrate error of the clipped sign; a
 // non-finite error is discarded.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/glc.hpp"
@@ -136,7 +139,6 @@ class PidBaseline {
   void reset() { integral_.reset(); }
 
   /// The request for this cycle, from the estimator's position and velocity (never its flow).
-  /// Called every cycle from the real-time thread; must not block or allocate.
   LawStep compute(const Reference& ref, const StateEstimate& est) const {
     LawStep s;
     for (int k = 0; k < axes_; ++k) {
@@ -152,7 +154,6 @@ class PidBaseline {
   /// Integrates this cycle's error over dt_s after the cap has acted; with anti-windup on, an axis the
   /// cap clipped does not integrate in the clipped direction, and nothing integrates on a non-finite
   /// request. A non-finite error is always discarded.
-  /// Called every cycle from the real-time thread; must not block or allocate.
   void commit(const LawStep& step, const CapResult& cap, double dt_s) {
     integral_.integrate(step.error_m, cap, dt_s);
   }

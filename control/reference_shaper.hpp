@@ -8,6 +8,9 @@
 // sup|v_t| * 2 wn / e. Choosing wn = e a_max / (2 v_max) bounds |a| by a_max whatever the operator does.
 // The filter is discretised exactly for a v_t held over each step, so the bounds hold at every sample.
 // a is continuous (its derivative is bounded), so y_d is C^2.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/types.hpp"
@@ -29,11 +32,9 @@ class ReferenceShaper {
 
   /// Rate mode: deflection (each entry in [-1, 1], magnitude clipped to 1) requests velocity
   /// deflection * max_speed; deadman released requests zero (the reference decelerates to a stop).
-  /// Called every cycle from the real-time thread; must not block or allocate.
   const Reference& step_rate(const AxisVector& deflection, bool deadman);
 
-  /// Waypoint mode: moves toward target_m at up to max_speed. Called every cycle from the real-time
-  /// thread; must not block or allocate.
+  /// Waypoint mode: moves toward target_m at up to max_speed.
   const Reference& step_to(const AxisVector& target_m);
 
   const Reference& reference() const { return ref_; }

@@ -42,7 +42,6 @@ struct EstimatorHealth {
 };
 
 /// Estimator of position, velocity and flow per axis.
-///
 /// Calling order each cycle: propagate() to the cycle's time with the gradient applied since the previous
 /// cycle, then add_measurement() for each measurement that arrived, then estimate().
 /// All methods except reset() are called every cycle from the real-time thread; they must not block or

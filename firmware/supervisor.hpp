@@ -7,6 +7,9 @@
 // idle and waiting command zero current every cycle (the drivers' watchdogs stay fed); fault and shutdown
 // command the safe state. Every fault is detected from this cycle's inputs and the reaction (zero current)
 // is commanded in the same cycle, within the 2-cycle budget.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include <cstdint>
@@ -68,7 +71,6 @@ struct SupervisorDecision {
 /// The state machine. Pure logic: no I/O, no allocation; called once per cycle from the real-time thread.
 class Supervisor {
  public:
-  /// Called every cycle from the real-time thread; must not block or allocate.
   const SupervisorDecision& step(const SupervisorInputs& in);
 
   SupervisorState state() const { return d_.state; }

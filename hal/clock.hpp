@@ -1,4 +1,7 @@
 // Time source of the loop.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include <cstdint>
@@ -9,7 +12,7 @@ namespace ema::hal {
 class Clock {
  public:
   virtual ~Clock() = default;
-  /// [ns] Monotonic time. Called every cycle from the real-time thread; must not block or allocate.
+  /// [ns] Monotonic time.
   virtual std::int64_t now_ns() const = 0;
 };
 

@@ -1,4 +1,7 @@
 // The coil driver amplifiers: setpoints out, supervision in.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/types.hpp"
@@ -30,7 +33,7 @@ class CoilOutput {
   virtual WriteResult write_currents(const control::CoilVector& current_a) = 0;
 
   /// Sends zero current to every coil and asks the drivers to de-energize. Called on a fault or at
-  /// shutdown; must not block or allocate.
+  /// shutdown.
   virtual WriteResult write_safe_state() = 0;
 };
 
@@ -80,7 +83,6 @@ class DriverMonitor {
   virtual ~DriverMonitor() = default;
 
   /// Reads whatever the drivers sent since the previous call and returns the current picture.
-  /// Called every cycle from the real-time thread; must not block or allocate.
   virtual const DriverReport& poll(std::int64_t now_ns) = 0;
 
   /// Asks every driver to clear a latched fault (network-management reset). Operator action only.

@@ -1,4 +1,7 @@
 // The operator's joystick.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include <array>
@@ -22,7 +25,7 @@ struct JoystickState {
 class Joystick {
  public:
   virtual ~Joystick() = default;
-  /// The current state. Called every cycle from the real-time thread; must not block or allocate.
+  /// The current state.
   virtual JoystickState read() = 0;
 };
 

@@ -1,4 +1,7 @@
 // Position estimates from the imaging/tracking computer.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/types.hpp"
@@ -25,8 +28,7 @@ class PositionSource {
   virtual ~PositionSource() = default;
 
   /// The newest measurement that arrived since the previous call, if any; older ones that arrived in the
-  /// same interval are dropped (the estimator wants the newest). Called every cycle from the real-time
-  /// thread; must not block or allocate.
+  /// same interval are dropped (the estimator wants the newest).
   virtual std::optional<control::PositionMeasurement> poll() = 0;
 
   /// Counters since start.

@@ -1,4 +1,7 @@
 // Per-cycle telemetry leaving the loop.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/types.hpp"
@@ -32,7 +35,6 @@ struct TelemetryRecord {
 class TelemetrySink {
  public:
   virtual ~TelemetrySink() = default;
-  /// Called every cycle from the real-time thread; must not block or allocate.
   virtual void record(const TelemetryRecord& r) = 0;
 };
 

@@ -1,4 +1,7 @@
 // A hardware or software watchdog that the loop feeds.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 namespace ema::hal {
@@ -7,7 +10,6 @@ namespace ema::hal {
 class Watchdog {
  public:
   virtual ~Watchdog() = default;
-  /// Called every cycle from the real-time thread; must not block or allocate.
   virtual void kick() {}
 };
 

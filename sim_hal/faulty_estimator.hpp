@@ -2,6 +2,9 @@
 // numeric blow-up. From non_finite_after_s on (the time of the last propagate()) the velocity estimate is
 // NaN while health() keeps reporting the wrapped estimator's figures, i.e. the estimator believes itself
 // healthy: only the law's non-finite guard stands between the NaN and the coils. Otherwise transparent.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/state_estimator.hpp"
@@ -20,19 +23,16 @@ class FaultyEstimator final : public control::StateEstimator {
 
   void reset(const control::PositionMeasurement& first) override { inner_.reset(first); }
 
-  /// Called every cycle from the real-time thread; must not block or allocate.
   void propagate(std::int64_t now_ns, const control::AxisVector& applied_u_tpm) override {
     now_ns_ = now_ns;
     inner_.propagate(now_ns, applied_u_tpm);
   }
 
-  /// Called every cycle from the real-time thread; must not block or allocate.
   control::MeasurementResult add_measurement(const control::PositionMeasurement& m) override {
     return inner_.add_measurement(m);
   }
 
-  /// The wrapped estimate, with a NaN velocity once the fault is active. Called every cycle from the
-  /// real-time thread; must not block or allocate.
+  /// The wrapped estimate, with a NaN velocity once the fault is active.
   control::StateEstimate estimate() const override {
     control::StateEstimate e = inner_.estimate();
     if (control::to_seconds(now_ns_) >= non_finite_after_s_)

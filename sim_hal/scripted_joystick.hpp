@@ -1,4 +1,7 @@
 // The operator in simulation: a script of time-stamped deflections and buttons.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "hal/clock.hpp"
@@ -30,7 +33,6 @@ class ScriptedJoystick final : public hal::Joystick {
     for (std::size_t i = 0; i < count_; ++i) frames_[i] = frames[i];
   }
 
-  /// Called every cycle from the real-time thread; must not block or allocate.
   hal::JoystickState read() override {
     const double t_s = static_cast<double>(clock_.now_ns()) * 1e-9;
     while (next_ < count_ && frames_[next_].t_s <= t_s) ++next_;

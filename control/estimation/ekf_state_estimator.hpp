@@ -7,6 +7,9 @@
 // contains t_m, integrates to t_m, updates, and re-propagates through the stored gradients (re-applying
 // the stored measurements) to the present. A measurement older than the ring is rejected, never applied
 // at the wrong time.
+//
+// Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
+// comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
 #include "control/estimation/axis_ekf.hpp"
@@ -32,13 +35,12 @@ class EkfStateEstimator final : public StateEstimator {
   /// (counted in rejected_other, the estimator unchanged). Allocation-free.
   void reset(const PositionMeasurement& first) override;
 
-  /// Called every cycle from the real-time thread; must not block or allocate. Integrates from the
-  /// previous call (or the reset) to now_ns with applied_u_tpm held over the interval; a time that does
+  /// Integrates from the previous call (or the reset) to now_ns with applied_u_tpm held over the interval; a time that does
   /// not advance is ignored; a non-finite gradient is taken as 0. Before the first reset it does
   /// nothing and the estimate stays invalid.
   void propagate(std::int64_t now_ns, const AxisVector& applied_u_tpm) override;
 
-  /// Called from the real-time thread after propagate(); must not block or allocate. Returns
+  /// Called after propagate(). Returns
   ///  - kAccepted: applied at its timestamp (an initial measurement before any reset() resets);
   ///  - kRejectedNonFinite: a non-finite position on a used axis, or quality <= 0 (unusable);
   ///  - kRejectedFromFuture: timestamp after the last propagate() time;

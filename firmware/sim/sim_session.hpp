@@ -34,8 +34,8 @@ class SimSession {
   SimSession& operator=(const SimSession&) = delete;
 
   /// The tracker images the robot up to the next cycle instant (one period after the previous one, the
-  /// first at t = 0), the plant is integrated to it, and the loop runs its cycle. Called every cycle, from
-  /// the real-time thread when a runner drives the session; must not block or allocate.
+  /// first at t = 0), the plant is integrated to it, and the loop runs its cycle. On the real-time thread
+  /// when a runner drives the session: never blocks or allocates.
   void step();
 
   /// The loop, for what a runner's wiring forwards to it (overrun reports, shutdown requests).
