@@ -17,15 +17,7 @@ std::string num(double v) {
   return os.str();
 }
 
-void read_sim(Section s, const ControllerConfig& c, SimulationConfig& m) {
-  m.duration_s = s.number(st::sim::duration_s);
-  m.substep_s = s.number(st::sim::substep_s, Range::closed(1e-7, c.period_s()));
-  m.coil_time_constant_s = s.number(st::sim::coil_time_constant_s);
-  m.actuation_error = s.number(st::sim::actuation_error);
-  const auto p0 = s.numbers(st::sim::initial_position_m, static_cast<std::size_t>(c.axes), static_cast<std::size_t>(c.axes));
-  for (int k = 0; k < c.axes; ++k) m.initial_position_m[k] = p0[static_cast<std::size_t>(k)];
-
-  Section f = s.table("flow");
+void read_flow(Section f, const ControllerConfig& c, SimulationConfig& m) {
   const std::string profile = f.choice(st::sim_flow::profile);
   m.flow.kind = profile == "constant" ? control::FlowKind::kConstant
                 : profile == "eq29"   ? control::FlowKind::kPulsatile
@@ -36,8 +28,9 @@ void read_sim(Section s, const ControllerConfig& c, SimulationConfig& m) {
   m.flow.halve_after_s = f.number(st::sim_flow::halve_after_s);
   m.flow_axis = f.integer(st::sim_flow::axis, 0, c.axes - 1);
   f.finish();
+}
 
-  Section n = s.table("sensor");
+void read_sensor(Section n, const ControllerConfig& c, SimulationConfig& m) {
   m.sensor.axes = c.axes;
   m.sensor.rate_hz = n.number(st::sim_sensor::rate_hz);
   m.sensor.latency_s = n.number(st::sim_sensor::latency_s);
@@ -46,47 +39,62 @@ void read_sim(Section s, const ControllerConfig& c, SimulationConfig& m) {
   m.sensor.stop_after_s = n.number(st::sim_sensor::stop_after_s);
   m.sensor.freeze_after_s = n.number(st::sim_sensor::freeze_after_s);
   n.finish();
+}
 
-  if (auto jt = s.optional_table("joystick")) {
-    const auto rows = jt->rows(st::sim_joystick::script, 1, sim::ScriptedJoystick::kMaxKeyframes);
-    double last_t = -1.0;
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const auto& r = rows[i];
-      const std::string at = "[" + std::to_string(i) + "]";
-      if (r.size() != static_cast<std::size_t>(2 + c.axes))
-        jt->fail("script", at + " has " + std::to_string(r.size()) + " entries; expected [t_s, deadman (0 or 1), " +
-                               std::to_string(c.axes) + " deflections in [-1, 1]]");
-      if (r[0] <= last_t) jt->fail("script", at + " t_s = " + num(r[0]) + ": times must increase");
-      if (r[1] != 0.0 && r[1] != 1.0) jt->fail("script", at + " deadman = " + num(r[1]) + ": allowed 0 or 1");
-      last_t = r[0];
-      sim::JoystickKeyframe kf;
-      kf.t_s = r[0];
-      kf.deadman = r[1] == 1.0;
-      for (int k = 0; k < c.axes; ++k) {
-        const double d = r[static_cast<std::size_t>(2 + k)];
-        if (d < -1.0 || d > 1.0)
-          jt->fail("script", at + " deflection " + std::to_string(k) + " = " + num(d) + ": out of range, allowed [-1, 1]");
-        kf.deflection[static_cast<unsigned>(k)] = d;
-      }
-      m.joystick.push_back(kf);
+/// [sim.joystick] script: rows [t_s, deadman (0 or 1), one deflection in [-1, 1] per axis], times increasing.
+void read_operator_script(Section jt, const ControllerConfig& c, SimulationConfig& m) {
+  const auto rows = jt.rows(st::sim_joystick::script, 1, sim::ScriptedJoystick::kMaxKeyframes);
+  double last_t = -1.0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    const std::string at = "[" + std::to_string(i) + "]";
+    if (r.size() != static_cast<std::size_t>(2 + c.axes))
+      jt.fail("script", at + " has " + std::to_string(r.size()) + " entries; expected [t_s, deadman (0 or 1), " +
+                            std::to_string(c.axes) + " deflections in [-1, 1]]");
+    if (r[0] <= last_t) jt.fail("script", at + " t_s = " + num(r[0]) + ": times must increase");
+    if (r[1] != 0.0 && r[1] != 1.0) jt.fail("script", at + " deadman = " + num(r[1]) + ": allowed 0 or 1");
+    last_t = r[0];
+    sim::JoystickKeyframe kf;
+    kf.t_s = r[0];
+    kf.deadman = r[1] == 1.0;
+    for (int k = 0; k < c.axes; ++k) {
+      const double d = r[static_cast<std::size_t>(2 + k)];
+      if (d < -1.0 || d > 1.0)
+        jt.fail("script", at + " deflection " + std::to_string(k) + " = " + num(d) + ": out of range, allowed [-1, 1]");
+      kf.deflection[static_cast<unsigned>(k)] = d;
     }
-    jt->finish();
+    m.joystick.push_back(kf);
   }
+  jt.finish();
+}
+
+void read_faults(Section ft, SimulationConfig& m) {
+  m.faults.heartbeat_stop_after_s = ft.number(st::sim_faults::heartbeat_stop_after_s);
+  m.faults.emergency_after_s = ft.number(st::sim_faults::emergency_after_s);
+  m.faults.not_operational_after_s = ft.number(st::sim_faults::driver_not_operational_after_s);
+  m.faults.bus_off_after_s = ft.number(st::sim_faults::bus_off_after_s);
+  m.joystick_disconnect_after_s = ft.number(st::sim_faults::joystick_disconnect_after_s);
+  m.estimate_non_finite_after_s = ft.number(st::sim_faults::estimate_non_finite_after_s);
+  m.sensor.non_finite_after_s = ft.number(st::sim_faults::position_non_finite_after_s);
+  m.faults.e2e_rejections_per_s = ft.number(st::sim_faults::e2e_rejections_per_s);
+  m.faults.e2e_rejections_after_s = ft.number(st::sim_faults::e2e_rejections_after_s);
+  ft.finish();
+}
+
+void read_sim(Section s, const ControllerConfig& c, SimulationConfig& m) {
+  m.duration_s = s.number(st::sim::duration_s);
+  m.substep_s = s.number(st::sim::substep_s, Range::closed(1e-7, c.period_s()));
+  m.coil_time_constant_s = s.number(st::sim::coil_time_constant_s);
+  m.actuation_error = s.number(st::sim::actuation_error);
+  const auto axes = static_cast<std::size_t>(c.axes);
+  const auto p0 = s.numbers(st::sim::initial_position_m, axes, axes);
+  for (int k = 0; k < c.axes; ++k) m.initial_position_m[k] = p0[static_cast<std::size_t>(k)];
+  read_flow(s.table("flow"), c, m);
+  read_sensor(s.table("sensor"), c, m);
+  if (auto jt = s.optional_table("joystick")) read_operator_script(*jt, c, m);
   if (m.joystick.empty())
     s.fail("joystick", "missing: the simulated operator needs a [sim.joystick] script (the deadman arms the loop)");
-
-  if (auto ft = s.optional_table("faults")) {
-    m.faults.heartbeat_stop_after_s = ft->number(st::sim_faults::heartbeat_stop_after_s);
-    m.faults.emergency_after_s = ft->number(st::sim_faults::emergency_after_s);
-    m.faults.not_operational_after_s = ft->number(st::sim_faults::driver_not_operational_after_s);
-    m.faults.bus_off_after_s = ft->number(st::sim_faults::bus_off_after_s);
-    m.joystick_disconnect_after_s = ft->number(st::sim_faults::joystick_disconnect_after_s);
-    m.estimate_non_finite_after_s = ft->number(st::sim_faults::estimate_non_finite_after_s);
-    m.sensor.non_finite_after_s = ft->number(st::sim_faults::position_non_finite_after_s);
-    m.faults.e2e_rejections_per_s = ft->number(st::sim_faults::e2e_rejections_per_s);
-    m.faults.e2e_rejections_after_s = ft->number(st::sim_faults::e2e_rejections_after_s);
-    ft->finish();
-  }
+  if (auto ft = s.optional_table("faults")) read_faults(*ft, m);
   s.finish();
 }
 
