@@ -1,4 +1,4 @@
-// Gradient to coil currents through the calibrated actuation matrix (DESIGN.md section 6).
+// Gradient to coil currents through the calibrated actuation matrix (docs/physics.md section 5).
 //
 // Calling context: the methods below run on the loop's real-time thread, once per cycle unless their
 // comment says otherwise, and never block or allocate; constructors and reset() run at start-up.

@@ -1,4 +1,4 @@
-// What the gradient cap lets the actuator do (DESIGN.md section 5).
+// What the gradient cap lets the actuator do (docs/physics.md section 4).
 #pragma once
 
 #include "control/plant.hpp"

@@ -4,7 +4,7 @@
 //   dv/dt = a1 w + a2 |w| w + a3 |w| w / (1 + a4 sqrt|w|) + a5 u,   w = v - v_f
 //
 // The paper prints w^2 and sqrt(w); the drag opposes the relative motion, so |w| w and sqrt|w| are the
-// sign-consistent forms (DESIGN.md section 3).
+// sign-consistent forms (docs/physics.md section 1).
 #pragma once
 
 #include <cmath>

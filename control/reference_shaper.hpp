@@ -1,5 +1,5 @@
 // Shapes operator input into a desired trajectory y_d that is C^2 and within speed and acceleration
-// limits (seed paper Assumption 1, DESIGN.md section 5).
+// limits (seed paper Assumption 1, docs/physics.md section 4).
 //
 // The shaper is a critically damped second-order filter on a target velocity v_t:
 //   y_d' = v,  v' = a,  a' = wn^2 (v_t - v) - 2 wn a.

@@ -1,7 +1,7 @@
 # firmware/: what runs on the board: the loop, the supervisor, the configuration, the runtime (rt/), the
 # CAN wiring (can/), and ema-controller. The simulated wiring (sim/) is the one part that links the
 # simulator; ema-controller composes both. No board library includes sim_hal/ or bench/
-# (cmake/BoardIncludes.cmake checks it on every build).
+# (cmake/BoardBoundary.cmake checks it on every build).
 add_library(ema_firmware STATIC
   config/config.cpp
   config/can_config.cpp

@@ -1,4 +1,4 @@
-// The figures a control engineer reads after a run, and the authority verdict (DESIGN.md section 5).
+// The figures a control engineer reads after a run, and the authority verdict (docs/physics.md section 4).
 #pragma once
 
 #include "hal/telemetry.hpp"

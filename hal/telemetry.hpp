@@ -26,7 +26,7 @@ struct TelemetryRecord {
   control::AxisVector v_outer_m = control::AxisVector::Zero();   ///< [m] outer-loop v (eq. 22) the law linearised to
   control::CoilVector current_a = control::CoilVector::Zero(control::kMaxCoils);  ///< [A] setpoints
   bool saturated = false;        ///< the gradient cap or a current limit reduced this cycle's request
-  bool authority_ok = true;      ///< holding the reference is feasible within the cap (DESIGN.md sec. 5)
+  bool authority_ok = true;      ///< holding the reference is feasible within the cap (docs/physics.md sec. 4)
   std::uint8_t state = 0;        ///< supervisor state (firmware-defined)
   std::uint32_t fault_flags = 0; ///< latched fault sources (firmware-defined)
 };

@@ -26,3 +26,7 @@ set_tests_properties(fuzz.decoders PROPERTIES TIMEOUT 1200
 add_test(NAME docs.readme_settings_table
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/readme-settings.sh $<TARGET_FILE:ema-controller>
                  $<TARGET_FILE:ema-bench-sim>)
+
+# Every file path cited in the code, the scripts and the documents exists in the repository.
+add_test(NAME docs.cited_paths_exist COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_paths_test.py
+         ${PROJECT_SOURCE_DIR})

@@ -72,7 +72,7 @@ TEST(Authority, MaxRelativeSpeedAtTheCapIsAboutOneCentimetrePerSecond) {
   const PlantCoefficients c = coefficients(PhysicalParams{});
   const double w = max_relative_speed_mps(c, 1e-2);
   // By definition the drag at w balances a5 * cap = 1.64 m/s^2; linear drag alone would give
-  // 1.64 / 153.6 = 1.068 cm/s, the nonlinear terms make it somewhat less (DESIGN.md: about 1.0 cm/s).
+  // 1.64 / 153.6 = 1.068 cm/s, the nonlinear terms make it somewhat less (docs/physics.md section 4: about 1.0 cm/s).
   EXPECT_NEAR(-drag_accel(c, w), c.a5 * 1e-2, 1e-9);
   EXPECT_LT(w, 1.64 / 153.6);
   EXPECT_GT(w, 0.009);
@@ -82,7 +82,7 @@ TEST(Authority, HoldingAgainstPaperFlowNeedsFarMoreThanTheCap) {
   const PlantCoefficients c = coefficients(PhysicalParams{});
   // Holding (y_d' = 0) against flow v_f means w = -v_f: a5 u = -drag(-v_f) = -(a1 w + a2|w|w + a3 ...).
   // At v_f = 0.035: 153.6 * 0.035 + 84.8 * 0.035^2 + 1272 * 0.035^2 / (1 + 5.7554 sqrt(0.035))
-  //   = 5.376 + 0.104 + 0.750 = 6.230 m/s^2, u = -6.230 / 164 = -0.0380 T/m (DESIGN.md: about 0.038);
+  //   = 5.376 + 0.104 + 0.750 = 6.230 m/s^2, u = -6.230 / 164 = -0.0380 T/m (docs/physics.md section 4: about 0.038);
   // at the eq. 29 peak 0.07525 m/s the same sum gives about -0.090 T/m. The gradient pushes upstream.
   EXPECT_NEAR(feedforward_gradient_tpm(c, 0.0, 0.0, 0.035), -0.0380, 0.0005);
   EXPECT_NEAR(feedforward_gradient_tpm(c, 0.0, 0.0, 0.07525), -0.090, 0.002);

@@ -16,7 +16,7 @@ TEST(Tuning, ImcGainsFollowEquations24To27) {
 }
 
 TEST(Tuning, PaperLiteralRuleWithFastTuningIsUnstable) {
-  // Ki = 1/(g1 g2) = 400; tau1 (1 + Kc) = 0.1 * 2 = 0.2 < tau2 Ki = 0.0025 * 400 = 1 (DESIGN.md section 4).
+  // Ki = 1/(g1 g2) = 400; tau1 (1 + Kc) = 0.1 * 2 = 0.2 < tau2 Ki = 0.0025 * 400 = 1 (docs/physics.md section 3).
   const StabilityReport r = check_stability(derive_gains({0.05, 0.05, 0.1, IntegralRule::kPaperLiteral}));
   EXPECT_FALSE(r.stable);
   EXPECT_DOUBLE_EQ(r.lhs, 0.2);

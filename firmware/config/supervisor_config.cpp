@@ -12,7 +12,7 @@ namespace supervisor = settings::supervisor;
 void read_supervisor(std::optional<Section> s, ControllerConfig& c) {
   SupervisorConfig& v = c.supervisor;
   v = SupervisorConfig{};
-  // Default stale limit: three tracker periods, but never below 50 ms (docs/physics.md, Sensing).
+  // Default stale limit: three tracker periods, but never below 50 ms (docs/physics.md section 4, Sensing).
   v.position_timeout_s = std::max(3.0 / c.kalman.measurement_rate_hz, 0.05);
   if (!s) return;
   v.position_timeout_s = s->number_or(supervisor::position_timeout_s, v.position_timeout_s);

@@ -1,4 +1,4 @@
-// Exact linearization (DESIGN.md section 4): with the true velocity and flow, no noise and a request
+// Exact linearization (docs/physics.md section 2): with the true velocity and flow, no noise and a request
 // within the cap, the closed loop follows tau2 y'' + tau1 y' + y = v, integrated here independently.
 #include "closed_loop/sim_fixture.hpp"
 

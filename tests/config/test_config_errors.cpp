@@ -103,7 +103,7 @@ TEST_F(ConfigErrors, CapAboveTheHardLimitIsRefusedWithItsRange) {
 }
 
 TEST_F(ConfigErrors, ReferenceSpeedBeyondTheAuthorityIsRefused) {
-  // At the cap the robot cannot move faster than about 1.0 cm/s relative to the blood (DESIGN.md sec. 5).
+  // At the cap the robot cannot move faster than about 1.0 cm/s relative to the blood (docs/physics.md sec. 4).
   const std::string path = write([](toml::table& t) { t["limits"].as_table()->insert_or_assign("max_speed_mps", 0.05); });
   const std::string e = config_error(path);
   EXPECT_NE(e.find("limits.max_speed_mps = 0.05: out of range, allowed (0, 0.0100"), std::string::npos) << e;
