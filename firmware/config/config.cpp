@@ -7,18 +7,11 @@
 #include "firmware/config/settings.hpp"
 
 #include <cmath>
-#include <sstream>
 
 namespace ema::firmware {
 namespace {
 
 namespace st = settings;
-
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 void read_plant(Section s, ControllerConfig& c) {
   auto& p = c.physical;
@@ -42,8 +35,8 @@ void read_tuning(Section s, ControllerConfig& c, const ConfigOverrides& o) {
   c.gains = control::derive_gains(c.tuning);
   c.stability = control::check_stability(c.gains);
   if (!c.stability.stable && !allow_unstable)
-    s.fail("integral_rule", "= \"" + rule + "\" with tuning.g1_s = " + num(c.tuning.g1_s) + ", tuning.g2_s = " +
-                                num(c.tuning.g2_s) + ", tuning.tau_s = " + num(c.tuning.tau_s) + ": " +
+    s.fail("integral_rule", "= \"" + rule + "\" with tuning.g1_s = " + number_text(c.tuning.g1_s) + ", tuning.g2_s = " +
+                                number_text(c.tuning.g2_s) + ", tuning.tau_s = " + number_text(c.tuning.tau_s) + ": " +
                                 c.stability.message +
                                 "; refused (set tuning.allow_unstable = true or pass --allow-unstable to run it anyway)");
   s.finish();
@@ -143,7 +136,7 @@ void read_reference(Section s, ControllerConfig& c) {
         s.fail("waypoints", "[" + std::to_string(i) + "] has " + std::to_string(r.size()) + " entries; expected [t_s, " +
                                 std::to_string(c.axes) + " positions in m]");
       if (r[0] <= last_t)
-        s.fail("waypoints", "[" + std::to_string(i) + "] t_s = " + num(r[0]) + ": times must increase");
+        s.fail("waypoints", "[" + std::to_string(i) + "] t_s = " + number_text(r[0]) + ": times must increase");
       last_t = r[0];
       Waypoint w;
       w.t_s = r[0];

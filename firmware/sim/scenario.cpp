@@ -4,18 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace ema::firmware {
 namespace {
 
 namespace st = settings;
-
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 void read_flow(Section f, const ControllerConfig& c, SimulationConfig& m) {
   const std::string profile = f.choice(st::sim_flow::profile);
@@ -51,8 +44,8 @@ void read_operator_script(Section jt, const ControllerConfig& c, SimulationConfi
     if (r.size() != static_cast<std::size_t>(2 + c.axes))
       jt.fail("script", at + " has " + std::to_string(r.size()) + " entries; expected [t_s, deadman (0 or 1), " +
                             std::to_string(c.axes) + " deflections in [-1, 1]]");
-    if (r[0] <= last_t) jt.fail("script", at + " t_s = " + num(r[0]) + ": times must increase");
-    if (r[1] != 0.0 && r[1] != 1.0) jt.fail("script", at + " deadman = " + num(r[1]) + ": allowed 0 or 1");
+    if (r[0] <= last_t) jt.fail("script", at + " t_s = " + number_text(r[0]) + ": times must increase");
+    if (r[1] != 0.0 && r[1] != 1.0) jt.fail("script", at + " deadman = " + number_text(r[1]) + ": allowed 0 or 1");
     last_t = r[0];
     sim::JoystickKeyframe kf;
     kf.t_s = r[0];
@@ -60,7 +53,7 @@ void read_operator_script(Section jt, const ControllerConfig& c, SimulationConfi
     for (int k = 0; k < c.axes; ++k) {
       const double d = r[static_cast<std::size_t>(2 + k)];
       if (d < -1.0 || d > 1.0)
-        jt.fail("script", at + " deflection " + std::to_string(k) + " = " + num(d) + ": out of range, allowed [-1, 1]");
+        jt.fail("script", at + " deflection " + std::to_string(k) + " = " + number_text(d) + ": out of range, allowed [-1, 1]");
       kf.deflection[static_cast<unsigned>(k)] = d;
     }
     m.joystick.push_back(kf);
