@@ -26,7 +26,7 @@ add_subdirectory(can)
 add_subdirectory(sim)
 
 add_executable(ema-controller main.cpp)
-target_link_libraries(ema-controller PRIVATE ema_firmware_can ema_firmware_sim ema_warnings)
+target_link_libraries(ema-controller PRIVATE ema_firmware_can ema_firmware_sim CLI11::CLI11 ema_warnings)
 install(TARGETS ema-controller RUNTIME DESTINATION bin)
 
 if(EMA_BUILD_BENCHMARKS)

@@ -1,5 +1,7 @@
 #include "firmware/controller_loop.hpp"
 
+#include "firmware/run_summary.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -74,6 +76,9 @@ const SupervisorDecision& ControllerLoop::supervise(const Inputs& in) {
   s.deadman = js.deadman && js.connected && in.now_ns - js.timestamp_ns <= cfg_.joystick_timeout_ns;
   s.reset_request = js.reset;
   s.shutdown_request = shutdown_.load(std::memory_order_relaxed);
+  record_.arm_blockers = static_cast<std::uint8_t>((s.drivers_ready ? 0 : kArmDrivers) |
+                                                   (s.position_valid ? 0 : kArmPosition) |
+                                                   (s.estimator_ready ? 0 : kArmEstimator) | (s.deadman ? 0 : kArmDeadman));
   const SupervisorDecision& d = supervisor_.step(s);
   if (d.reset_drivers) ports_.drivers.request_reset();
   return d;
@@ -99,6 +104,8 @@ bool ControllerLoop::act_closed_loop(const Inputs& in, const SupervisorDecision&
   record_.uraw_tpm = c.law.request_tpm;
   record_.v_outer_m = c.law.outer_v_m;
   record_.saturated = c.saturated;
+  record_.limited_by = static_cast<std::uint8_t>((c.cap.saturated ? kLimitedByCap : 0) |
+                                                 (c.alloc.limited ? kLimitedByCurrent : 0));
   record_.authority_ok = c.authority_ok;
   if (c.non_finite) {
     // Zero current now; the fault latches in the supervisor's next step through the pending bit.
@@ -127,6 +134,7 @@ void ControllerLoop::cycle() {
 
   record_.t_ns = in.now_ns;
   record_.saturated = false;
+  record_.limited_by = 0;
   record_.authority_ok = true;
   const control::StateEstimate est = estimator_.estimate();
   record_.y_m = est.position_m;

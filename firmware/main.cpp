@@ -10,37 +10,92 @@
 #include "firmware/sim/scenario.hpp"
 #include "firmware/sim/sim_session.hpp"
 #include "firmware/sim/sim_settings.hpp"
+#include "firmware/rt/stop_signal.hpp"
+#include "firmware/run_summary.hpp"
 #include "sim_hal/scripted_joystick.hpp"
 
+#include <CLI/CLI.hpp>
+
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <optional>
+#include <span>
 #include <string>
 
 namespace {
+
+using ema::firmware::exit_status;
+using ema::firmware::Verdict;
 
 constexpr int kExitOk = 0;
 constexpr int kExitRuntime = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitConfig = 3;
 
-void usage(std::FILE* out) {
-  std::fputs(
-      "usage: ema-controller --scenario FILE [--log FILE.csv] [--allow-unstable] [--quiet]\n"
-      "       ema-controller --check-config FILE [--allow-unstable]\n"
-      "       ema-controller --settings-table board|sim\n"
-      "\n"
-      "  --scenario FILE     run the configuration/scenario FILE (TOML) on the HAL it names\n"
-      "  --log FILE.csv      write one CSV row per cycle (columns: README.md, section Run log)\n"
-      "  --check-config FILE validate FILE completely, print the derived values and every setting as read;\n"
-      "                      energizes nothing\n"
-      "  --settings-table T  print the settings table of the controller (board) or of [sim] (sim) as Markdown\n"
-      "  --allow-unstable    run a tuning that fails the Routh-Hurwitz check (reproduction only)\n"
-      "  --quiet             print only the summary\n"
-      "\n"
-      "exit status: 0 success, 1 run-time failure, 2 usage error, 3 configuration refused\n",
-      out);
+constexpr const char* kExitStatuses =
+    "exit status:\n"
+    "  0  tracked: every closed-loop cycle within the error the summary states\n"
+    "  1  run-time failure: the run could not start (a socket, a device, a log file, drivers that never answered)\n"
+    "  2  usage error\n"
+    "  3  configuration refused (the message names the file, the line, the key, the value and what is allowed)\n"
+    "  4  authority lost: the gradient sat at a limit (the cap or a coil's current limit); the summary says which\n"
+    "  5  faulted: a fault latched at some time of the run; the summary says which, when, and where the robot went\n"
+    "  6  never armed: no closed-loop cycle; the summary says what arming lacked\n"
+    "  7  unstable tuning: the run used a tuning that fails Routh-Hurwitz (--allow-unstable)\n"
+    "  8  interrupted: SIGINT/SIGTERM ended the run (zero current, logs flushed, summary printed)\n";
+
+/// What the command line asks for.
+struct Request {
+  std::optional<std::string> scenario, log_path, summary_json, check, settings_table;
+  ema::firmware::ConfigOverrides overrides;
+  bool quiet = false;
+};
+
+/// Parses the command line; exits with 0 after --help, 2 on a usage error.
+Request parse_command_line(int argc, char** argv) {
+  Request r;
+  CLI::App app{"ema-controller: the EMA coil-driver controller. Runs a scenario on the HAL it names (the\n"
+               "simulated HAL in virtual time, or the board's CAN link), or validates a configuration.",
+               "ema-controller"};
+  app.footer(kExitStatuses);
+  auto* scenario = app.add_option("--scenario,--config", r.scenario, "run the configuration/scenario FILE (TOML)")
+                       ->type_name("FILE");
+  auto* check = app.add_option("--check-config", r.check,
+                               "validate FILE completely, print the derived values and every setting as read; "
+                               "energizes nothing")
+                    ->type_name("FILE");
+  auto* table = app.add_option("--settings-table", r.settings_table,
+                               "print the settings table of the controller (board) or of [sim] (sim) as Markdown")
+                    ->check(CLI::IsMember({"board", "sim"}));
+  app.add_option("--log", r.log_path, "write one CSV row per cycle (columns: README.md, section Run log)")
+      ->type_name("FILE.csv")
+      ->needs(scenario);
+  app.add_option("--summary-json", r.summary_json, "write the run's summary and verdict as JSON")
+      ->type_name("FILE")
+      ->needs(scenario);
+  app.add_flag("--allow-unstable", r.overrides.allow_unstable,
+               "run a tuning that fails the Routh-Hurwitz check (reproduction only; the verdict says so)")
+      ->excludes(table);
+  app.add_flag("--quiet", r.quiet, "print only the summary")->needs(scenario);
+  scenario->excludes(check)->excludes(table);
+  check->excludes(table);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app.help().c_str(), stdout);
+    std::exit(kExitOk);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "ema-controller: %s\nrun ema-controller --help for the options\n", e.what());
+    std::exit(kExitUsage);
+  }
+  if (!r.scenario && !r.check && !r.settings_table) {
+    std::fprintf(stderr, "ema-controller: give --scenario FILE, --check-config FILE or --settings-table board|sim\n"
+                         "run ema-controller --help for the options\n");
+    std::exit(kExitUsage);
+  }
+  return r;
 }
 
 void print_derived(const ema::firmware::Scenario& c) {
@@ -92,85 +147,76 @@ void print_derived(const ema::firmware::Scenario& c) {
   }
 }
 
+/// Writes the summary as JSON to path; false (with a message) when it cannot be written.
+bool write_summary_json(const std::string& path, const ema::firmware::RunSummary& s) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  const std::string json = ema::firmware::summary_json(s);
+  const bool ok = f && std::fputs(json.c_str(), f) >= 0;
+  if (f && std::fclose(f) != 0) return false;
+  if (!ok) std::fprintf(stderr, "ema-controller: cannot write %s\n", path.c_str());
+  return ok;
+}
+
+/// The scenario on the simulated HAL, in virtual time; SIGINT/SIGTERM end it at a cycle boundary.
+int run_simulated(const ema::firmware::Scenario& cfg, const Request& r) {
+  std::atomic<bool> stop{false};
+  ema::firmware::rt::StopSignals signals(stop);
+  std::optional<ema::firmware::CsvLog> log;
+  if (r.log_path) log.emplace(*r.log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
+  ema::firmware::SimCycleObserver observer;
+  if (log) observer = [&log](const ema::firmware::LogRow& row) { log->write(row); };
+  const ema::firmware::RunSummary summary = ema::firmware::run_simulation(cfg, observer, &stop);
+  if (log) log->close();
+  std::printf("%s", ema::firmware::format_summary(summary).c_str());
+  if (r.log_path) std::printf("log                     %s\n", r.log_path->c_str());
+  if (r.summary_json && !write_summary_json(*r.summary_json, summary)) return kExitRuntime;
+  return exit_status(summary.verdict);
+}
+
+int run_on_can(const ema::firmware::Scenario& cfg, const Request& r) {
+  ema::firmware::can::CanRunOptions options;
+  options.log_path = r.log_path;
+  options.summary_json_path = r.summary_json;
+  options.scripted_operator = [&cfg](const ema::hal::Clock& clock) -> std::unique_ptr<ema::hal::Joystick> {
+    return std::make_unique<ema::sim::ScriptedJoystick>(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(),
+                                                        cfg.sim.joystick_disconnect_after_s);
+  };
+  return ema::firmware::can::run_on_can(cfg, options);
+}
+
+int print_settings_table(const std::string& which) {
+  namespace st = ema::firmware::settings;
+  std::fputs(ema::firmware::settings_markdown(which == "board" ? std::span<const ema::firmware::Setting* const>(st::kBoardSettings)
+                                                               : std::span<const ema::firmware::Setting* const>(st::kSimSettings))
+                 .c_str(),
+             stdout);
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::optional<std::string> scenario, log_path, check;
-  ema::firmware::ConfigOverrides overrides;
-  bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "ema-controller: %s needs a value\n", name);
-        usage(stderr);
-        std::exit(kExitUsage);
-      }
-      return argv[++i];
-    };
-    if (a == "--scenario" || a == "--config") scenario = value("--scenario");
-    else if (a == "--log") log_path = value("--log");
-    else if (a == "--check-config") check = value("--check-config");
-    else if (a == "--settings-table") {
-      const std::string t = value("--settings-table");
-      if (t == "board") std::fputs(ema::firmware::settings_markdown(ema::firmware::settings::kBoardSettings).c_str(), stdout);
-      else if (t == "sim") std::fputs(ema::firmware::settings_markdown(ema::firmware::settings::kSimSettings).c_str(), stdout);
-      else {
-        std::fprintf(stderr, "ema-controller: --settings-table %s: expected board or sim\n", t.c_str());
-        return kExitUsage;
-      }
-      return kExitOk;
-    }
-    else if (a == "--allow-unstable") overrides.allow_unstable = true;
-    else if (a == "--quiet") quiet = true;
-    else if (a == "--help" || a == "-h") { usage(stdout); return kExitOk; }
-    else {
-      std::fprintf(stderr, "ema-controller: unknown argument '%s'\n", a.c_str());
-      usage(stderr);
-      return kExitUsage;
-    }
-  }
-  if (!scenario && !check) {
-    std::fprintf(stderr, "ema-controller: give --scenario FILE or --check-config FILE\n");
-    usage(stderr);
-    return kExitUsage;
-  }
-
+  const Request r = parse_command_line(argc, argv);
+  if (r.settings_table) return print_settings_table(*r.settings_table);
   ema::firmware::Scenario cfg;
   try {
-    cfg = ema::firmware::load_scenario(check ? *check : *scenario, overrides);
+    cfg = ema::firmware::load_scenario(r.check ? *r.check : *r.scenario, r.overrides);
   } catch (const ema::firmware::ConfigError& e) {
     std::fprintf(stderr, "ema-controller: configuration refused: %s\n", e.what());
     return kExitConfig;
   }
-  if (check) {
+  if (r.check) {
     print_derived(cfg);
     std::printf("settings as read:\n%s", ema::firmware::values_text(cfg.values).c_str());
     std::printf("configuration valid\n");
     return kExitOk;
   }
-  if (!quiet) print_derived(cfg);
-  if (cfg.hal == ema::firmware::HalKind::kCan) {  // the board's drivers: firmware/can/can_session.hpp
-    ema::firmware::can::CanRunOptions options{log_path, {}};
-    options.scripted_operator = [&cfg](const ema::hal::Clock& clock) -> std::unique_ptr<ema::hal::Joystick> {
-      return std::make_unique<ema::sim::ScriptedJoystick>(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(),
-                                                          cfg.sim.joystick_disconnect_after_s);
-    };
-    return ema::firmware::can::run_on_can(cfg, options);
-  }
-
+  if (!r.quiet) print_derived(cfg);
   try {
-    std::optional<ema::firmware::CsvLog> log;
-    if (log_path) log.emplace(*log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
-    ema::firmware::SimCycleObserver observer;
-    if (log) observer = [&log](const ema::firmware::LogRow& row) { log->write(row); };
-    const ema::firmware::RunSummary summary = ema::firmware::run_simulation(cfg, observer);
-    if (log) log->close();
-    std::printf("%s", ema::firmware::format_summary(summary).c_str());
-    if (log_path) std::printf("log                     %s\n", log_path->c_str());
+    // The board's drivers (firmware/can/can_session.hpp), or the simulated HAL.
+    return cfg.hal == ema::firmware::HalKind::kCan ? run_on_can(cfg, r) : run_simulated(cfg, r);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ema-controller: %s\n", e.what());
     return kExitRuntime;
   }
-  return kExitOk;
 }

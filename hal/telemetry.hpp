@@ -27,6 +27,8 @@ struct TelemetryRecord {
   control::CoilVector current_a = control::CoilVector::Zero(control::kMaxCoils);  ///< [A] setpoints
   bool saturated = false;        ///< the gradient cap or a current limit reduced this cycle's request
   bool authority_ok = true;      ///< holding the reference is feasible within the cap (docs/physics.md sec. 4)
+  std::uint8_t limited_by = 0;   ///< what reduced this cycle's request (firmware-defined bits: cap, current limit)
+  std::uint8_t arm_blockers = 0; ///< what arming lacked this cycle (firmware-defined bits)
   std::uint8_t state = 0;        ///< supervisor state (firmware-defined)
   std::uint32_t fault_flags = 0; ///< latched fault sources (firmware-defined)
 };

@@ -30,3 +30,11 @@ add_test(NAME docs.readme_settings_table
 # Every file path cited in the code, the scripts and the documents exists in the repository.
 add_test(NAME docs.cited_paths_exist COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_paths_test.py
          ${PROJECT_SOURCE_DIR})
+
+# Every verdict of the simulated HAL with its exit status, usage errors, and SIGINT/SIGTERM mid-run
+# (tests/verdicts/verdicts_test.py).
+foreach(case verdicts usage interrupted)
+  add_test(NAME verdicts.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/verdicts/verdicts_test.py
+                   $<TARGET_FILE:ema-controller> ${PROJECT_SOURCE_DIR}/config ${case})
+endforeach()

@@ -33,6 +33,8 @@ def main():
                            text=True).stdout.split()
     missing, cited = [], 0
     for name in files:
+        if name == "tests/doc_paths_test.py":  # its own tables name the exceptions
+            continue
         path = os.path.join(repo, name)
         try:
             with open(path, encoding="utf-8") as f:

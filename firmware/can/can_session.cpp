@@ -87,9 +87,12 @@ class Session final : public rt::CycleTask {
   /// reset the loop waits for the restarted drivers again, with zero current, for as long as they take.
   void cycle(const rt::CycleInfo&) override;
   void on_overrun_fault(const rt::CycleInfo&) override { loop_->report_overrun_fault(); }
+  /// The drivers did not all answer within [can] driver_wait_s: the run could not start.
+  bool drivers_missing() const { return drivers_missing_; }
 
  private:
   void report_missing_drivers();
+  void write_json(const std::string& path, const RunSummary& summary) const;
 
   const ControllerConfig& cfg_;
   const CanRunOptions& options_;
@@ -139,7 +142,7 @@ Session::Session(const ControllerConfig& cfg, const CanRunOptions& options) : cf
   shaper_.emplace(cfg.shaper, cfg.axes, cfg.period_s());
   // Telemetry leaves the loop thread through a lock-free ring; the logger thread (SCHED_OTHER) feeds the
   // summary and the CSV. The loop never waits for it: a full ring drops the record and counts it.
-  summary_.emplace(cfg.max_relative_speed_mps);
+  summary_.emplace(cfg.max_relative_speed_mps, !cfg.stability.stable);
   writer_.emplace(*summary_, log_ ? &*log_ : nullptr);
   logger_.emplace(*ring_, *writer_);
   loop_.emplace(make_loop_config(cfg), LoopPorts{clock_, *position_, *joystick_, *bus_, *bus_, telemetry_, watchdog_},
@@ -179,6 +182,7 @@ void Session::report_missing_drivers() {
 
 int Session::finish() {
   if (drivers_missing_) report_missing_drivers();
+  if (rt::StopSignals::received() > 0) summary_->mark_interrupted();
   // Shutdown: the supervisor's shutdown state sends zero current and NMT stop in one last cycle.
   loop_->request_shutdown();
   loop_->cycle();
@@ -187,27 +191,47 @@ int Session::finish() {
   if (log_) log_->close();
   const rt::TimingSnapshot final_timing = rt::snapshot(runner_->stats());
   if (timing_) timing_->write(final_timing, ring_->dropped());
-  std::printf("%s", format_summary(summary_->finish()).c_str());
+  const RunSummary summary = summary_->finish();
+  std::printf("%s", format_summary(summary).c_str());
   print_link_summary(*bus_, final_report, *position_, runner_->stats(), epoch_ns_, epoch_realtime_ns_, evdev_,
                      logger_->written(), loop_->fault_flags(), loop_->state());
   std::printf("%s", rt::format_summary(final_timing, ring_->dropped()).c_str());
   if (options_.log_path) std::printf("log                     %s\n", options_.log_path->c_str());
   if (timing_) std::printf("timing log              %s\n", timing_->path().c_str());
   std::fflush(stdout);
-  return drivers_missing_ ? 1 : 0;
+  if (options_.summary_json_path) write_json(*options_.summary_json_path, summary);
+  return drivers_missing_ ? 1 : exit_status(summary.verdict);
+}
+
+void Session::write_json(const std::string& path, const RunSummary& summary) const {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f || std::fputs(summary_json(summary).c_str(), f) < 0 || std::fclose(f) != 0)
+    std::fprintf(stderr, "ema-controller: cannot write %s\n", path.c_str());
+}
+
+/// A run that could not start leaves no log behind.
+void remove_logs(const CanRunOptions& options) {
+  if (!options.log_path) return;
+  std::remove(options.log_path->c_str());
+  std::remove(timing_path(*options.log_path).c_str());
 }
 
 }  // namespace
 
 int run_on_can(const ControllerConfig& cfg, const CanRunOptions& options) {
+  std::optional<Session> session;
   try {
-    Session session(cfg, options);
-    session.run();
-    return session.finish();
+    session.emplace(cfg, options);
   } catch (const std::exception& e) {
+    session.reset();  // closes what it opened
+    remove_logs(options);
     std::fprintf(stderr, "ema-controller: %s\n", e.what());
     return 1;
   }
+  session->run();
+  const int status = session->finish();
+  if (session->drivers_missing()) remove_logs(options);
+  return status;
 }
 
 }  // namespace ema::firmware::can

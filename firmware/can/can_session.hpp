@@ -20,15 +20,17 @@ using ScriptedOperator = std::function<std::unique_ptr<hal::Joystick>(const hal:
 
 struct CanRunOptions {
   std::optional<std::string> log_path;  ///< CSV, one row per cycle (no plant truth: those columns are empty)
+  std::optional<std::string> summary_json_path;  ///< the summary and its verdict as JSON
   ScriptedOperator scripted_operator;   ///< required when joystick.source = "scripted"
 };
 
 /// Runs cfg (hal.kind = "can") until SIGINT/SIGTERM or [can] run_duration_s; the loop's supervisor waits
 /// for the drivers and the position (zero current meanwhile). At the end one shutdown cycle commands the
-/// safe state (zero current, NMT stop), the log is flushed and the summary printed. Returns the process
-/// exit status: 0 after a normal end (a latched fault is reported in the summary, not as a failure of the
-/// run), 1 when the link or the position socket cannot be opened or a driver did not answer within [can]
-/// driver_wait_s.
+/// safe state (zero current, NMT stop), the log is flushed and the summary printed with its verdict.
+/// Returns the process exit status: the verdict's (firmware/run_summary.hpp exit_status(): 0 tracked,
+/// 4 authority lost, 5 faulted, 6 never armed, 7 unstable tuning, 8 interrupted by SIGINT/SIGTERM), or 1
+/// when the run could not start: the link or the position socket cannot be opened, or a driver did not
+/// answer within [can] driver_wait_s. A run that could not start leaves no log file behind.
 int run_on_can(const ControllerConfig& cfg, const CanRunOptions& options);
 
 }  // namespace ema::firmware::can

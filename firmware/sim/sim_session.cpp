@@ -72,7 +72,7 @@ struct SimSession::Parts {
         faulty_estimator(*estimator, cfg.sim.estimate_non_finite_after_s),
         stack(make_stack_config(cfg)),
         shaper(cfg.shaper, cfg.axes, cfg.period_s()),
-        summary(cfg.max_relative_speed_mps),
+        summary(cfg.max_relative_speed_mps, !cfg.stability.stable),
         telemetry(plant, summary, observer),
         loop(make_loop_config(cfg), LoopPorts{clock, sensor, joystick, drivers, drivers, telemetry, watchdog},
              faulty_estimator, stack, shaper),
@@ -123,10 +123,22 @@ ControllerLoop& SimSession::loop() { return parts_->loop; }
 
 RunSummary SimSession::summary() const { return parts_->summary.finish(); }
 
-RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle) {
+void SimSession::interrupt() {
+  parts_->loop.request_shutdown();
+  step();
+  parts_->summary.mark_interrupted();
+}
+
+RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle, const std::atomic<bool>* stop) {
   SimSession session(cfg, on_cycle);
   const auto cycles = static_cast<std::int64_t>(std::llround(cfg.sim.duration_s * cfg.rate_hz));
-  for (std::int64_t k = 0; k <= cycles; ++k) session.step();
+  for (std::int64_t k = 0; k <= cycles; ++k) {
+    if (stop && stop->load(std::memory_order_relaxed)) {
+      session.interrupt();
+      break;
+    }
+    session.step();
+  }
   return session.summary();
 }
 

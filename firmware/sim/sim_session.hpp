@@ -7,6 +7,7 @@
 #include "firmware/sim/scenario.hpp"
 #include "sim_hal/sim_plant.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -38,6 +39,10 @@ class SimSession {
   /// when a runner drives the session: never blocks or allocates.
   void step();
 
+  /// Ends the run early (SIGINT/SIGTERM): one shutdown cycle commands the safe state, and the summary's
+  /// verdict is interrupted.
+  void interrupt();
+
   /// The loop, for what a runner's wiring forwards to it (overrun reports, shutdown requests).
   ControllerLoop& loop();
   /// The summary of the cycles run so far.
@@ -48,7 +53,9 @@ class SimSession {
   std::unique_ptr<Parts> parts_;
 };
 
-/// Runs the configured scenario for sim.duration_s and returns its summary; on_cycle sees every cycle.
-RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle = {});
+/// Runs the configured scenario for sim.duration_s and returns its summary; on_cycle sees every cycle. When
+/// stop is given and becomes true, the run ends at the next cycle boundary (SimSession::interrupt()).
+RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle = {},
+                          const std::atomic<bool>* stop = nullptr);
 
 }  // namespace ema::firmware

@@ -54,9 +54,11 @@ TEST(Scenarios, PaperFlowScenariosReportLostAuthorityAndNeverClaimTracking) {
     if (name.rfind("seed_", 0) != 0) continue;
     ++seen;
     const firmware::RunSummary s = firmware::run_simulation(shipped(name));
+    // Holding against these flows needs at least 0.038 T/m, beyond the 1e-2 T/m cap (docs/physics.md
+    // section 4): the figures say authority lost; a fault on the way (eq. 30's step) wins the verdict.
     EXPECT_TRUE(s.authority_lost) << name;
-    EXPECT_NE(s.verdict, "feasible") << name;
-    EXPECT_NE(s.verdict.find("authority lost"), std::string::npos) << name << ": " << s.verdict;
+    EXPECT_EQ(s.verdict, s.fault_flags == 0 ? firmware::Verdict::kAuthorityLost : firmware::Verdict::kFaulted)
+        << name << ": " << firmware::to_string(s.verdict) << ": " << s.reason;
   }
   EXPECT_EQ(seen, 3);
 }
@@ -65,8 +67,9 @@ TEST(Scenarios, FeasibleScenariosReportFeasible) {
   for (const std::string& name : shipped_scenarios()) {
     if (name.rfind("feasible_", 0) != 0) continue;
     const firmware::RunSummary s = firmware::run_simulation(shipped(name));
-    EXPECT_FALSE(s.authority_lost) << name << ": " << s.verdict;
+    EXPECT_FALSE(s.authority_lost) << name << ": " << s.reason;
     EXPECT_EQ(s.fault_flags, 0u) << name;
+    EXPECT_EQ(s.verdict, firmware::Verdict::kTracked) << name << ": " << s.reason;
   }
 }
 

@@ -19,7 +19,7 @@ firmware::Scenario truth(firmware::FlowKnowledge flow) {
 TEST(Tracking, FlowKnownTracksWithinTenMicrometres) {
   const SimRun r = run(truth(firmware::FlowKnowledge::kKnown));
   RecordProperty("rms_error_m", std::to_string(r.summary.rms_error_m));
-  EXPECT_EQ(r.summary.verdict, "feasible");
+  EXPECT_EQ(r.summary.verdict, firmware::Verdict::kTracked) << r.summary.reason;
   EXPECT_LT(r.summary.rms_error_m, 10e-6);
 }
 

@@ -20,9 +20,11 @@ from hilcheck.operator_run import OperatorRun  # noqa: E402
 def main():
     mode, work, scenario_path, extra = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
     if mode == "sequence":
-        states.check_sequence(OperatorRun(work, "states", scenario_path))
+        # The exit status of each verdict (firmware/run_summary.cpp exit_status()): the operator's SIGINT
+        # ends a run without a fault as interrupted (8); the reset run's fault stays its verdict (faulted, 5).
+        states.check_sequence(OperatorRun(work, "states", scenario_path, "8"))
     elif mode == "reset":
-        states.check_reset(OperatorRun(work, "reset", scenario_path), float(extra[0]))
+        states.check_reset(OperatorRun(work, "reset", scenario_path, "5"), float(extra[0]))
     else:
         sys.exit(f"unknown mode {mode}")
 

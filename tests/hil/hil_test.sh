@@ -192,6 +192,9 @@ bad_input)
 	echo "exit $?" >"$work/missing.rc"
 	# The interface goes down mid-run: safe state, no crash, a clean exit.
 	run_pair down --down-at 3 --
+	# The scripted operator never holds the deadman: 2 s idle, the never-armed verdict.
+	idle=$(variant idle "$patient"$'\nrun_duration_s = 2\n[sim.joystick]\nscript = [[0.0, 0, 0.0]]')
+	run_pair idle --scenario "$idle" --
 	"${check[@]}" bad_input "$work"
 	;;
 states)

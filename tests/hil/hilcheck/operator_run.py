@@ -30,7 +30,7 @@ class OperatorRun(Run):
     """A run_pair --operator run (run.Run: capture, log, summaries, clocks) with the operator's steps
     and per-cycle columns on the loop's time axis."""
 
-    def __init__(self, work, name, scenario_path):
+    def __init__(self, work, name, scenario_path, exit_status):
         self.work = work
         self.sc = scenario(scenario_path)
         self.period = 1.0 / self.sc["loop"]["rate_hz"]
@@ -38,7 +38,7 @@ class OperatorRun(Run):
         out_path = os.path.join(work, name + ".ctrl.out")
         self.out = open(out_path).read()
         rc = open(os.path.join(work, name + ".ctrl.rc")).read().split()[1]
-        (ok if rc == "0" else fail)(f"{name}: controller exit status {rc} after SIGINT")
+        (ok if rc == exit_status else fail)(f"{name}: controller exit status {rc} after SIGINT, expected {exit_status}")
         epoch = summary_value(out_path, "loop epoch")
         if epoch is None or "CLOCK_REALTIME" not in epoch:
             fail(f"{name}: no loop epoch on CLOCK_REALTIME in the controller's summary")
