@@ -9,7 +9,7 @@ target_compile_definitions(ema_closed_loop_tests PRIVATE EMA_CONFIG_DIR="${PROJE
 target_include_directories(ema_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 ema_add_gtest(ema_config_tests
-  SOURCES config/test_config_errors.cpp config/test_settings_table.cpp
+  SOURCES config/test_config_errors.cpp config/test_settings_table.cpp config/test_preflight.cpp
   LIBS ema_bench_sim)
 target_compile_definitions(ema_config_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            EMA_CONTROLLER_EXE="$<TARGET_FILE:ema-controller>")

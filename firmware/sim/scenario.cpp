@@ -91,12 +91,42 @@ void read_sim(Section s, const ControllerConfig& c, SimulationConfig& m) {
   s.finish();
 }
 
+/// Pre-flight of a scenario: what its simulated world makes impossible for the controller it configures,
+/// refused by name. Each rule is a fact of the configuration, not a forecast of the run:
+/// - the robot starts outside the workspace box: the position is a fault from the first measurement on;
+/// - the estimator is told another tracker rate than the tracker has (more than 10 % apart): its
+///   prediction, gate and starvation limits are set for frames that do not come;
+/// - the tracker's latency exceeds the estimator's max_latency_s: every frame is older than its history
+///   can replay, is rejected, and the estimator starves.
+void preflight(Section& s, const ControllerConfig& c, const SimulationConfig& m) {
+  for (int k = 0; k < c.axes; ++k) {
+    const double p = m.initial_position_m[k], lo = c.supervisor.workspace_min_m[k], hi = c.supervisor.workspace_max_m[k];
+    if (p < lo || p > hi)
+      s.fail("initial_position_m", "= [" + std::to_string(k) + "] " + number_text(p) + ": outside the workspace [" +
+                                       number_text(lo) + ", " + number_text(hi) +
+                                       "] (supervisor.workspace_min_m, workspace_max_m): the run could never arm");
+  }
+  if (c.estimator != EstimatorKind::kKalman) return;
+  Section sensor = s.table("sensor");
+  const double told = c.kalman.measurement_rate_hz, has = m.sensor.rate_hz;
+  if (std::abs(has - told) > 0.1 * told)
+    sensor.fail("rate_hz", "= " + number_text(has) + " Hz but estimator.measurement_rate_hz = " + number_text(told) +
+                               " Hz: the estimator must be told the tracker's rate (within 10 %; it accepts 20..200 Hz)");
+  if (m.sensor.latency_s > c.kalman.max_latency_s)
+    sensor.fail("latency_s", "= " + number_text(m.sensor.latency_s) + " s exceeds estimator.max_latency_s = " +
+                                 number_text(c.kalman.max_latency_s) +
+                                 " s: every frame would be older than the estimator can replay, and it would starve");
+}
+
 }  // namespace
 
 SectionReader sim_section_reader(Scenario& out) {
   return {"sim", [&out](std::optional<Section> s, const ControllerConfig& c) {
             out.has_sim = s.has_value();
-            if (s) read_sim(*s, c, out.sim);
+            if (s) {
+              read_sim(*s, c, out.sim);
+              preflight(*s, c, out.sim);
+            }
             if (c.hal == HalKind::kSim && !s)
               throw ConfigError(c.file + ": missing required key sim: the simulated HAL (hal.kind = \"sim\") "
                                 "needs a [sim] section");
