@@ -1,7 +1,14 @@
 #include "firmware/config/config_reader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -38,12 +45,100 @@ void merge_into(toml::table& base, toml::table&& over) {
   }
 }
 
-toml::table load_one(const std::string& path, int depth) {
-  if (depth > 8) throw ConfigError(path + ": include chain deeper than 8 files (an include loop?)");
-  if (!std::filesystem::exists(path)) throw ConfigError(path + ": file not found");
+/// What kind of file st describes, when it is not a regular file ("a directory", "a FIFO (named pipe)").
+std::string not_regular(const struct stat& st) {
+  if (S_ISDIR(st.st_mode)) return "a directory";
+  if (S_ISFIFO(st.st_mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(st.st_mode)) return "a character device";
+  if (S_ISBLK(st.st_mode)) return "a block device";
+  if (S_ISSOCK(st.st_mode)) return "a socket";
+  return "not a regular file";
+}
+
+std::string size_refusal(std::uintmax_t bytes, bool at_least) {
+  return std::string(at_least ? "is more than " : "is ") + std::to_string(bytes) + " bytes, larger than the " +
+         std::to_string(kConfigFileMaxBytes) + "-byte (1 MiB) limit on a configuration file";
+}
+
+/// Closes a descriptor on every way out.
+struct Fd {
+  int fd;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+/// The text of the file at path, or why it cannot be a configuration file ("is a directory", "cannot be
+/// opened: Permission denied"). The kind and the size are checked with stat() before the file is opened,
+/// so a FIFO is never opened (it could block) and an oversized file is refused without reading it; the
+/// open is non-blocking and the descriptor is checked again, in case the path changed in between.
+std::string read_config_file(const std::string& path, std::string& why) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int err = errno;
+    struct stat link {};
+    if (err == ENOENT && ::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode)) {
+      std::error_code ec;
+      const auto target = std::filesystem::read_symlink(path, ec);
+      why = "file not found (a symbolic link to \"" + (ec ? std::string("?") : target.string()) +
+            "\", which does not exist)";
+    } else if (err == ENOENT) {
+      why = "file not found";
+    } else {
+      why = std::string("cannot be looked up: ") + std::strerror(err);
+    }
+    return {};
+  }
+  if (!S_ISREG(st.st_mode)) {
+    why = "is " + not_regular(st) + ", not a configuration file (only regular files are read)";
+    return {};
+  }
+  if (static_cast<std::uintmax_t>(st.st_size) > kConfigFileMaxBytes) {
+    why = size_refusal(static_cast<std::uintmax_t>(st.st_size), false);
+    return {};
+  }
+  const Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC)};
+  if (f.fd < 0) {
+    why = std::string("cannot be opened: ") + std::strerror(errno);
+    return {};
+  }
+  if (::fstat(f.fd, &st) != 0) {
+    why = std::string("cannot be read: ") + std::strerror(errno);
+    return {};
+  }
+  if (!S_ISREG(st.st_mode)) {  // replaced between stat() and open()
+    why = "is " + not_regular(st) + ", not a configuration file (only regular files are read)";
+    return {};
+  }
+  std::string text;
+  char buf[16384];
+  for (;;) {
+    const ssize_t n = ::read(f.fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      why = std::string("cannot be read: ") + std::strerror(errno);
+      return {};
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > kConfigFileMaxBytes) {  // grew since stat(), or a file whose size stat() does not tell
+      why = size_refusal(kConfigFileMaxBytes, true);
+      return {};
+    }
+  }
+  return text;
+}
+
+/// site: "" for the file named on the command line; for an included file, the include that named it
+/// ("scenario.toml:1: include = \"base.toml\": "), which every error of the file itself starts with.
+toml::table load_one(const std::string& path, int depth, const std::string& site) {
+  if (depth > 8) throw ConfigError(site + path + ": include chain deeper than 8 files (an include loop?)");
+  std::string why;
+  const std::string text = read_config_file(path, why);
+  if (!why.empty()) throw ConfigError(site + path + ": " + why);
   toml::table t;
   try {
-    t = toml::parse_file(path);
+    t = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: "
@@ -51,11 +146,12 @@ toml::table load_one(const std::string& path, int depth) {
     throw ConfigError(os.str());
   }
   if (auto* inc = t.get("include")) {
+    const std::string here = path + ":" + std::to_string(inc->source().begin.line) + ": include = " + show(*inc);
     const auto* name = inc->as_string();
-    if (!name) throw ConfigError(path + ": include = " + show(*inc) + ": must be a file name string");
+    if (!name) throw ConfigError(here + ": wrong type, expected a file name string (relative to this file)");
     const auto base_path =
         (std::filesystem::path(path).parent_path() / name->get()).lexically_normal().string();
-    toml::table base = load_one(base_path, depth + 1);
+    toml::table base = load_one(base_path, depth + 1, here + ": ");
     t.erase("include");
     merge_into(base, std::move(t));
     return base;
@@ -124,7 +220,7 @@ std::string Range::text() const {
   return s;
 }
 
-toml::table load_toml_with_includes(const std::string& path) { return load_one(path, 0); }
+toml::table load_toml_with_includes(const std::string& path) { return load_one(path, 0, ""); }
 
 Section::Section(const toml::table& table, std::string file, std::shared_ptr<std::vector<SettingValue>> values)
     : Section(table, "", std::move(file), std::move(values)) {}

@@ -10,6 +10,7 @@
 
 #include <toml++/toml.h>
 
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <set>
@@ -33,8 +34,18 @@ struct SettingValue {
   bool defaulted = false;
 };
 
+/// Largest configuration file read, per file (an include is a file of its own): 1 MiB, a thousand times
+/// the largest shipped one. A larger file is refused from its size before any of it is read.
+inline constexpr std::size_t kConfigFileMaxBytes = std::size_t{1} << 20;
+
 /// Loads a TOML file. A top-level key `include = "other.toml"` (relative to the file) names a base file
 /// whose tables the including file overrides key by key.
+///
+/// Only regular files are read: a directory, FIFO, device or socket is refused from stat() before it is
+/// opened (a FIFO is never opened, so a pipe without a writer cannot block start-up), and so is a file
+/// larger than kConfigFileMaxBytes. A file that cannot be opened or read is refused with the system's
+/// reason. Every such error names the file, and for an included file also the including file and the line
+/// of its include.
 toml::table load_toml_with_includes(const std::string& path);
 
 /// One table of the configuration, with its dotted path.
