@@ -21,8 +21,13 @@ void read_supervisor(std::optional<Section> s, ControllerConfig& c) {
     const auto lo = s->numbers(supervisor::workspace_min_m, n, n);
     const auto hi = s->numbers(supervisor::workspace_max_m, n, n);
     for (std::size_t k = 0; k < n; ++k) {
-      if (!(lo[k] < hi[k]))
-        s->fail("workspace_max_m", "[" + std::to_string(k) + "] must exceed workspace_min_m[" + std::to_string(k) + "]");
+      if (!(lo[k] < hi[k])) {
+        const std::string i = "[" + std::to_string(k) + "]";
+        s->fail(supervisor::workspace_max_m, i + " = " + number_text(hi[k]) + ": allowed greater than " +
+                                                 s->key_path(supervisor::workspace_min_m.key) + " " + i + " = " +
+                                                 number_text(lo[k]) + " (axis " + std::to_string(k) +
+                                                 "; the workspace box would be empty)");
+      }
       v.workspace_min_m[static_cast<int>(k)] = lo[k];
       v.workspace_max_m[static_cast<int>(k)] = hi[k];
     }
