@@ -5,9 +5,16 @@
 #include "tests/support/config_error.hpp"
 
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <grp.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -29,7 +36,54 @@ struct Outcome {
   int exit_code = -1;
   std::string output;
   bool log_written = false;
+  bool timed_out = false;
 };
+
+/// A child that has not finished after this long is killed (SIGALRM) and reported as timed out.
+constexpr unsigned kTimeoutS = 20;
+/// The exit status of a child that was to run as nobody and could not.
+constexpr int kCannotDropRoot = 125;
+
+struct Child {
+  int exit_code = -1;  ///< -1 when killed by a signal
+  std::string output;  ///< stdout and stderr
+  bool timed_out = false;
+};
+
+/// Runs body (which must end in _exit or exec) in a forked child whose stdout and stderr are collected,
+/// with an alarm that outlives exec, optionally as the user nobody.
+Child in_child(const std::function<void()>& body, bool as_nobody) {
+  Child c;
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    ::close(fds[0]);
+    ::dup2(fds[1], 1);
+    ::dup2(fds[1], 2);
+    ::close(fds[1]);
+    ::alarm(kTimeoutS);
+    if (as_nobody && (::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0))
+      _exit(kCannotDropRoot);
+    body();
+    _exit(127);
+  }
+  ::close(fds[1]);
+  char buf[512];
+  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    c.output.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int st = 0;
+  while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  c.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  c.timed_out = WIFSIGNALED(st) && WTERMSIG(st) == SIGALRM;
+  return c;
+}
 
 class ConfigErrors : public ::testing::Test {
  protected:
@@ -50,18 +104,35 @@ class ConfigErrors : public ::testing::Test {
     return p.string();
   }
 
-  Outcome run_exe(const std::string& scenario) {
+  /// ema-controller --scenario scenario, in a child killed after kTimeoutS (so a regression that blocks
+  /// fails instead of hanging the suite), optionally as the unprivileged user nobody.
+  Outcome run_exe(const std::string& scenario, bool as_nobody = false) {
     Outcome o;
     const fs::path log = dir_ / "run.csv";
-    const std::string cmd = std::string(EMA_CONTROLLER_EXE) + " --scenario '" + scenario + "' --log '" +
-                            log.string() + "' 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    char buf[512];
-    while (p && fgets(buf, sizeof buf, p)) o.output += buf;
-    const int st = p ? pclose(p) : -1;
-    o.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    const std::string exe = EMA_CONTROLLER_EXE, log_s = log.string();
+    const Child c = in_child(
+        [&] {
+          const char* argv[] = {exe.c_str(), "--scenario", scenario.c_str(), "--log", log_s.c_str(), nullptr};
+          ::execv(exe.c_str(), const_cast<char* const*>(argv));
+          _exit(127);
+        },
+        as_nobody);
+    o.output = c.output;
+    o.exit_code = c.exit_code;
+    o.timed_out = c.timed_out;
     o.log_written = fs::exists(log);
     return o;
+  }
+
+  /// config_error(path), computed in a child as run_exe() runs the executable: bounded, optionally as nobody.
+  Child config_error_in_child(const std::string& path, bool as_nobody = false) {
+    return in_child(
+        [&] {
+          const std::string e = config_error(path);
+          [[maybe_unused]] const ssize_t n = ::write(1, e.data(), e.size());
+          _exit(0);
+        },
+        as_nobody);
   }
 
   fs::path dir_;
@@ -209,6 +280,188 @@ TEST_F(ConfigErrors, SyntaxErrorNamesLineAndColumn) {
   const std::string e = config_error(p.string());
   EXPECT_NE(e.find("broken.toml:2:"), std::string::npos) << e;
   EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
+}
+
+// Files that are not configuration files. Each refusal names the file and why, and the executable exits 3
+// without writing a log. (A FIFO, directory, device, dangling link, oversized file, a file mode 000 read as
+// an unprivileged user, and a regular file whose read fails are all made real here, also as root.)
+
+TEST_F(ConfigErrors, AFifoIsRefusedInsteadOfWaitingForAWriter) {
+  // Opening a FIFO for reading blocks until a writer comes; a regression here would hang, so both the
+  // reader and the executable run in children that are killed after kTimeoutS.
+  const fs::path p = dir_ / "pipe.toml";
+  ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0) << std::strerror(errno);
+  const Child c = config_error_in_child(p.string());
+  ASSERT_FALSE(c.timed_out) << "reading a FIFO blocked";
+  EXPECT_NE(c.output.find(p.string() + ": is a FIFO (named pipe), not a configuration file"), std::string::npos)
+      << c.output;
+  const Outcome o = run_exe(p.string());
+  ASSERT_FALSE(o.timed_out) << "ema-controller --scenario on a FIFO blocked";
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_NE(o.output.find(p.string() + ": is a FIFO"), std::string::npos) << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+TEST_F(ConfigErrors, ADirectoryIsRefusedAsADirectoryNotAsAFileWithoutKeys) {
+  const fs::path p = dir_ / "conf.d";
+  fs::create_directory(p);
+  const std::string e = config_error(p.string());
+  EXPECT_NE(e.find(p.string() + ": is a directory, not a configuration file"), std::string::npos) << e;
+  const Outcome o = run_exe(p.string());
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_NE(o.output.find(p.string() + ": is a directory"), std::string::npos) << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+TEST_F(ConfigErrors, ADeviceIsRefusedAsNotARegularFile) {
+  // /dev/null reads as an empty file, which used to be reported as a file without a [loop] table.
+  const std::string e = config_error("/dev/null");
+  EXPECT_NE(e.find("/dev/null: is a character device, not a configuration file (only regular files are read)"),
+            std::string::npos) << e;
+  const Outcome o = run_exe("/dev/null");
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_NE(o.output.find("/dev/null: is a character device"), std::string::npos) << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+TEST_F(ConfigErrors, ADanglingSymbolicLinkIsNamedWithItsTarget) {
+  const fs::path p = dir_ / "current.toml";
+  fs::create_symlink("gone.toml", p);
+  const std::string e = config_error(p.string());
+  EXPECT_NE(e.find(p.string() + ": file not found (a symbolic link to \"gone.toml\", which does not exist)"),
+            std::string::npos) << e;
+  const Outcome o = run_exe(p.string());
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_NE(o.output.find("a symbolic link to \"gone.toml\""), std::string::npos) << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+TEST_F(ConfigErrors, AFileThatCannotBeOpenedIsRefusedWithTheSystemsReason) {
+  // Mode 000 does not stop root, so as root the file is read by children that first become nobody.
+  const std::string path = write([](toml::table&) {});
+  fs::permissions(path, fs::perms::none);
+  fs::permissions(dir_, fs::perms::others_exec | fs::perms::group_exec, fs::perm_options::add);
+  const bool as_nobody = ::geteuid() == 0;
+  const Child c = config_error_in_child(path, as_nobody);
+  if (c.exit_code == kCannotDropRoot) GTEST_SKIP() << "cannot become nobody, and root reads a mode-000 file";
+  EXPECT_EQ(c.output, path + ": cannot be opened: Permission denied");
+  const Outcome o = run_exe(path, as_nobody);
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_NE(o.output.find(path + ": cannot be opened: Permission denied"), std::string::npos) << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+TEST_F(ConfigErrors, AFileWhoseReadFailsIsRefusedWithTheSystemsReasonNotAsASyntaxError) {
+  // /proc/self/mem is a regular file that opens, even for root, and whose read at offset 0 fails (EIO:
+  // nothing is mapped there); it used to be reported as ":0:0: TOML syntax error".
+  const int fd = ::open("/proc/self/mem", O_RDONLY);
+  if (fd < 0) GTEST_SKIP() << "no /proc/self/mem to open";
+  char b;
+  const bool read_fails = ::read(fd, &b, 1) < 0;
+  ::close(fd);
+  if (!read_fails) GTEST_SKIP() << "/proc/self/mem reads at offset 0 here";
+  const std::string e = config_error("/proc/self/mem");
+  EXPECT_EQ(e, "/proc/self/mem: cannot be read: Input/output error");
+  const Outcome o = run_exe("/proc/self/mem");
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_NE(o.output.find("/proc/self/mem: cannot be read: Input/output error"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("syntax error"), std::string::npos) << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+TEST_F(ConfigErrors, AFileOverTheSizeLimitIsRefusedFromItsSizeBeforeItIsRead) {
+  // An array of zeros one byte over the limit: refused from stat(), so it neither takes the parser's time
+  // nor its memory.
+  const fs::path p = dir_ / "huge.toml";
+  const std::size_t size = firmware::kConfigFileMaxBytes + 1;
+  {
+    std::string text = "samples = [0";
+    while (text.size() + 4 < size) text += ", 0";
+    text += "]";
+    text.append(size - 1 - text.size(), ' ');
+    text += "\n";
+    ASSERT_EQ(text.size(), size);
+    std::ofstream(p) << text;
+  }
+  const std::string e = config_error(p.string());
+  EXPECT_EQ(e, p.string() + ": is 1048577 bytes, larger than the 1048576-byte (1 MiB) limit on a configuration file");
+  const Outcome o = run_exe(p.string());
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_NE(o.output.find("is 1048577 bytes, larger than the 1048576-byte (1 MiB) limit"), std::string::npos)
+      << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+// Includes: an error in reaching the included file names the including file, the line of the include and
+// the path it resolved to.
+
+TEST_F(ConfigErrors, AMissingIncludeNamesTheIncludingFileItsLineAndTheResolvedPath) {
+  const fs::path p = dir_ / "scenario.toml";
+  std::ofstream(p) << "# a scenario on a base that is not there\n\ninclude = \"lib/base.toml\"\n";
+  const std::string e = config_error(p.string());
+  EXPECT_EQ(e, p.string() + ":3: include = \"lib/base.toml\": " + (dir_ / "lib/base.toml").string() +
+                   ": file not found");
+  const Outcome o = run_exe(p.string());
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_NE(o.output.find(p.string() + ":3: include = \"lib/base.toml\": "), std::string::npos) << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+TEST_F(ConfigErrors, AnIncludeThatIsADirectoryNamesTheIncludeAndTheReason) {
+  fs::create_directory(dir_ / "base.toml");
+  const fs::path p = dir_ / "top.toml";
+  std::ofstream(p) << "include = \"base.toml\"\n";
+  const std::string e = config_error(p.string());
+  EXPECT_EQ(e, p.string() + ":1: include = \"base.toml\": " + (dir_ / "base.toml").string() +
+                   ": is a directory, not a configuration file (only regular files are read)");
+  const Outcome o = run_exe(p.string());
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+TEST_F(ConfigErrors, AnIncludeThatIsNotAStringNamesItsLine) {
+  const fs::path p = dir_ / "top.toml";
+  std::ofstream(p) << "# base by number?\ninclude = 42\n";
+  const std::string e = config_error(p.string());
+  EXPECT_EQ(e, p.string() + ":2: include = 42: wrong type, expected a file name string (relative to this file)");
+  const Outcome o = run_exe(p.string());
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+TEST_F(ConfigErrors, AnIncludeIsResolvedRelativeToTheIncludingFile) {
+  // Not to the working directory: the tests run from the build tree, the files are in dir_.
+  const std::string full = write([](toml::table&) {});
+  fs::create_directories(dir_ / "lib");
+  fs::rename(full, dir_ / "lib" / "base.toml");
+  const fs::path p = dir_ / "top.toml";
+  std::ofstream(p) << "include = \"lib/base.toml\"\n";
+  EXPECT_EQ(config_error(p.string()), "");
+}
+
+TEST_F(ConfigErrors, AnIncludeLoopIsRefused) {
+  std::ofstream(dir_ / "a.toml") << "include = \"b.toml\"\n";
+  std::ofstream(dir_ / "b.toml") << "include = \"a.toml\"\n";
+  const std::string e = config_error((dir_ / "a.toml").string());
+  // a -> b -> a ... : the ninth include, of b by a, is the one refused.
+  EXPECT_EQ(e, (dir_ / "a.toml").string() + ":1: include = \"b.toml\": " + (dir_ / "b.toml").string() +
+                   ": include chain deeper than 8 files (an include loop?)");
+  const Outcome o = run_exe((dir_ / "a.toml").string());
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_FALSE(o.log_written);
+}
+
+TEST_F(ConfigErrors, AnEmptyWorkspaceNamesBothValuesAndTheAxis) {
+  const fs::path p = dir_ / "box.toml";
+  std::ofstream(p) << "include = \"" << EMA_CONFIG_DIR << "/feasible_eq29_1d.toml\"\n"
+                   << "[supervisor]\nworkspace_min_m = [0.01]\nworkspace_max_m = [0.01]\n";
+  const std::string e = config_error(p.string());
+  // Line 4 of the file above is "workspace_max_m = [0.01]".
+  EXPECT_EQ(e, p.string() + ":4: supervisor.workspace_max_m [0] = 0.01: allowed greater than "
+                            "supervisor.workspace_min_m [0] = 0.01 (axis 0; the workspace box would be empty)");
+  const Outcome o = run_exe(p.string());
+  EXPECT_EQ(o.exit_code, 3) << o.output;
+  EXPECT_FALSE(o.log_written);
 }
 
 }  // namespace
