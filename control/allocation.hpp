@@ -39,6 +39,7 @@ class Allocator {
   int axes() const { return static_cast<int>(a_.rows()); }
   const ActuationMatrix& actuation() const { return a_; }
   const AllocationMatrix& pseudo_inverse() const { return pinv_; }
+  const CoilVector& current_limits() const { return limits_a_; }  ///< [A] per coil
 
  private:
   ActuationMatrix a_;
