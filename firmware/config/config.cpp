@@ -7,6 +7,7 @@
 #include "firmware/config/settings.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace ema::firmware {
 namespace {
@@ -42,15 +43,6 @@ void read_tuning(Section s, ControllerConfig& c, const ConfigOverrides& o) {
   s.finish();
 }
 
-void read_limits(Section s, ControllerConfig& c) {
-  c.gradient_cap_tpm = s.number(st::limits::gradient_cap_tpm);
-  c.max_relative_speed_mps = control::max_relative_speed_mps(c.plant, c.gradient_cap_tpm);
-  c.shaper.max_speed_mps = s.number(st::limits::max_speed_mps, Range::above(0.0, c.max_relative_speed_mps));
-  // The reference may not ask for more acceleration than the cap gives with no drag at all (a5 * cap).
-  c.shaper.max_accel_mps2 = s.number(st::limits::max_accel_mps2, Range::above(0.0, c.plant.a5 * c.gradient_cap_tpm));
-  s.finish();
-}
-
 void read_coils(Section s, ControllerConfig& c) {
   const auto rows = s.rows(st::coils::actuation_tpm_per_a, static_cast<std::size_t>(c.axes), static_cast<std::size_t>(c.axes));
   const std::size_t n = rows[0].size();  // coils
@@ -70,6 +62,35 @@ void read_coils(Section s, ControllerConfig& c) {
   c.max_condition = s.number(st::coils::max_condition);
   if (auto err = control::Allocator::validate(c.actuation, c.current_limit_a, c.max_condition))
     s.fail("actuation_tpm_per_a", ": " + *err);
+  s.finish();
+}
+
+/// Why the limits' ranges lie below what the cap gives: empty where the cap sets them. The reach is
+/// derived through the SVD (0.1 A / 200 A per T/m comes out a few ulp off 5e-4), so it is shown to six
+/// digits; the configured limit and cap are shown as given.
+std::string reach_text(const ControllerConfig& c) {
+  const control::GradientReach& r = c.reachable;
+  if (!r.worst.current_limited()) return "";
+  const int j = r.worst.binding_coil;
+  char reach[32];
+  std::snprintf(reach, sizeof reach, "%.6g", r.worst.gradient_tpm);
+  return "the coils' current limits reach only " + std::string(reach) + " T/m along axis " +
+         std::to_string(r.worst_axis) + " (coil " + std::to_string(j) + " at its " +
+         number_text(c.current_limit_a[j]) + " A limit; cap " + number_text(c.gradient_cap_tpm) + " T/m)";
+}
+
+/// Needs [coils] read: the authority is that of the gradient the coils reach, at most the cap.
+void read_limits(Section s, ControllerConfig& c) {
+  c.gradient_cap_tpm = s.number(st::limits::gradient_cap_tpm);
+  c.reachable = control::reachable_gradient(c.actuation, c.current_limit_a, c.gradient_cap_tpm);
+  c.reachable_gradient_tpm = c.reachable.worst.gradient_tpm;
+  c.max_relative_speed_mps = control::max_relative_speed_mps(c.plant, c.reachable_gradient_tpm);
+  const std::string why = reach_text(c);
+  c.shaper.max_speed_mps = s.number(st::limits::max_speed_mps, Range::above(0.0, c.max_relative_speed_mps), why);
+  // The reference may not ask for more acceleration than the reachable gradient gives with no drag at all
+  // (a5 * reachable, a5 * cap where the coils reach further).
+  c.shaper.max_accel_mps2 =
+      s.number(st::limits::max_accel_mps2, Range::above(0.0, c.plant.a5 * c.reachable_gradient_tpm), why);
   s.finish();
 }
 
@@ -174,8 +195,8 @@ ControllerConfig load_config(const std::string& path, const ConfigOverrides& ove
   }
   read_plant(root.table("plant"), c);
   read_tuning(root.table("tuning"), c, overrides);
-  read_limits(root.table("limits"), c);
   read_coils(root.table("coils"), c);
+  read_limits(root.table("limits"), c);  // after [coils]: the limits' ranges follow what the coils reach
   read_estimator(root.table("estimator"), c);
   read_reference(root.table("reference"), c);
   {

@@ -4,6 +4,7 @@
 // the key, the value and the allowed range (firmware/config/config_reader.hpp).
 #pragma once
 
+#include "control/authority.hpp"
 #include "control/flow.hpp"
 #include "control/estimation/estimator_config.hpp"
 #include "control/model_observer.hpp"
@@ -41,9 +42,21 @@ struct ControllerConfig {
   control::GlcGains gains;           ///< derived from tuning
   control::StabilityReport stability;
   bool anti_windup = true;
-  double gradient_cap_tpm = control::kGradientCapLimitTpm;  ///< [T/m] limits.gradient_cap_tpm
+  double gradient_cap_tpm = control::kGradientCapLimitTpm;  ///< [T/m] limits.gradient_cap_tpm, as configured
+  /// Derived from [coils] and the cap: how far the loop's allocation (the cap, i = A+ g, uniform scaling
+  /// at the current limits) reaches along +e_k and -e_k of every axis k < axes, which coil's limit sets
+  /// each figure (binding_coil, -1 where the cap does), the worst of them (reachable.worst, worst_axis,
+  /// worst_sign) and the worst over every direction, diagonals included (reachable.any_direction_tpm,
+  /// informative only). Derivation in control/authority.hpp.
+  control::GradientReach reachable;
+  /// [T/m] derived: reachable.worst.gradient_tpm, the effective cap along the axes: gradient_cap_tpm
+  /// where the coils reach further, less where their current limits bind first. The authority
+  /// (max_relative_speed_mps) and the ranges of limits.max_speed_mps and limits.max_accel_mps2 follow it.
+  double reachable_gradient_tpm = 0.0;
   control::ShaperLimits shaper;
-  double max_relative_speed_mps = 0.0;  ///< derived: authority at the cap
+  /// [m/s] derived: authority, the largest steady speed relative to the blood at reachable_gradient_tpm
+  /// (control::max_relative_speed_mps); the upper bound of limits.max_speed_mps.
+  double max_relative_speed_mps = 0.0;
   control::ActuationMatrix actuation;
   control::CoilVector current_limit_a;
   double max_condition = 1e3;

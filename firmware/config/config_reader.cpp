@@ -170,12 +170,15 @@ bool Section::defaulted(const Setting& s, const std::string& value_text) {
   return true;
 }
 
-double Section::number(const Setting& s, const Range& r) {
+double Section::number(const Setting& s, const Range& r) { return number(s, r, ""); }
+
+double Section::number(const Setting& s, const Range& r, const std::string& bound_by) {
   if (defaulted(s, fmt(s.fallback))) return s.fallback;
   const toml::node& n = require(s);
   const std::optional<double> v = as_number(n);
   if (!v) fail(s, "= " + show(n) + ": wrong type, expected a number in " + r.text());
-  if (!r.contains(*v)) fail(s, "= " + show(n) + ": out of range, allowed " + r.text());
+  if (!r.contains(*v))
+    fail(s, "= " + show(n) + ": out of range, allowed " + r.text() + (bound_by.empty() ? "" : ": " + bound_by));
   record(s, fmt(*v), false);
   return *v;
 }

@@ -50,6 +50,8 @@ class Section {
   double number(const Setting& s) { return number(s, s.range); }
   /// A number in r: the table's range narrowed by other settings (the setting's range_note says how).
   double number(const Setting& s, const Range& r);
+  /// As number(s, r), where bound_by says what narrowed r: an out-of-range error ends with ": bound_by".
+  double number(const Setting& s, const Range& r, const std::string& bound_by);
   /// A number whose default derives from other settings (the setting's default_note says how).
   double number_or(const Setting& s, double fallback);
   /// A whole number in the table's range (or in [lo, hi] where other settings bound it).
