@@ -73,10 +73,12 @@ inline constexpr Setting gradient_cap_tpm{.table = "limits", .key = "gradient_ca
     .help = "magnitude cap of the gradient vector (hard limit 1e-2 T/m)"};
 inline constexpr Setting max_speed_mps{.table = "limits", .key = "max_speed_mps", .kind = SettingKind::kNumber,
     .unit = "m/s", .range = Range::above(0.0, std::numeric_limits<double>::infinity()),
-    .range_note = "(0, largest speed relative to the blood at the cap]", .help = "speed limit of the reference"};
+    .range_note = "(0, largest speed relative to the blood at the reachable gradient: gradient_cap_tpm, or less "
+                  "where the coils' current limits bind first along an axis]",
+    .help = "speed limit of the reference"};
 inline constexpr Setting max_accel_mps2{.table = "limits", .key = "max_accel_mps2", .kind = SettingKind::kNumber,
     .unit = "m/s^2", .range = Range::above(0.0, std::numeric_limits<double>::infinity()),
-    .range_note = "(0, a5 x gradient_cap_tpm]", .help = "acceleration limit of the reference"};
+    .range_note = "(0, a5 x reachable gradient]", .help = "acceleration limit of the reference"};
 }  // namespace limits
 
 namespace coils {
