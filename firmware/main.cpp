@@ -112,8 +112,17 @@ void print_derived(const ema::firmware::Scenario& c) {
   std::printf("\nRouth-Hurwitz           tau1 (1 + Kc) = %.6g vs tau2 Ki = %.6g: %s\n", c.stability.lhs,
               c.stability.rhs, c.stability.stable ? "stable" : "UNSTABLE");
   std::printf("gradient cap            %.6g T/m (hard limit 1e-2 T/m)\n", c.gradient_cap_tpm);
-  std::printf("authority at the cap    %.6g m/s largest speed relative to the blood, %.6g m/s^2 largest "
-              "acceleration\n", c.max_relative_speed_mps, c.plant.a5 * c.gradient_cap_tpm);
+  std::printf("reachable gradient     ");
+  for (int k = 0; k < c.axes; ++k) {
+    const auto& d = c.reachable.axis[static_cast<std::size_t>(k)].positive;
+    std::printf("%s axis %d %.6g T/m (%s)", k ? "," : "", k, d.gradient_tpm,
+                d.current_limited() ? ("coil " + std::to_string(d.binding_coil) + " at its current limit").c_str()
+                                    : "the cap");
+  }
+  std::printf("; %.6g T/m in every direction\n", c.reachable.any_direction_tpm);
+  std::printf("authority               %.6g m/s largest speed relative to the blood, %.6g m/s^2 largest "
+              "acceleration, at %.6g T/m\n",
+              c.max_relative_speed_mps, c.plant.a5 * c.reachable_gradient_tpm, c.reachable_gradient_tpm);
   std::printf("reference limits        %.6g m/s, %.6g m/s^2\n", c.shaper.max_speed_mps, c.shaper.max_accel_mps2);
   std::printf("coils                   %d coils for %d axes\n", static_cast<int>(c.actuation.cols()), c.axes);
   std::printf("supervisor              position timeout %.3g s, joystick timeout %.3g s, workspace",
