@@ -153,6 +153,60 @@ MeasurementResult EkfStateEstimator::reject(MeasurementResult why) {
   return why;
 }
 
+int EkfStateEstimator::age_of(std::int64_t t_ns) const {
+  int age = 0;
+  while (slot(age).t_ns > t_ns) ++age;  // ends at count_ - 1 at the latest
+  return age;
+}
+
+bool EkfStateEstimator::slot_refuses(const Slot& s, const PositionMeasurement& m) {
+  for (int k = 0; k < s.n_meas; ++k) {
+    const StoredMeasurement& old = s.meas[static_cast<std::size_t>(k)];
+    if (old.timestamp_ns == m.timestamp_ns && old.sequence == m.sequence) return true;
+  }
+  return s.n_meas == kMeasPerSlot;
+}
+
+double EkfStateEstimator::prior_nis(const Slot& s, const PositionMeasurement& m) const {
+  States x;
+  Covariances p;
+  run_slot(s, m.timestamp_ns, x, p);
+  double nis = 0.0;
+  for (int a = 0; a < cfg_.axes; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    const Innovation inn = innovation(x[i], p[i], m.position_m(a), r_m2_);
+    nis += inn.residual_m * inn.residual_m / inn.variance_m2;
+  }
+  return nis;
+}
+
+std::optional<double> EkfStateEstimator::gate(Slot& s, int age, const PositionMeasurement& m) {
+  const double nis = prior_nis(s, m);
+  if (nis <= gate_nis_) return nis;
+  ++consecutive_outliers_;
+  // A run of gated frames on a healthy tracker is what a step in the flow looks like (eq. 30 halves it):
+  // the flow states are far more certain than they should be. Re-open their covariance to the prior at
+  // the frame's time and gate the frame once more; a real outlier still fails and counts on toward
+  // divergence.
+  if (consecutive_outliers_ != kReopenAfterOutliers) return std::nullopt;
+  reopen_flow(s);
+  replay_from(age);
+  const double reopened_nis = prior_nis(s, m);
+  ++flow_reopened_;
+  if (!(reopened_nis <= gate_nis_)) return std::nullopt;
+  return reopened_nis;
+}
+
+void EkfStateEstimator::insert_in_time_order(Slot& s, const PositionMeasurement& m) {
+  int pos = s.n_meas;
+  while (pos > 0 && s.meas[static_cast<std::size_t>(pos - 1)].timestamp_ns > m.timestamp_ns) {
+    s.meas[static_cast<std::size_t>(pos)] = s.meas[static_cast<std::size_t>(pos - 1)];
+    --pos;
+  }
+  s.meas[static_cast<std::size_t>(pos)] = StoredMeasurement{m.timestamp_ns, m.position_m, m.sequence};
+  ++s.n_meas;
+}
+
 MeasurementResult EkfStateEstimator::add_measurement(const PositionMeasurement& m) {
   if (!(m.quality > 0.0) || !finite_on_axes(m.position_m)) {
     return reject(MeasurementResult::kRejectedNonFinite);
@@ -165,58 +219,18 @@ MeasurementResult EkfStateEstimator::add_measurement(const PositionMeasurement& 
   if (m.timestamp_ns > slot(0).t_ns) return reject(MeasurementResult::kRejectedFromFuture);
   if (m.timestamp_ns < slot(count_ - 1).t_ns) return reject(MeasurementResult::kRejectedTooOld);
 
-  int age = 0;
-  while (slot(age).t_ns > m.timestamp_ns) ++age;  // ends at count_ - 1 at the latest
+  const int age = age_of(m.timestamp_ns);
   Slot& s = slot(age);
-  for (int k = 0; k < s.n_meas; ++k) {
-    const StoredMeasurement& old = s.meas[static_cast<std::size_t>(k)];
-    if (old.timestamp_ns == m.timestamp_ns && old.sequence == m.sequence) {
-      return reject(MeasurementResult::kRejectedOutlier);
-    }
-  }
-  if (s.n_meas == kMeasPerSlot) return reject(MeasurementResult::kRejectedOutlier);
-
+  if (slot_refuses(s, m)) return reject(MeasurementResult::kRejectedOutlier);
   // Gate on the prior at the measurement's own time.
-  States x;
-  Covariances p;
-  run_slot(s, m.timestamp_ns, x, p);
-  double nis = 0.0;
-  for (int a = 0; a < cfg_.axes; ++a) {
-    const auto i = static_cast<std::size_t>(a);
-    const Innovation inn = innovation(x[i], p[i], m.position_m(a), r_m2_);
-    nis += inn.residual_m * inn.residual_m / inn.variance_m2;
-  }
-  if (!(nis <= gate_nis_)) {
-    ++consecutive_outliers_;
-    // A run of gated frames on a healthy tracker is what a step in the flow looks like (eq. 30 halves it):
-    // the flow states are far more certain than they should be. Re-open their covariance to the prior at
-    // the frame's time and gate the frame once more; a real outlier still fails and counts on toward
-    // divergence.
-    if (consecutive_outliers_ != kReopenAfterOutliers) return reject(MeasurementResult::kRejectedOutlier);
-    reopen_flow(s);
-    replay_from(age);
-    run_slot(s, m.timestamp_ns, x, p);
-    nis = 0.0;
-    for (int a = 0; a < cfg_.axes; ++a) {
-      const auto i = static_cast<std::size_t>(a);
-      const Innovation inn = innovation(x[i], p[i], m.position_m(a), r_m2_);
-      nis += inn.residual_m * inn.residual_m / inn.variance_m2;
-    }
-    ++flow_reopened_;
-    if (!(nis <= gate_nis_)) return reject(MeasurementResult::kRejectedOutlier);
-  }
+  const std::optional<double> nis = gate(s, age, m);
+  if (!nis) return reject(MeasurementResult::kRejectedOutlier);
 
   // Insert in time order (after equal timestamps), then replay to the present.
-  int pos = s.n_meas;
-  while (pos > 0 && s.meas[static_cast<std::size_t>(pos - 1)].timestamp_ns > m.timestamp_ns) {
-    s.meas[static_cast<std::size_t>(pos)] = s.meas[static_cast<std::size_t>(pos - 1)];
-    --pos;
-  }
-  s.meas[static_cast<std::size_t>(pos)] = StoredMeasurement{m.timestamp_ns, m.position_m, m.sequence};
-  ++s.n_meas;
+  insert_in_time_order(s, m);
   replay_from(age);
 
-  last_nis_ = nis;
+  last_nis_ = *nis;
   consecutive_outliers_ = 0;
   ++accepted_;
   last_accept_ns_ = slot(0).t_ns;

@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 
 namespace ema::control::estimation {
 
@@ -95,6 +96,17 @@ class EkfStateEstimator final : public StateEstimator {
   /// Adds the prior variance back to the flow states of slot s (after a run of gated frames).
   void reopen_flow(Slot& s) const;
   MeasurementResult reject(MeasurementResult why);
+  /// Age of the slot whose cycle contains t_ns (t_ns within the ring's span).
+  int age_of(std::int64_t t_ns) const;
+  /// True when m repeats a frame already applied in s (same timestamp and sequence) or s is full.
+  static bool slot_refuses(const Slot& s, const PositionMeasurement& m);
+  /// NIS of m against the prior of slot s run to m's timestamp, over the used axes.
+  double prior_nis(const Slot& s, const PositionMeasurement& m) const;
+  /// m's NIS when it passes the gate on slot s (of the given age), re-opening the flow covariance after
+  /// a run of gated frames; nothing when m is an outlier. Counts consecutive outliers and re-openings.
+  std::optional<double> gate(Slot& s, int age, const PositionMeasurement& m);
+  /// Stores m in s after the measurements stamped at or before it.
+  static void insert_in_time_order(Slot& s, const PositionMeasurement& m);
 
   EstimatorConfig cfg_;
   std::array<AxisModel, kMaxAxes> models_;  ///< per axis: only the vessel axis carries flow states
