@@ -30,6 +30,104 @@ bool fill_ifreq(ifreq& ifr, const std::string& name) {
   return true;
 }
 
+// "<where>: <step> (<errno text>)": the error of a failed set-up step.
+std::string step_error(const std::string& where, const char* step, int e) {
+  return where + ": " + step + " (" + errno_text(e) + ")";
+}
+
+// The index of interface name into ifindex; otherwise the error (name too long, no such interface).
+std::string look_up_index(int s, const std::string& name, const std::string& where, int& ifindex) {
+  ifreq ifr{};
+  if (!fill_ifreq(ifr, name)) return where + ": name longer than " + std::to_string(IFNAMSIZ - 1) + " characters";
+  if (::ioctl(s, SIOCGIFINDEX, &ifr) < 0) {
+    if (errno == ENODEV) {
+      return where + " does not exist (create it, e.g. 'ip link add dev " + name +
+             " type vcan', or fix the configured name)";
+    }
+    return step_error(where, "cannot look up the interface index", errno);
+  }
+  ifindex = ifr.ifr_ifindex;
+  return {};
+}
+
+// CAN FD frames on the socket, after checking that the interface carries them; otherwise the error.
+std::string enable_fd_frames(int s, const std::string& name, const std::string& where) {
+  ifreq ifr{};
+  if (!fill_ifreq(ifr, name) || ::ioctl(s, SIOCGIFMTU, &ifr) < 0) {
+    return step_error(where, "cannot read the MTU", errno);
+  }
+  if (ifr.ifr_mtu != static_cast<int>(CANFD_MTU)) {
+    return where + " is not CAN FD capable (MTU " + std::to_string(ifr.ifr_mtu) + ", CAN FD needs " +
+           std::to_string(CANFD_MTU) + ")";
+  }
+  const int on = 1;
+  if (::setsockopt(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) < 0) {
+    return step_error(where, "cannot enable CAN_RAW_FD_FRAMES", errno);
+  }
+  return {};
+}
+
+// The identifier filters (standard data frames only); otherwise the error.
+std::string set_id_filters(int s, const std::vector<IdFilter>& ids, const std::string& where) {
+  std::vector<can_filter> filters;
+  for (const IdFilter& f : ids) {
+    // Standard data frames only: EFF and RTR bits are part of the compared mask.
+    filters.push_back({f.id & CAN_SFF_MASK, (f.mask & CAN_SFF_MASK) | CAN_EFF_FLAG | CAN_RTR_FLAG});
+  }
+  if (::setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
+                   static_cast<socklen_t>(filters.size() * sizeof(can_filter))) < 0) {
+    return step_error(where, "cannot set CAN_RAW_FILTER", errno);
+  }
+  return {};
+}
+
+// The error frames the socket is to deliver; otherwise the error.
+std::string set_error_filter(int s, const std::string& where) {
+  // Error frames are delivered only when asked for: controller state, bus-off, restart, TX timeout.
+  const can_err_mask_t err_mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_BUSOFF | CAN_ERR_RESTARTED;
+  if (::setsockopt(s, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) < 0) {
+    return step_error(where, "cannot set CAN_RAW_ERR_FILTER", errno);
+  }
+  return {};
+}
+
+// Asks for a receive buffer of `bytes` and reads back into granted what the kernel gave; otherwise the error.
+std::string set_receive_buffer(int s, int bytes, const std::string& where, int& granted) {
+  // SO_RCVBUFFORCE passes the rmem_max cap when privileged; otherwise the kernel clamps SO_RCVBUF.
+  if (::setsockopt(s, SOL_SOCKET, SO_RCVBUFFORCE, &bytes, sizeof bytes) < 0 &&
+      ::setsockopt(s, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes) < 0) {
+    return step_error(where, "cannot set SO_RCVBUF", errno);
+  }
+  socklen_t len = sizeof granted;
+  if (::getsockopt(s, SOL_SOCKET, SO_RCVBUF, &granted, &len) < 0) {
+    return step_error(where, "cannot read SO_RCVBUF", errno);
+  }
+  return {};
+}
+
+// Kernel receive timestamps and drop counts with every frame; otherwise the error.
+std::string enable_receive_metadata(int s, const std::string& where) {
+  const int on = 1;
+  if (::setsockopt(s, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) < 0) {
+    return step_error(where, "cannot enable SO_TIMESTAMPNS", errno);
+  }
+  if (::setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) < 0) {
+    return step_error(where, "cannot enable SO_RXQ_OVFL", errno);
+  }
+  return {};
+}
+
+// Binds the socket to the interface of index ifindex; otherwise the error.
+std::string bind_to(int s, int ifindex, const std::string& where) {
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = ifindex;
+  if (::bind(s, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) < 0) {
+    return step_error(where, "cannot bind", errno);
+  }
+  return {};
+}
+
 }  // namespace
 
 BusEvent decode_error_frame(std::uint32_t can_id, const std::uint8_t (&data)[8]) {
@@ -59,81 +157,28 @@ CanSocket::OpenResult CanSocket::open(const CanSocketOptions& o) {
               "; is the kernel built with CAN support and can-raw loaded?)";
     return r;
   }
-  CanSocket sock(s, o.interface_name, o.fd, 0);  // closes s on every early return below
-  const auto fail = [&](const std::string& step, int e) {
-    r.error = where + ": " + step + " (" + errno_text(e) + ")";
-    return std::move(r);
-  };
+  CanSocket sock(s, o.interface_name, o.fd, 0);  // closes s when configure() fails
+  r.error = sock.configure(o, where);
+  if (r.error.empty()) r.socket.emplace(std::move(sock));
+  return r;
+}
 
-  ifreq ifr{};
-  if (!fill_ifreq(ifr, o.interface_name)) {
-    r.error = where + ": name longer than " + std::to_string(IFNAMSIZ - 1) + " characters";
-    return r;
-  }
-  if (::ioctl(s, SIOCGIFINDEX, &ifr) < 0) {
-    if (errno == ENODEV) {
-      r.error = where + " does not exist (create it, e.g. 'ip link add dev " + o.interface_name +
-                " type vcan', or fix the configured name)";
-      return r;
-    }
-    return fail("cannot look up the interface index", errno);
-  }
-  const int ifindex = ifr.ifr_ifindex;
-  if (!sock.interface_up()) {
-    r.error = where + " is down (ip link set " + o.interface_name + " up)";
-    return r;
-  }
+std::string CanSocket::configure(const CanSocketOptions& o, const std::string& where) {
+  int ifindex = 0;
+  if (std::string e = look_up_index(sock_, o.interface_name, where, ifindex); !e.empty()) return e;
+  if (!interface_up()) return where + " is down (ip link set " + o.interface_name + " up)";
   if (o.fd) {
-    if (!fill_ifreq(ifr, o.interface_name) || ::ioctl(s, SIOCGIFMTU, &ifr) < 0) {
-      return fail("cannot read the MTU", errno);
-    }
-    if (ifr.ifr_mtu != static_cast<int>(CANFD_MTU)) {
-      r.error = where + " is not CAN FD capable (MTU " + std::to_string(ifr.ifr_mtu) + ", CAN FD needs " +
-                std::to_string(CANFD_MTU) + ")";
-      return r;
-    }
-    const int on = 1;
-    if (::setsockopt(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) < 0) {
-      return fail("cannot enable CAN_RAW_FD_FRAMES", errno);
-    }
+    if (std::string e = enable_fd_frames(sock_, o.interface_name, where); !e.empty()) return e;
   }
   if (!o.filters.empty()) {
-    std::vector<can_filter> filters;
-    for (const IdFilter& f : o.filters) {
-      // Standard data frames only: EFF and RTR bits are part of the compared mask.
-      filters.push_back({f.id & CAN_SFF_MASK, (f.mask & CAN_SFF_MASK) | CAN_EFF_FLAG | CAN_RTR_FLAG});
-    }
-    if (::setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
-                     static_cast<socklen_t>(filters.size() * sizeof(can_filter))) < 0) {
-      return fail("cannot set CAN_RAW_FILTER", errno);
-    }
+    if (std::string e = set_id_filters(sock_, o.filters, where); !e.empty()) return e;
   }
-  // Error frames are delivered only when asked for: controller state, bus-off, restart, TX timeout.
-  const can_err_mask_t err_mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_BUSOFF | CAN_ERR_RESTARTED;
-  if (::setsockopt(s, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) < 0) {
-    return fail("cannot set CAN_RAW_ERR_FILTER", errno);
-  }
-  // SO_RCVBUFFORCE passes the rmem_max cap when privileged; otherwise the kernel clamps SO_RCVBUF.
-  if (::setsockopt(s, SOL_SOCKET, SO_RCVBUFFORCE, &o.rx_buffer_bytes, sizeof o.rx_buffer_bytes) < 0 &&
-      ::setsockopt(s, SOL_SOCKET, SO_RCVBUF, &o.rx_buffer_bytes, sizeof o.rx_buffer_bytes) < 0) {
-    return fail("cannot set SO_RCVBUF", errno);
-  }
+  if (std::string e = set_error_filter(sock_, where); !e.empty()) return e;
   int granted = 0;
-  socklen_t len = sizeof granted;
-  if (::getsockopt(s, SOL_SOCKET, SO_RCVBUF, &granted, &len) < 0) return fail("cannot read SO_RCVBUF", errno);
-  sock.rx_buffer_bytes_ = granted;
-  const int on = 1;
-  if (::setsockopt(s, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) < 0) {
-    return fail("cannot enable SO_TIMESTAMPNS", errno);
-  }
-  if (::setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) < 0) return fail("cannot enable SO_RXQ_OVFL", errno);
-
-  sockaddr_can addr{};
-  addr.can_family = AF_CAN;
-  addr.can_ifindex = ifindex;
-  if (::bind(s, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) < 0) return fail("cannot bind", errno);
-  r.socket.emplace(std::move(sock));
-  return r;
+  if (std::string e = set_receive_buffer(sock_, o.rx_buffer_bytes, where, granted); !e.empty()) return e;
+  rx_buffer_bytes_ = granted;
+  if (std::string e = enable_receive_metadata(sock_, where); !e.empty()) return e;
+  return bind_to(sock_, ifindex, where);
 }
 
 CanSocket::CanSocket(int sock, std::string name, bool fd_frames, int rx_buffer_bytes)

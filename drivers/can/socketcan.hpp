@@ -91,6 +91,10 @@ class CanSocket final {
 
  private:
   CanSocket(int sock, std::string name, bool fd_frames, int rx_buffer_bytes);
+  /// Everything open() does after creating the socket, in order: looks up the interface, checks it is
+  /// up, enables CAN FD, sets the filters, the receive buffer and the receive metadata, and binds.
+  /// Empty on success; otherwise the error, naming the interface (as `where`) and the step.
+  std::string configure(const CanSocketOptions& options, const std::string& where);
 
   int sock_ = -1;
   std::string name_;
