@@ -10,6 +10,24 @@
 #include <unistd.h>
 
 namespace ema::drivers::udp {
+namespace {
+
+// The loop's measurement of an accepted datagram: its timestamp on the loop's clock, its axes.
+control::PositionMeasurement to_measurement(const PositionDatagram& dg, int axes, std::int64_t offset_ns,
+                                            bool non_finite) {
+  control::PositionMeasurement m;
+  m.timestamp_ns = dg.timestamp_ns - offset_ns;
+  for (int k = 0; k < axes; ++k) m.position_m[k] = dg.position_m[static_cast<std::size_t>(k)];
+  m.sequence = dg.sequence;
+  m.quality = dg.quality;
+  // The loop checks the position only: where the non-finite value is the quality (or an unused axis
+  // slot), the whole measurement is untrustworthy and goes over with a NaN position.
+  if (non_finite && m.position_m.allFinite())
+    m.position_m.head(axes).setConstant(std::numeric_limits<double>::quiet_NaN());
+  return m;
+}
+
+}  // namespace
 
 UdpPositionSource::CreateResult UdpPositionSource::create(const UdpSourceOptions& o) {
   const std::string where = o.bind_address + ":" + std::to_string(o.port);
@@ -53,6 +71,37 @@ void UdpPositionSource::reject(DatagramError e) {
   }
 }
 
+bool UdpPositionSource::newer(std::uint32_t sequence) {
+  if (has_last_) {
+    const auto delta = static_cast<std::int32_t>(sequence - last_sequence_);
+    if (delta == 0) {
+      ++stats_.rejected_duplicate;
+      return false;
+    }
+    if (delta < 0) {
+      ++stats_.rejected_reordered;
+      return false;
+    }
+  }
+  has_last_ = true;
+  last_sequence_ = sequence;
+  return true;
+}
+
+bool UdpPositionSource::accept(const DecodedDatagram& d) {
+  // The decoder reports non-finite values only after the length, magic, version, CRC and layout checks
+  // passed: such a datagram is the tracker's own output, not a transport error.
+  if (!d.ok() && d.error != DatagramError::kNonFinite) {
+    reject(d.error);
+    return false;
+  }
+  if (d.datagram.axes != axes_) {
+    reject(DatagramError::kBadValue);
+    return false;
+  }
+  return newer(d.datagram.sequence);
+}
+
 std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
   std::optional<control::PositionMeasurement> newest;
   bool newest_non_finite = false;
@@ -68,30 +117,8 @@ std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
     const auto size = static_cast<std::size_t>(n);
     const DecodedDatagram d =
         decode(std::span<const std::uint8_t>(buf.data(), size > buf.size() ? buf.size() : size));
-    // The decoder reports non-finite values only after the length, magic, version, CRC and layout checks
-    // passed: such a datagram is the tracker's own output, not a transport error.
+    if (!accept(d)) continue;
     const bool non_finite = d.error == DatagramError::kNonFinite;
-    if (!d.ok() && !non_finite) {
-      reject(d.error);
-      continue;
-    }
-    if (d.datagram.axes != axes_) {
-      reject(DatagramError::kBadValue);
-      continue;
-    }
-    if (has_last_) {
-      const auto delta = static_cast<std::int32_t>(d.datagram.sequence - last_sequence_);
-      if (delta == 0) {
-        ++stats_.rejected_duplicate;
-        continue;
-      }
-      if (delta < 0) {
-        ++stats_.rejected_reordered;
-        continue;
-      }
-    }
-    has_last_ = true;
-    last_sequence_ = d.datagram.sequence;
     if (non_finite) ++stats_.rejected_non_finite;
     // A non-finite measurement is sticky for this poll: a finite one after it must not hide it from the
     // loop's finite check.
@@ -100,16 +127,7 @@ std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
       continue;
     }
     if (newest && !newest_non_finite) ++counters_.superseded;
-    control::PositionMeasurement m;
-    m.timestamp_ns = d.datagram.timestamp_ns - offset_ns_;
-    for (int k = 0; k < axes_; ++k) m.position_m[k] = d.datagram.position_m[static_cast<std::size_t>(k)];
-    m.sequence = d.datagram.sequence;
-    m.quality = d.datagram.quality;
-    // The loop checks the position only: where the non-finite value is the quality (or an unused axis
-    // slot), the whole measurement is untrustworthy and goes over with a NaN position.
-    if (non_finite && m.position_m.allFinite())
-      m.position_m.head(axes_).setConstant(std::numeric_limits<double>::quiet_NaN());
-    newest = m;
+    newest = to_measurement(d.datagram, axes_, offset_ns_, non_finite);
     newest_non_finite = non_finite;
   }
   if (newest && !newest_non_finite) ++stats_.received;

@@ -71,6 +71,12 @@ class UdpPositionSource final : public hal::PositionSource {
  private:
   UdpPositionSource(int sock, std::uint16_t port, const UdpSourceOptions& options);
   void reject(DatagramError e);
+  /// True when sequence is newer than the last accepted one (or the first), which it then becomes;
+  /// otherwise counts the datagram as a duplicate or reordered.
+  bool newer(std::uint32_t sequence);
+  /// True when d is to be handed on: well-formed (or merely non-finite), with this source's axis count
+  /// and a newer sequence number. Counts the reason of a refusal.
+  bool accept(const DecodedDatagram& d);
 
   int sock_;
   std::uint16_t port_;
