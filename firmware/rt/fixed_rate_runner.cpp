@@ -22,6 +22,22 @@ void bump(std::atomic<std::uint64_t>& c, std::uint64_t by = 1) {
   c.store(c.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
 }
 
+// Sleeps to the absolute CLOCK_MONOTONIC instant due_ns. False when a signal interrupted the sleep and
+// stop was set meanwhile.
+bool sleep_until(std::int64_t due_ns, const std::atomic<bool>& stop) {
+  const timespec ts = to_timespec(due_ns);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    // A signal (SIGINT, SIGTERM) interrupted the sleep: its handler may have asked us to stop.
+    if (stop.load(std::memory_order_acquire)) return false;
+  }
+  return true;
+}
+
+// Due instants of the grid that passed by end, from next_due on: 0 when the cycle ended in time.
+std::int64_t missed_instants(std::int64_t next_due, std::int64_t end, std::int64_t period) {
+  return end >= next_due ? (end - next_due) / period + 1 : 0;
+}
+
 }  // namespace
 
 std::int64_t monotonic_now_ns() noexcept {
@@ -60,6 +76,17 @@ void FixedRateRunner::run(const std::atomic<bool>& stop) {
 
 RtSetupReport FixedRateRunner::prepare() { return setup_.apply(cfg_.rt); }
 
+void FixedRateRunner::count_overrun(CycleInfo& info, std::uint64_t overruns) {
+  bump(stats_.overruns);
+  ++info.consecutive_overruns;
+  if (info.consecutive_overruns != cfg_.overrun_fault_count) return;
+  info.overrun_fault = true;
+  info.overruns = overruns;
+  fault_.store(true, std::memory_order_release);
+  bump(stats_.overrun_faults);
+  task_.on_overrun_fault(info);
+}
+
 void FixedRateRunner::loop(const std::atomic<bool>& stop) {
   const std::int64_t period = cfg_.period_ns;
   const auto slip_ns = static_cast<std::int64_t>(cfg_.slip_factor * static_cast<double>(period));
@@ -72,12 +99,7 @@ void FixedRateRunner::loop(const std::atomic<bool>& stop) {
 
   while (!stop.load(std::memory_order_acquire)) {
     if (cfg_.max_cycles != 0 && info.index >= cfg_.max_cycles) break;
-    const timespec ts = to_timespec(due);
-    int rc = 0;
-    while ((rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr)) == EINTR) {
-      // A signal (SIGINT, SIGTERM) interrupted the sleep: its handler may have asked us to stop.
-      if (stop.load(std::memory_order_acquire)) return;
-    }
+    if (!sleep_until(due, stop)) return;
     const std::int64_t wake = monotonic_now_ns();
 
     info.scheduled_ns = due;
@@ -100,24 +122,14 @@ void FixedRateRunner::loop(const std::atomic<bool>& stop) {
     stats_.compute.add(compute);
     bump(stats_.cycles);
     if (compute > period) {
-      ++overruns;
-      bump(stats_.overruns);
-      ++info.consecutive_overruns;
-      if (info.consecutive_overruns == cfg_.overrun_fault_count) {
-        info.overrun_fault = true;
-        info.overruns = overruns;
-        fault_.store(true, std::memory_order_release);
-        bump(stats_.overrun_faults);
-        task_.on_overrun_fault(info);
-      }
+      count_overrun(info, ++overruns);
     } else {
       info.consecutive_overruns = 0;
     }
 
     // Next instant of the grid; instants that passed while this cycle ran are skipped, not run late.
     due += period;
-    if (end >= due) {
-      const std::int64_t missed = (end - due) / period + 1;
+    if (const std::int64_t missed = missed_instants(due, end, period); missed > 0) {
       due += missed * period;
       skipped += static_cast<std::uint64_t>(missed);
       bump(stats_.skipped, static_cast<std::uint64_t>(missed));

@@ -101,6 +101,10 @@ class FixedRateRunner {
   const RunnerConfig& config() const { return cfg_; }
 
  private:
+  /// Counts an overrunning cycle (overruns: the run's total with it) and, when the burst reaches the
+  /// fault limit, latches the fault and tells the task.
+  void count_overrun(CycleInfo& info, std::uint64_t overruns);
+
   RunnerConfig cfg_;
   CycleTask& task_;
   RtSetup setup_;
