@@ -73,6 +73,72 @@ std::size_t stack_available() {
   return here > low ? here - low : 0;
 }
 
+void lock_memory(const RtSetupConfig& cfg, RtSetupReport& report) {
+  if (kMlockIgnored) {
+    warn(cfg, report, 0,
+         "mlockall(MCL_CURRENT|MCL_FUTURE) refused: AddressSanitizer builds ignore it; memory is not locked");
+  } else if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+    report.memory_locked = true;
+  } else {
+    warn(cfg, report, errno,
+         "mlockall(MCL_CURRENT|MCL_FUTURE) refused; memory is not locked, the loop may page-fault");
+  }
+}
+
+// One frame below apply(): stack_available() and the touched region sit that much lower, well inside
+// kStackMarginBytes, and the frame in between is touched by the call itself.
+void prefault_stack(const RtSetupConfig& cfg, RtSetupReport& report) {
+  const std::size_t avail = stack_available();
+  if (avail != 0 && cfg.prefault_stack_bytes + kStackMarginBytes > avail) {
+    warn(cfg, report, 0, "stack pre-fault of %zu bytes does not fit the thread's stack (%zu bytes left); not done",
+         cfg.prefault_stack_bytes, avail);
+  } else {
+    touch_stack(cfg.prefault_stack_bytes);
+    report.stack_prefaulted = true;
+  }
+}
+
+void pin_to_cpu(const RtSetupConfig& cfg, RtSetupReport& report) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(static_cast<std::size_t>(cfg.cpu), &set);
+  const int rc = pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+  if (rc == 0) {
+    report.affinity = true;
+  } else {
+    warn(cfg, report, rc, "CPU affinity to CPU %d refused; the thread may migrate", cfg.cpu);
+  }
+}
+
+void run_fifo(const RtSetupConfig& cfg, RtSetupReport& report) {
+  sched_param sp{};
+  sp.sched_priority = cfg.priority;
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  if (rc == 0) {
+    report.fifo = true;
+  } else {
+    warn(cfg, report, rc,
+         "SCHED_FIFO priority %d refused (needs CAP_SYS_NICE or RLIMIT_RTPRIO >= priority); running at the "
+         "default policy, wake-up latency is not bounded",
+         cfg.priority);
+  }
+}
+
+// The open /dev/cpu_dma_latency holding 0 us, or -1 (with a warning) when it cannot be held.
+int hold_cpu_dma_latency(const RtSetupConfig& cfg, RtSetupReport& report) {
+  // The PM QoS request (as cyclictest makes) keeps CPUs out of deep idle states while the fd is open.
+  const int fd = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+  const std::int32_t zero = 0;
+  if (fd >= 0 && ::write(fd, &zero, sizeof zero) == static_cast<ssize_t>(sizeof zero)) {
+    report.cpu_dma_latency = true;
+    return fd;
+  }
+  const int err = errno;
+  if (fd >= 0) ::close(fd);
+  warn(cfg, report, err, "/dev/cpu_dma_latency not held at 0 us; CPUs may enter deep idle states");
+  return -1;
+}
+
 }  // namespace
 
 void warn_to_stderr(void*, const char* line) { std::fprintf(stderr, "ema-rt: warning: %s\n", line); }
@@ -97,69 +163,11 @@ void RtSetup::release() {
 
 RtSetupReport RtSetup::apply(const RtSetupConfig& cfg) {
   RtSetupReport report;
-
-  if (cfg.lock_memory) {
-    if (kMlockIgnored) {
-      warn(cfg, report, 0,
-           "mlockall(MCL_CURRENT|MCL_FUTURE) refused: AddressSanitizer builds ignore it; memory is not locked");
-    } else if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
-      report.memory_locked = true;
-    } else {
-      warn(cfg, report, errno,
-           "mlockall(MCL_CURRENT|MCL_FUTURE) refused; memory is not locked, the loop may page-fault");
-    }
-  }
-
-  if (cfg.prefault_stack_bytes > 0) {
-    const std::size_t avail = stack_available();
-    if (avail != 0 && cfg.prefault_stack_bytes + kStackMarginBytes > avail) {
-      warn(cfg, report, 0, "stack pre-fault of %zu bytes does not fit the thread's stack (%zu bytes left); not done",
-           cfg.prefault_stack_bytes, avail);
-    } else {
-      touch_stack(cfg.prefault_stack_bytes);
-      report.stack_prefaulted = true;
-    }
-  }
-
-  if (cfg.cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(static_cast<std::size_t>(cfg.cpu), &set);
-    const int rc = pthread_setaffinity_np(pthread_self(), sizeof set, &set);
-    if (rc == 0) {
-      report.affinity = true;
-    } else {
-      warn(cfg, report, rc, "CPU affinity to CPU %d refused; the thread may migrate", cfg.cpu);
-    }
-  }
-
-  if (cfg.priority > 0) {
-    sched_param sp{};
-    sp.sched_priority = cfg.priority;
-    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    if (rc == 0) {
-      report.fifo = true;
-    } else {
-      warn(cfg, report, rc,
-           "SCHED_FIFO priority %d refused (needs CAP_SYS_NICE or RLIMIT_RTPRIO >= priority); running at the "
-           "default policy, wake-up latency is not bounded",
-           cfg.priority);
-    }
-  }
-
-  if (cfg.hold_cpu_dma_latency && dma_latency_fd_ < 0) {
-    // The PM QoS request (as cyclictest makes) keeps CPUs out of deep idle states while the fd is open.
-    const int fd = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
-    const std::int32_t zero = 0;
-    if (fd >= 0 && ::write(fd, &zero, sizeof zero) == static_cast<ssize_t>(sizeof zero)) {
-      dma_latency_fd_ = fd;
-      report.cpu_dma_latency = true;
-    } else {
-      const int err = errno;
-      if (fd >= 0) ::close(fd);
-      warn(cfg, report, err, "/dev/cpu_dma_latency not held at 0 us; CPUs may enter deep idle states");
-    }
-  }
+  if (cfg.lock_memory) lock_memory(cfg, report);
+  if (cfg.prefault_stack_bytes > 0) prefault_stack(cfg, report);
+  if (cfg.cpu >= 0) pin_to_cpu(cfg, report);
+  if (cfg.priority > 0) run_fifo(cfg, report);
+  if (cfg.hold_cpu_dma_latency && dma_latency_fd_ < 0) dma_latency_fd_ = hold_cpu_dma_latency(cfg, report);
   return report;
 }
 
