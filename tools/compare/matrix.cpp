@@ -65,18 +65,21 @@ Cell headline_cell(int axes) {
   return c;  // the defaults are the headline: 100 Hz, 10 ms, 10 um, eq. 29 at 3 mm/s
 }
 
-firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, Variant v) {
-  if (base.axes != cell.axes) throw std::runtime_error("compare: base configuration has the wrong axis count");
-  firmware::Scenario c = base;
+namespace {
 
-  // The simulated tracker and blood flow of the cell. The noise seed is the same for every variant, so
-  // the variants of a cell see the same measurements as long as their trajectories agree.
+// The simulated tracker and blood flow of the cell. The noise seed is the same for every variant, so
+// the variants of a cell see the same measurements as long as their trajectories agree.
+void set_tracker_and_flow(firmware::Scenario& c, const Cell& cell) {
   c.sim.sensor.rate_hz = cell.tracker_rate_hz;
   c.sim.sensor.latency_s = cell.latency_s;
   c.sim.sensor.noise_sigma_m = cell.noise_sigma_m;
   c.sim.flow.kind = cell.flow;
   c.sim.flow.mean_mps = cell.flow_mean_mps;
+}
 
+// The EKF and the supervisor told what the tracker delivers, and the filter's health checks as every
+// Kalman variant has them.
+void tune_to_tracker(firmware::Scenario& c, const Cell& cell) {
   // The EKF told what the tracker delivers, as a bench configures it; the history then covers the
   // latency plus two frame periods (as firmware/config/config.cpp derives it).
   auto& k = c.kalman;
@@ -104,7 +107,28 @@ firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, V
   //    noise instead also takes the step but costs 10-20 % RMS on every other cell.
   k.max_position_sigma_m = 3e-3;
   k.gate_nis = 100.0;
+}
 
+// The zero-flow variant's filter, tuned for the flow it does not model.
+void tune_for_unmodelled_flow(firmware::Scenario& c, const Cell& cell) {
+  auto& k = c.kalman;
+  // A filter that assumes no flow must still be tuned for it, or it is no estimator at all: with the
+  // flow pinned to 0 its model says w = v, so the true flow appears as a velocity offset v_f that the
+  // Stokes drag pulls back within T = -1/a1 = 6.5 ms. White acceleration noise of PSD q on that
+  // first-order velocity gives a velocity variance q T / 2 = q / (2 |a1|); to cover a flow of RMS
+  // sigma_f it needs q = 2 |a1| sigma_f^2. sigma_f is the scenario's nominal flow (a bench knows its
+  // vessel): eq. 29/30 has RMS v0 sqrt(1 + A^2 / 2), constant flow v0.
+  const double pulse = cell.flow == control::FlowKind::kConstant ? 0.0 : c.sim.flow.pulse_amplitude;
+  const double sigma_f = cell.flow_mean_mps * std::sqrt(1.0 + 0.5 * pulse * pulse);
+  k.accel_noise_psd += 2.0 * std::abs(k.plant.a1) * sigma_f * sigma_f;
+  // The unmodelled flow still biases the innovations: even the gate of 100 rejects the tracker and the
+  // filter is declared diverged within the first second. The widest gate lets it run.
+  k.gate_nis = 1e3;
+}
+
+// The law, the estimator and its flow knowledge of the variant.
+void set_variant(firmware::Scenario& c, const Cell& cell, Variant v) {
+  auto& k = c.kalman;
   c.law.law = control::ControlLawKind::kGlc;
   switch (v) {
     case Variant::kTruth:
@@ -122,25 +146,22 @@ firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, V
       c.estimator = firmware::EstimatorKind::kKalman;
       c.flow_knowledge = firmware::FlowKnowledge::kZero;
       k.flow_model = control::estimation::FlowModel::kZero;
-      // A filter that assumes no flow must still be tuned for it, or it is no estimator at all: with the
-      // flow pinned to 0 its model says w = v, so the true flow appears as a velocity offset v_f that the
-      // Stokes drag pulls back within T = -1/a1 = 6.5 ms. White acceleration noise of PSD q on that
-      // first-order velocity gives a velocity variance q T / 2 = q / (2 |a1|); to cover a flow of RMS
-      // sigma_f it needs q = 2 |a1| sigma_f^2. sigma_f is the scenario's nominal flow (a bench knows its
-      // vessel): eq. 29/30 has RMS v0 sqrt(1 + A^2 / 2), constant flow v0.
-      {
-        const double pulse = cell.flow == control::FlowKind::kConstant ? 0.0 : c.sim.flow.pulse_amplitude;
-        const double sigma_f = cell.flow_mean_mps * std::sqrt(1.0 + 0.5 * pulse * pulse);
-        k.accel_noise_psd += 2.0 * std::abs(k.plant.a1) * sigma_f * sigma_f;
-      }
-      // The unmodelled flow still biases the innovations: even the gate of 100 rejects the tracker and the
-      // filter is declared diverged within the first second. The widest gate lets it run.
-      k.gate_nis = 1e3;
+      tune_for_unmodelled_flow(c, cell);
       break;
   }
+}
+
+}  // namespace
+
+firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, Variant v) {
+  if (base.axes != cell.axes) throw std::runtime_error("compare: base configuration has the wrong axis count");
+  firmware::Scenario c = base;
+  set_tracker_and_flow(c, cell);
+  tune_to_tracker(c, cell);
+  set_variant(c, cell, v);
   if (c.law.law == control::ControlLawKind::kPid && !(c.law.pid.kp_tpm_per_m > 0.0))
     throw std::runtime_error("compare: no PID gains could be derived for " + base.file);
-  if (auto err = k.validate()) throw std::runtime_error("compare: " + err->message());
+  if (auto err = c.kalman.validate()) throw std::runtime_error("compare: " + err->message());
   return c;
 }
 
