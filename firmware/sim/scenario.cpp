@@ -138,12 +138,16 @@ SectionReader sim_section_reader(Scenario& out) {
 
 Scenario load_scenario(const std::string& path, const ConfigOverrides& overrides, std::vector<SectionReader> extra) {
   Scenario sc;
-  extra.insert(extra.begin(), sim_section_reader(sc));
-  // [bench] describes the emulated bench's hardware (bench/bench_config.hpp): ema-bench-sim reads and
-  // validates it from the same file; to everyone else it is no concern.
+  // [sim] first, then the caller's readers. [bench] describes the emulated bench's hardware
+  // (bench/bench_config.hpp): ema-bench-sim reads and validates it from the same file; to everyone else it
+  // is no concern.
   const bool bench_read = std::any_of(extra.begin(), extra.end(), [](const SectionReader& r) { return r.name == "bench"; });
-  if (!bench_read) extra.push_back({"bench", [](std::optional<Section>, const ControllerConfig&) {}});
-  static_cast<ControllerConfig&>(sc) = load_config(path, overrides, extra);
+  std::vector<SectionReader> readers;
+  readers.reserve(extra.size() + 2);
+  readers.push_back(sim_section_reader(sc));
+  for (SectionReader& r : extra) readers.push_back(std::move(r));
+  if (!bench_read) readers.push_back({"bench", [](std::optional<Section>, const ControllerConfig&) {}});
+  static_cast<ControllerConfig&>(sc) = load_config(path, overrides, readers);
   return sc;
 }
 
