@@ -40,7 +40,8 @@ struct ControlCycle {
   AxisVector applied_tpm = AxisVector::Zero();  ///< [T/m] what the coils will make
   bool saturated = false;     ///< cap or current limits reduced the request
   bool non_finite = false;    ///< the law produced a non-finite request; zero current goes out
-  bool authority_ok = true;   ///< holding the reference against the flow estimate fits within the cap
+  bool authority_ok = true;   ///< holding the reference against the flow estimate fits within the cap and
+                              ///< within every coil's current limit
 };
 
 class ControlStack {
@@ -74,11 +75,12 @@ class ControlStack {
     }
     if (pid) pid_.commit(c.law, c.cap, cfg_.dt_s);
     else glc_.commit(c.law, c.cap, cfg_.dt_s);
-    // Authority: the steady gradient that the reference itself needs against the estimated flow.
+    // Authority: the steady gradient that the reference itself needs against the estimated flow, within
+    // the cap and within every coil's current limit (the allocation would scale it down otherwise).
     AxisVector ff = AxisVector::Zero();
     for (int k = 0; k < cfg_.axes; ++k)
       ff[k] = feedforward_gradient_tpm(cfg_.plant, ref.velocity_mps[k], ref.accel_mps2[k], est.flow_mps[k]);
-    c.authority_ok = ff.norm() <= cap_.cap_tpm();
+    c.authority_ok = ff.norm() <= cap_.cap_tpm() && !alloc_.allocate(ff).limited;
     return c;
   }
 
