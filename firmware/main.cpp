@@ -157,15 +157,6 @@ void print_derived(const ema::firmware::Scenario& c) {
 }
 
 /// Writes the summary as JSON to path; false (with a message) when it cannot be written.
-bool write_summary_json(const std::string& path, const ema::firmware::RunSummary& s) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  const std::string json = ema::firmware::summary_json(s);
-  const bool ok = f && std::fputs(json.c_str(), f) >= 0;
-  if (f && std::fclose(f) != 0) return false;
-  if (!ok) std::fprintf(stderr, "ema-controller: cannot write %s\n", path.c_str());
-  return ok;
-}
-
 /// The scenario on the simulated HAL, in virtual time; SIGINT/SIGTERM end it at a cycle boundary.
 int run_simulated(const ema::firmware::Scenario& cfg, const Request& r) {
   std::atomic<bool> stop{false};
@@ -178,7 +169,10 @@ int run_simulated(const ema::firmware::Scenario& cfg, const Request& r) {
   if (log) log->close();
   std::printf("%s", ema::firmware::format_summary(summary).c_str());
   if (r.log_path) std::printf("log                     %s\n", r.log_path->c_str());
-  if (r.summary_json && !write_summary_json(*r.summary_json, summary)) return kExitRuntime;
+  if (r.summary_json && !ema::firmware::write_summary_json(*r.summary_json, summary)) {
+    std::fprintf(stderr, "ema-controller: cannot write %s\n", r.summary_json->c_str());
+    return kExitRuntime;
+  }
   return exit_status(summary.verdict);
 }
 

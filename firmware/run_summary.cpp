@@ -196,4 +196,11 @@ std::string summary_json(const RunSummary& s) {
                      s.unstable_tuning ? "true" : "false");
 }
 
+bool write_summary_json(const std::string& path, const RunSummary& s) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) return false;
+  const bool written = std::fputs(summary_json(s).c_str(), f) >= 0;
+  return std::fclose(f) == 0 && written;
+}
+
 }  // namespace ema::firmware

@@ -101,4 +101,7 @@ std::string format_summary(const RunSummary& s);
 /// The summary as one JSON object (--summary-json), the same fields as format_summary().
 std::string summary_json(const RunSummary& s);
 
+/// Writes summary_json(s) to path; false when the file cannot be opened or written completely.
+bool write_summary_json(const std::string& path, const RunSummary& s);
+
 }  // namespace ema::firmware

@@ -92,7 +92,6 @@ class Session final : public rt::CycleTask {
 
  private:
   void report_missing_drivers();
-  void write_json(const std::string& path, const RunSummary& summary) const;
 
   const ControllerConfig& cfg_;
   const CanRunOptions& options_;
@@ -199,14 +198,9 @@ int Session::finish() {
   if (options_.log_path) std::printf("log                     %s\n", options_.log_path->c_str());
   if (timing_) std::printf("timing log              %s\n", timing_->path().c_str());
   std::fflush(stdout);
-  if (options_.summary_json_path) write_json(*options_.summary_json_path, summary);
+  if (options_.summary_json_path && !write_summary_json(*options_.summary_json_path, summary))
+    std::fprintf(stderr, "ema-controller: cannot write %s\n", options_.summary_json_path->c_str());
   return drivers_missing_ ? 1 : exit_status(summary.verdict);
-}
-
-void Session::write_json(const std::string& path, const RunSummary& summary) const {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f || std::fputs(summary_json(summary).c_str(), f) < 0 || std::fclose(f) != 0)
-    std::fprintf(stderr, "ema-controller: cannot write %s\n", path.c_str());
 }
 
 /// A run that could not start leaves no log behind.
