@@ -23,6 +23,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -208,12 +209,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ema-controller: configuration refused: %s\n", e.what());
     return kExitConfig;
   }
+  std::vector<std::string> warnings = cfg.preflight_warnings;
+  if (!cfg.stability.stable)
+    warnings.push_back(cfg.file + ": tuning: it fails the Routh-Hurwitz check and runs only under --allow-unstable: "
+                       "the verdict will be \"unstable tuning\"");
   if (r.check) {
     print_derived(cfg);
     std::printf("settings as read:\n%s", ema::firmware::values_text(cfg.values).c_str());
-    std::printf("configuration valid\n");
+    for (const auto& w : warnings) std::printf("warning: %s\n", w.c_str());
+    if (warnings.empty()) std::printf("configuration valid\n");
+    else std::printf("configuration valid, with %zu warning%s\n", warnings.size(), warnings.size() == 1 ? "" : "s");
     return kExitOk;
   }
+  for (const auto& w : warnings) std::fprintf(stderr, "ema-controller: warning: %s\n", w.c_str());
   if (!r.quiet) print_derived(cfg);
   try {
     // The board's drivers (firmware/can/can_session.hpp), or the simulated HAL.

@@ -10,6 +10,7 @@ target_include_directories(ema_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_
 
 ema_add_gtest(ema_config_tests
   SOURCES config/test_config_errors.cpp config/test_settings_table.cpp config/test_preflight.cpp
+          config/test_preflight_claims.cpp
   LIBS ema_bench_sim)
 target_compile_definitions(ema_config_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            EMA_CONTROLLER_EXE="$<TARGET_FILE:ema-controller>")
@@ -38,3 +39,9 @@ foreach(case verdicts usage interrupted)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/verdicts/verdicts_test.py
                    $<TARGET_FILE:ema-controller> ${PROJECT_SOURCE_DIR}/config ${case})
 endforeach()
+
+# --check-config says valid exactly when a one-second run arms and does not fault, over the shipped
+# scenarios and mutations of them (tests/verdicts/preflight_property_test.py).
+add_test(NAME verdicts.preflight_property
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/verdicts/preflight_property_test.py
+                 $<TARGET_FILE:ema-controller> ${PROJECT_SOURCE_DIR}/config)

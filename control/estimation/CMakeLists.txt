@@ -3,6 +3,7 @@ target_sources(ema_control PRIVATE
   axis_ekf.cpp
   ekf_state_estimator.cpp
   estimator_config.cpp
+  health_limits.cpp
 )
 
 if(EMA_BUILD_TESTS)

@@ -2,6 +2,7 @@
 
 #include "control/allocation.hpp"
 #include "control/authority.hpp"
+#include "control/estimation/health_limits.hpp"
 #include "control/gradient_cap.hpp"
 #include "firmware/config/config_reader.hpp"
 #include "firmware/config/settings.hpp"
@@ -94,6 +95,46 @@ void read_limits(Section s, ControllerConfig& c) {
   s.finish();
 }
 
+/// The estimator's health limits: derived from the declared tracker (control/estimation/health_limits.hpp,
+/// the one rule the pre-flight and the comparison tool share) unless set, and a set value that would call a
+/// healthy tracker starved or diverged right after the first frame is refused by name.
+void read_health_limits(Section& s, ControllerConfig& c) {
+  auto& k = c.kalman;
+  const double period_s = 1.0 / k.measurement_rate_hz;
+  // Placeholders that validate, so that the derivation may run the filter on the rest of the settings.
+  k.history_capacity = control::estimation::kMaxHistory;
+  k.starvation_periods = 3.0;
+  k.max_position_sigma_m = control::estimation::kDefaultMaxPositionSigmaM;
+  if (auto err = k.validate()) {
+    if (c.estimator == EstimatorKind::kKalman) s.fail(st::estimator::kind.key, "= \"kalman\": " + err->message());
+    // Another estimator: only the starvation window applies to it.
+    c.observer.starvation_s = s.number_or(st::estimator::starvation_s, 3.0 * period_s + k.max_latency_s);
+    return;
+  }
+  const control::estimation::HealthLimits d = control::estimation::derive_health_limits(k);
+  k.history_capacity = d.history_capacity;
+  const double starvation_s = s.number_or(st::estimator::starvation_s, d.starvation_s);
+  const double first_gap_s = period_s + k.max_latency_s;
+  if (starvation_s <= first_gap_s)
+    s.fail(st::estimator::starvation_s,
+           "= " + number_text(starvation_s) + " s: must exceed one tracker period plus max_latency_s (" +
+               number_text(period_s) + " + " + number_text(k.max_latency_s) +
+               " s): a healthy tracker's second frame would already count as starvation (derived default " +
+               number_text(d.starvation_s) + " s)");
+  c.observer.starvation_s = starvation_s;
+  k.starvation_periods = starvation_s * k.measurement_rate_hz;
+  k.max_position_sigma_m = s.number_or(st::estimator::max_position_sigma_m, d.max_position_sigma_m);
+  if (c.estimator == EstimatorKind::kKalman) {
+    const double reach_m = control::estimation::prior_position_sigma_m(k, first_gap_s);
+    if (k.max_position_sigma_m <= reach_m)
+      s.fail(st::estimator::max_position_sigma_m,
+             "= " + number_text(k.max_position_sigma_m) + " m: the filter's prior alone spreads to " +
+                 number_text(reach_m) + " m before a healthy tracker's second frame (" + number_text(first_gap_s) +
+                 " s after the first): it would be called diverged at once (derived default " +
+                 number_text(d.max_position_sigma_m) + " m)");
+  }
+}
+
 void read_estimator(Section s, ControllerConfig& c) {
   const std::string kind = s.choice(st::estimator::kind);
   c.estimator = kind == "kalman" ? EstimatorKind::kKalman
@@ -105,14 +146,12 @@ void read_estimator(Section s, ControllerConfig& c) {
                                         : FlowKnowledge::kKnown;
   if (c.flow_knowledge == FlowKnowledge::kKnown && c.estimator != EstimatorKind::kTruth)
     s.fail("flow", "= \"known\": only the simulation's truth estimator can know the flow (estimator.kind = \"truth\")");
-  const double starvation_s = s.number(st::estimator::starvation_s);
 
   // The simple observer (estimator.kind = "observer").
   c.observer.plant = c.plant;
   c.observer.axes = c.axes;
   c.observer.position_gain = s.number(st::estimator::position_gain);
   c.observer.velocity_gain = s.number(st::estimator::velocity_gain);
-  c.observer.starvation_s = starvation_s;
   c.observer.estimate_flow = c.flow_knowledge == FlowKnowledge::kEstimate;
 
   // The latency-compensating Kalman filter (estimator.kind = "kalman"): what the tracker delivers.
@@ -129,16 +168,12 @@ void read_estimator(Section s, ControllerConfig& c) {
   k.flow_model = c.flow_knowledge == FlowKnowledge::kZero ? control::estimation::FlowModel::kZero
                  : model == "periodic"                   ? control::estimation::FlowModel::kPeriodic
                                                          : control::estimation::FlowModel::kRandomWalk;
-  // History: the largest latency plus one measurement period and a margin, in loop cycles.
-  k.history_capacity = std::min(control::estimation::kMaxHistory,
-                                static_cast<int>(std::ceil((k.max_latency_s + 2.0 / k.measurement_rate_hz) * c.rate_hz)) + 4);
-  k.starvation_periods = starvation_s * k.measurement_rate_hz;
-  // Process noise of the filter (one-sided PSDs) and its gates, for benches whose plant departs from the model.
+  // Process noise of the filter (one-sided PSDs) and its gate, for benches whose plant departs from the model.
   k.accel_noise_psd = s.number(st::estimator::accel_noise_psd);
   k.flow_mean_noise_psd = s.number(st::estimator::flow_mean_noise_psd);
   k.flow_pulse_noise_psd = s.number(st::estimator::flow_pulse_noise_psd);
   k.gate_nis = s.number(st::estimator::gate_nis);
-  k.max_position_sigma_m = s.number(st::estimator::max_position_sigma_m);
+  read_health_limits(s, c);
   if (c.estimator == EstimatorKind::kKalman) {
     if (auto err = k.validate()) s.fail("kind", "= \"kalman\": " + err->message());
   }

@@ -101,7 +101,7 @@ inline constexpr Setting flow{.table = "estimator", .key = "flow", .kind = Setti
     .default_note = "\"estimate\"", .choices = "estimate|zero|known",
     .help = "estimate the blood flow, assume none, or know it (truth only)"};
 inline constexpr Setting starvation_s{.table = "estimator", .key = "starvation_s", .kind = SettingKind::kNumber,
-    .unit = "s", .range = Range::above(0.0, 10.0), .fallback = 0.05,
+    .unit = "s", .range = Range::above(0.0, 10.0), .default_note = "3 tracker periods + max_latency_s",
     .help = "no accepted measurement for this long: estimator fault"};
 inline constexpr Setting position_gain{.table = "estimator", .key = "position_gain", .kind = SettingKind::kNumber,
     .range = Range::above(0.0, 1.0), .fallback = 0.5, .help = "observer: position correction per measurement"};
@@ -141,7 +141,7 @@ inline constexpr Setting gate_nis{.table = "estimator", .key = "gate_nis", .kind
     .help = "EKF: innovation gate on the NIS; 0 selects the 99.9 % chi-square point"};
 inline constexpr Setting max_position_sigma_m{.table = "estimator", .key = "max_position_sigma_m",
     .kind = SettingKind::kNumber, .unit = "m", .range = Range::closed(1e-6, 1.0),
-    .fallback = control::estimation::kDefaultMaxPositionSigmaM,
+    .default_note = "max(1e-3, 2 x the prior's spread until the 2nd frame)",
     .help = "EKF: position 1-sigma beyond this is divergence"};
 }  // namespace estimator
 

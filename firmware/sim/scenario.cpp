@@ -1,9 +1,12 @@
 #include "firmware/sim/scenario.hpp"
 
+#include "control/authority.hpp"
+#include "control/estimation/health_limits.hpp"
 #include "firmware/sim/sim_settings.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace ema::firmware {
 namespace {
@@ -92,30 +95,102 @@ void read_sim(Section s, const ControllerConfig& c, SimulationConfig& m) {
 }
 
 /// Pre-flight of a scenario: what its simulated world makes impossible for the controller it configures,
-/// refused by name. Each rule is a fact of the configuration, not a forecast of the run:
-/// - the robot starts outside the workspace box: the position is a fault from the first measurement on;
-/// - the estimator is told another tracker rate than the tracker has (more than 10 % apart): its
-///   prediction, gate and starvation limits are set for frames that do not come;
-/// - the tracker's latency exceeds the estimator's max_latency_s: every frame is older than its history
-///   can replay, is rejected, and the estimator starves.
-void preflight(Section& s, const ControllerConfig& c, const SimulationConfig& m) {
+/// refused by name, and what it makes merely worse, as named warnings. Each rule is a fact of the
+/// configuration, judged by the estimator's own health limits (control/estimation/health_limits.hpp, the
+/// rule the configuration derives them by; docs/physics.md, "Estimator health limits"):
+/// - the robot starts outside the workspace box, or a waypoint lies outside it: a position fault;
+/// - the tracker's latency exceeds what the estimator's history replays (max_latency_s plus two frame
+///   periods): every frame is rejected, and the estimator starves (beyond max_latency_s alone: a warning);
+/// - the tracker's period plus its latency reaches the starvation window: each frame's capture instant is
+///   already that old when the next one arrives, so a healthy tracker reads as starved;
+/// - the reset prior spreads past the divergence limit before the tracker's second frame;
+/// - the tracker's noise is so far above the estimator's measurement_sigma_m that gated frames in a row,
+///   which the estimator calls divergence, are expected within the run (a warning within the hour);
+/// - the estimator is told another rate than the tracker has (more than 10 % apart) but the limits above
+///   hold: a warning, the limits are set for frames at the told rate.
+/// Three significant digits, for figures that are estimates.
+std::string short_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+void preflight(Section& s, const ControllerConfig& c, const SimulationConfig& m, std::vector<std::string>& warnings) {
+  const auto workspace_text = [&c](int k) {
+    return "[" + number_text(c.supervisor.workspace_min_m[k]) + ", " + number_text(c.supervisor.workspace_max_m[k]) +
+           "] (supervisor.workspace_min_m, workspace_max_m)";
+  };
+  const auto outside = [&c](int k, double p) {
+    return p < c.supervisor.workspace_min_m[k] || p > c.supervisor.workspace_max_m[k];
+  };
   for (int k = 0; k < c.axes; ++k) {
-    const double p = m.initial_position_m[k], lo = c.supervisor.workspace_min_m[k], hi = c.supervisor.workspace_max_m[k];
-    if (p < lo || p > hi)
-      s.fail("initial_position_m", "= [" + std::to_string(k) + "] " + number_text(p) + ": outside the workspace [" +
-                                       number_text(lo) + ", " + number_text(hi) +
-                                       "] (supervisor.workspace_min_m, workspace_max_m): the run could never arm");
+    if (outside(k, m.initial_position_m[k]))
+      s.fail("initial_position_m", "= [" + std::to_string(k) + "] " + number_text(m.initial_position_m[k]) +
+                                       ": outside the workspace " + workspace_text(k) + ": the run could never arm");
   }
+  for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
+    for (int k = 0; k < c.axes; ++k) {
+      const double p = c.waypoints[i].position_m[k];
+      if (outside(k, p))
+        throw ConfigError(c.file + ": reference.waypoints[" + std::to_string(i) + "] axis " + std::to_string(k) +
+                          " = " + number_text(p) + " m: outside the workspace " + workspace_text(k) +
+                          ": following it would end in a position fault");
+    }
+  }
+  // The flow's peak needs a5 u = -drag(-v_f) to hold (docs/physics.md section 4); beyond the reachable
+  // gradient the robot is carried downstream: not a fault by itself, so a warning.
+  const double peak_mps = std::abs(m.flow.mean_mps) *
+                          (m.flow.kind == control::FlowKind::kConstant ? 1.0 : 1.0 + std::abs(m.flow.pulse_amplitude));
+  const double hold_tpm = std::abs(control::feedforward_gradient_tpm(c.plant, 0.0, 0.0, peak_mps));
+  if (hold_tpm > c.reachable_gradient_tpm)
+    warnings.push_back(s.where("flow") + ": the peak flow " + short_text(peak_mps) + " m/s needs " +
+                       short_text(hold_tpm) + " T/m to hold the robot, beyond the reachable " +
+                       short_text(c.reachable_gradient_tpm) +
+                       " T/m: it will be carried downstream (the verdict at best \"authority lost\")");
   if (c.estimator != EstimatorKind::kKalman) return;
+  const auto& k = c.kalman;
   Section sensor = s.table("sensor");
-  const double told = c.kalman.measurement_rate_hz, has = m.sensor.rate_hz;
-  if (std::abs(has - told) > 0.1 * told)
-    sensor.fail("rate_hz", "= " + number_text(has) + " Hz but estimator.measurement_rate_hz = " + number_text(told) +
-                               " Hz: the estimator must be told the tracker's rate (within 10 %; it accepts 20..200 Hz)");
-  if (m.sensor.latency_s > c.kalman.max_latency_s)
-    sensor.fail("latency_s", "= " + number_text(m.sensor.latency_s) + " s exceeds estimator.max_latency_s = " +
-                                 number_text(c.kalman.max_latency_s) +
-                                 " s: every frame would be older than the estimator can replay, and it would starve");
+  const double rate_hz = m.sensor.rate_hz, latency_s = m.sensor.latency_s;
+  // The history holds history_capacity cycles; validate() needs latency x loop rate + 2 of them (the
+  // capture instant, one cycle, the head), so a frame older than that cannot be replayed and is rejected.
+  const double replay_s = (k.history_capacity - 2) / k.loop_rate_hz;
+  if (latency_s > replay_s)
+    sensor.fail("latency_s", "= " + number_text(latency_s) + " s exceeds the " + number_text(replay_s) +
+                                 " s the estimator's history replays (estimator.max_latency_s = " +
+                                 number_text(k.max_latency_s) +
+                                 " s plus two frame periods): every frame would be rejected, and it would starve");
+  if (latency_s > k.max_latency_s)
+    warnings.push_back(sensor.where("latency_s") + " = " + number_text(latency_s) +
+                       " s exceeds estimator.max_latency_s = " + number_text(k.max_latency_s) +
+                       " s: within the history's margin, but the limits are set for the declared latency");
+  const double gap_s = 1.0 / rate_hz + latency_s;
+  const double starvation_s = k.starvation_periods / k.measurement_rate_hz;
+  if (gap_s >= starvation_s)
+    sensor.fail("rate_hz", "= " + number_text(rate_hz) + " Hz with latency_s = " + number_text(latency_s) +
+                               " s: a frame's capture instant is " + number_text(gap_s) +
+                               " s old when the next arrives, not within estimator.starvation_s = " +
+                               number_text(starvation_s) + " s (derived from estimator.measurement_rate_hz = " +
+                               number_text(k.measurement_rate_hz) + " Hz unless set): the estimator would starve");
+  const double spread_m = control::estimation::prior_position_sigma_m(k, gap_s);
+  if (spread_m >= k.max_position_sigma_m)
+    sensor.fail("rate_hz", "= " + number_text(rate_hz) + " Hz with latency_s = " + number_text(latency_s) +
+                               " s: before the second frame the estimator's prior spreads to " + number_text(spread_m) +
+                               " m, beyond estimator.max_position_sigma_m = " + number_text(k.max_position_sigma_m) +
+                               " m: it would be called diverged at once");
+  if (m.sensor.noise_sigma_m > k.measurement_sigma_m) {
+    const double p = control::estimation::outlier_probability(k, m.sensor.noise_sigma_m);
+    const double t_s = control::estimation::expected_time_to_false_divergence_s(k, rate_hz, p);
+    const std::string what = "= " + number_text(m.sensor.noise_sigma_m) + " m against estimator.measurement_sigma_m = " +
+                             number_text(k.measurement_sigma_m) + " m: " + short_text(100.0 * p) +
+                             " % of frames fall outside the gate, and " + std::to_string(k.max_consecutive_outliers) +
+                             " in a row (divergence) are expected within about " + short_text(t_s) + " s";
+    if (t_s < m.duration_s) sensor.fail("noise_sigma_m", what + ", within the run");
+    if (t_s < 3600.0) warnings.push_back(sensor.where("noise_sigma_m") + " " + what);
+  }
+  if (std::abs(rate_hz - k.measurement_rate_hz) > 0.1 * k.measurement_rate_hz)
+    warnings.push_back(sensor.where("rate_hz") + " = " + number_text(rate_hz) +
+                       " Hz but estimator.measurement_rate_hz = " + number_text(k.measurement_rate_hz) +
+                       " Hz: the estimator's limits are set for the told rate; tell it the tracker's");
 }
 
 }  // namespace
@@ -125,7 +200,7 @@ SectionReader sim_section_reader(Scenario& out) {
             out.has_sim = s.has_value();
             if (s) {
               read_sim(*s, c, out.sim);
-              preflight(*s, c, out.sim);
+              preflight(*s, c, out.sim, out.preflight_warnings);
             }
             if (c.hal == HalKind::kSim && !s)
               throw ConfigError(c.file + ": missing required key sim: the simulated HAL (hal.kind = \"sim\") "

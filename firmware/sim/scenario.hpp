@@ -39,6 +39,8 @@ struct SimulationConfig {
 struct Scenario : ControllerConfig {
   SimulationConfig sim;
   bool has_sim = false;  ///< a [sim] section was given (required on the simulated HAL)
+  /// Pre-flight findings that do not stop the run, each "file: key = value: what it costs" (scenario.cpp).
+  std::vector<std::string> preflight_warnings;
 };
 
 /// The reader of [sim] for load_config(), filling out. Refuses a simulated HAL without [sim], and a

@@ -22,11 +22,30 @@ std::string refusal(const std::string& name, const std::string& text) {
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
-TEST(Preflight, ATrackerSlowerThanTheEstimatorIsToldIsRefusedNamingBothRates) {
-  // config/base.toml tells the estimator 100 Hz; a 30 Hz tracker is 70 % off, beyond the 10 % allowed.
-  const std::string e = refusal("rate", "[sim.sensor]\nrate_hz = 30\n");
-  EXPECT_TRUE(has(e, "sim.sensor.rate_hz = 30 Hz")) << e;
+TEST(Preflight, ATrackerTooSlowForTheStarvationWindowIsRefusedNamingTheWindow) {
+  // config/base.toml tells the estimator 100 Hz and 30 ms: starvation 3 / 100 + 0.03 = 60 ms (derived).
+  // A 15 Hz tracker at the base's latency leaves its newest capture 1 / 15 + latency >= 67 ms old.
+  const std::string e = refusal("rate", "[sim.sensor]\nrate_hz = 15\n");
+  EXPECT_TRUE(has(e, "sim.sensor.rate_hz = 15 Hz")) << e;
+  EXPECT_TRUE(has(e, "estimator.starvation_s = 0.06 s")) << e;
   EXPECT_TRUE(has(e, "estimator.measurement_rate_hz = 100 Hz")) << e;
+}
+
+TEST(Preflight, AFasterTrackerThanTheEstimatorIsToldIsAccepted) {
+  // 200 Hz against 100 Hz told: frames come more often than the limits expect, which starves nothing.
+  EXPECT_EQ(refusal("rate_fast", "[sim.sensor]\nrate_hz = 200\n"), "");
+}
+
+TEST(Preflight, AStarvationWindowShorterThanAFramePlusTheLatencyIsRefused) {
+  // One period plus the largest latency: 0.01 + 0.03 = 0.04 s; 0.02 s would starve a healthy tracker.
+  const std::string e = refusal("starve", "[estimator]\nstarvation_s = 0.02\n");
+  EXPECT_TRUE(has(e, "estimator.starvation_s = 0.02 s: must exceed one tracker period plus max_latency_s")) << e;
+}
+
+TEST(Preflight, ANoiseThatGatesFramesIntoDivergenceWithinTheRunIsRefused) {
+  // 10x the declared 10 um: 74 % of frames beyond the gate; five in a row within about 0.1 s.
+  const std::string e = refusal("noise", "[sim.sensor]\nnoise_sigma_m = 100e-6\n");
+  EXPECT_TRUE(has(e, "sim.sensor.noise_sigma_m = 1e-04 m against estimator.measurement_sigma_m = 1e-05 m")) << e;
 }
 
 TEST(Preflight, ATrackerRateWithinTenPercentOfTheEstimatorsIsAccepted) {
@@ -34,9 +53,16 @@ TEST(Preflight, ATrackerRateWithinTenPercentOfTheEstimatorsIsAccepted) {
 }
 
 TEST(Preflight, ALatencyBeyondWhatTheEstimatorReplaysIsRefusedNamingBoth) {
-  // config/base.toml: estimator.max_latency_s = 0.030.
-  const std::string e = refusal("latency", "[sim.sensor]\nlatency_s = 0.04\n");
-  EXPECT_TRUE(has(e, "sim.sensor.latency_s = 0.04 s exceeds estimator.max_latency_s = 0.03 s")) << e;
+  // config/base.toml: max_latency_s = 0.030 at 100 Hz and 1 kHz: history ceil(0.05 x 1000) + 4 = 54
+  // cycles, of which 52 replay a frame's capture: 0.052 s.
+  const std::string e = refusal("latency", "[sim.sensor]\nlatency_s = 0.06\n");
+  EXPECT_TRUE(has(e, "sim.sensor.latency_s = 0.06 s exceeds the 0.052 s the estimator's history replays")) << e;
+  EXPECT_TRUE(has(e, "estimator.max_latency_s = 0.03 s")) << e;
+}
+
+TEST(Preflight, ALatencyWithinTheHistorysMarginIsAccepted) {
+  // 0.04 s > max_latency_s = 0.03 s but within the 0.052 s replayed: a warning, not a refusal.
+  EXPECT_EQ(refusal("latency_margin", "[sim.sensor]\nlatency_s = 0.04\n"), "");
 }
 
 TEST(Preflight, AStartOutsideTheWorkspaceIsRefusedNamingThePositionAndTheBox) {

@@ -1,5 +1,6 @@
 #include "tools/compare/matrix.hpp"
 
+#include "control/estimation/health_limits.hpp"
 #include "firmware/sim/sim_session.hpp"
 
 #include <algorithm>
@@ -77,36 +78,33 @@ void set_tracker_and_flow(firmware::Scenario& c, const Cell& cell) {
   c.sim.flow.mean_mps = cell.flow_mean_mps;
 }
 
-// The EKF and the supervisor told what the tracker delivers, and the filter's health checks as every
-// Kalman variant has them.
+// The EKF and the supervisor told what the tracker delivers, as a bench configures it; every health limit
+// then follows from the tracker by the rule the controller's configuration uses
+// (control/estimation/health_limits.hpp), and the supervisor's stale-position limit by its default
+// (firmware/config/supervisor_config.cpp).
 void tune_to_tracker(firmware::Scenario& c, const Cell& cell) {
-  // The EKF told what the tracker delivers, as a bench configures it; the history then covers the
-  // latency plus two frame periods (as firmware/config/config.cpp derives it).
   auto& k = c.kalman;
   k.measurement_rate_hz = cell.tracker_rate_hz;
   k.measurement_sigma_m = cell.noise_sigma_m;
   k.max_latency_s = cell.latency_s;
-  k.history_capacity = std::min(control::estimation::kMaxHistory,
-                                static_cast<int>(std::ceil((k.max_latency_s + 2.0 / k.measurement_rate_hz) * c.rate_hz)) + 4);
-  // Starvation: three missing frame periods beyond the latency. The filter stamps its last acceptance at
-  // reset with the first frame's capture time, so a window shorter than latency + one period would
-  // declare a healthy late tracker starved right after acquisition.
-  k.starvation_periods = 3.0 + cell.latency_s * cell.tracker_rate_hz;
-  // The supervisor's stale-position check follows the tracker too (firmware/config/supervisor_config.cpp's rule).
-  c.supervisor.position_timeout_s = std::max(3.0 / cell.tracker_rate_hz, 0.05);
-
-  // Two settings of the filter's health checks, the same for every Kalman variant, found by running the
-  // matrix (ema-compare --trace shows each case):
-  //  - At reset the velocity, mean flow and pulse each have a 20 mm/s prior 1-sigma; until the second
-  //    frame arrives (33 ms + latency at 30 Hz) the position 1-sigma grows to about 1 mm, which the
-  //    default 1 mm divergence bound calls divergence. That is prior uncertainty, not divergence: 3 mm.
-  //  - Eq. 30 halves the flow in one step at 12 s. The flow random walk cannot follow a step, so the
-  //    innovations of the next frames exceed the 99.9 % chi-square gate (10.8 for one axis), the filter
-  //    rejects the truth five times in a row and declares itself diverged. A gate of 100 (a 10-sigma
-  //    innovation) lets it take the step; the simulated tracker has no outliers to gate. Raising the flow
-  //    noise instead also takes the step but costs 10-20 % RMS on every other cell.
-  k.max_position_sigma_m = 3e-3;
+  // The innovation gate is a tuning, set here as a configuration sets estimator.gate_nis: eq. 30 halves
+  // the flow in one step at 12 s. The flow random walk cannot follow a step, so the innovations of the
+  // next frames exceed the 99.9 % chi-square gate (10.8 for one axis), the filter rejects the truth five
+  // times in a row and declares itself diverged. A gate of 100 (a 10-sigma innovation) lets it take the
+  // step; the simulated tracker has no outliers to gate. Raising the flow noise instead also takes the
+  // step but costs 10-20 % RMS on every other cell.
   k.gate_nis = 100.0;
+  c.supervisor.position_timeout_s = std::max(3.0 / cell.tracker_rate_hz, 0.05);
+}
+
+// The health limits of the variant's filter (its flow model sets how far its prior spreads).
+void apply_health_limits(firmware::Scenario& c) {
+  auto& k = c.kalman;
+  const control::estimation::HealthLimits limits = control::estimation::derive_health_limits(k);
+  k.history_capacity = limits.history_capacity;
+  k.starvation_periods = limits.starvation_s * k.measurement_rate_hz;
+  k.max_position_sigma_m = limits.max_position_sigma_m;
+  c.observer.starvation_s = limits.starvation_s;
 }
 
 // The zero-flow variant's filter, tuned for the flow it does not model.
@@ -159,6 +157,7 @@ firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, V
   set_tracker_and_flow(c, cell);
   tune_to_tracker(c, cell);
   set_variant(c, cell, v);
+  apply_health_limits(c);
   if (c.law.law == control::ControlLawKind::kPid && !(c.law.pid.kp_tpm_per_m > 0.0))
     throw std::runtime_error("compare: no PID gains could be derived for " + base.file);
   if (auto err = c.kalman.validate()) throw std::runtime_error("compare: " + err->message());

@@ -7,6 +7,7 @@ ema_add_gtest(ema_estimation_tests
     test_estimator_consistency.cpp
     test_estimator_health.cpp
     test_estimator_accuracy.cpp
+    test_health_limits.cpp
   LIBS ema_control)
 
 # The allocation test replaces the global operator new and builds the estimator sources itself with
