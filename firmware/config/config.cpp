@@ -71,20 +71,31 @@ void read_coils(Section s, ControllerConfig& c) {
 /// digits; the configured limit and cap are shown as given.
 std::string reach_text(const ControllerConfig& c) {
   const control::GradientReach& r = c.reachable;
-  if (!r.worst.current_limited()) return "";
-  const int j = r.worst.binding_coil;
   char reach[32];
-  std::snprintf(reach, sizeof reach, "%.6g", r.worst.gradient_tpm);
-  return "the coils' current limits reach only " + std::string(reach) + " T/m along axis " +
-         std::to_string(r.worst_axis) + " (coil " + std::to_string(j) + " at its " +
-         number_text(c.current_limit_a[j]) + " A limit; cap " + number_text(c.gradient_cap_tpm) + " T/m)";
+  if (r.worst.current_limited() && r.any_direction_tpm >= r.worst.gradient_tpm) {
+    const int j = r.worst.binding_coil;
+    std::snprintf(reach, sizeof reach, "%.6g", r.worst.gradient_tpm);
+    return "the coils' current limits reach only " + std::string(reach) + " T/m along axis " +
+           std::to_string(r.worst_axis) + " (coil " + std::to_string(j) + " at its " +
+           number_text(c.current_limit_a[j]) + " A limit; cap " + number_text(c.gradient_cap_tpm) + " T/m)";
+  }
+  if (r.any_direction_tpm < c.gradient_cap_tpm) {
+    // The reference moves in any direction (the shaper limits the vector), so a diagonal the coils reach
+    // less far than every axis sets the authority.
+    std::snprintf(reach, sizeof reach, "%.6g", r.any_direction_tpm);
+    return "the coils' current limits reach only " + std::string(reach) +
+           " T/m in the worst direction, diagonals included (cap " + number_text(c.gradient_cap_tpm) + " T/m)";
+  }
+  return "";
 }
 
 /// Needs [coils] read: the authority is that of the gradient the coils reach, at most the cap.
 void read_limits(Section s, ControllerConfig& c) {
   c.gradient_cap_tpm = s.number(st::limits::gradient_cap_tpm);
   c.reachable = control::reachable_gradient(c.actuation, c.current_limit_a, c.gradient_cap_tpm);
-  c.reachable_gradient_tpm = c.reachable.worst.gradient_tpm;
+  // The reference shaper limits the velocity and acceleration vectors, in whatever direction they point:
+  // the authority is that of the direction the coils reach least far (control/authority.hpp).
+  c.reachable_gradient_tpm = c.reachable.any_direction_tpm;
   c.max_relative_speed_mps = control::max_relative_speed_mps(c.plant, c.reachable_gradient_tpm);
   const std::string why = reach_text(c);
   c.shaper.max_speed_mps = s.number(st::limits::max_speed_mps, Range::above(0.0, c.max_relative_speed_mps), why);

@@ -49,8 +49,9 @@ struct ControllerConfig {
   /// worst_sign) and the worst over every direction, diagonals included (reachable.any_direction_tpm,
   /// informative only). Derivation in control/authority.hpp.
   control::GradientReach reachable;
-  /// [T/m] derived: reachable.worst.gradient_tpm, the effective cap along the axes: gradient_cap_tpm
-  /// where the coils reach further, less where their current limits bind first. The authority
+  /// [T/m] derived: reachable.any_direction_tpm, the effective cap in every direction (the reference may
+  /// point anywhere): gradient_cap_tpm where the coils reach further, less where their current limits
+  /// bind first, along an axis or a diagonal. The authority
   /// (max_relative_speed_mps) and the ranges of limits.max_speed_mps and limits.max_accel_mps2 follow it.
   double reachable_gradient_tpm = 0.0;
   control::ShaperLimits shaper;

@@ -4,7 +4,7 @@ rate, latency and noise, the estimator's limits, workspace, current limits, tuni
 "configuration valid" (no error, no warning) for those whose one-second run arms and latches no
 fault; a refusal names the setting the mutation changed; a warning (no promise about the run) names
 its file and setting. (That each refused rule would fault is shown
-in-process by firmware/sim/tests/test_preflight_claims.cpp, which runs the mutated configuration past the
+in-process by tests/config/test_preflight_claims.cpp, which runs the mutated configuration past the
 check.)
 
 usage: /usr/bin/python3 tests/verdicts/preflight_property_test.py EMA_CONTROLLER CONFIG_DIR
