@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -120,6 +121,32 @@ TEST(ReachableGradientConfig, TheCapStillSetsTheRangeWhereTheCoilsReachFurther) 
   std::remove(path.c_str());
   EXPECT_NE(e.find("limits.max_speed_mps = 0.05: out of range, allowed (0, 0.0100"), std::string::npos) << e;
   EXPECT_EQ(e.find("current limits"), std::string::npos) << e;
+}
+
+TEST(ReachableGradientConfig, ADiagonalTheCoilsReachLessFarThanEveryAxisSetsTheAuthority) {
+  // Two axes, two coils, A = k [[1, 1], [1, -1]], k = 2.5e-3 T/m/A: A+ = A^-1 = (1 / 2k) [[1, 1], [1, -1]]
+  // = 200 [[1, 1], [1, -1]] A per T/m. Along +-e0 or +-e1 each coil carries 200 A per T/m: at 2 A the
+  // axes reach 2 / 200 = 0.01 T/m, the cap. Along the diagonal (1, 1) / sqrt 2 coil 0 carries
+  // 200 sqrt 2 A per T/m: 2 / 282.84 = 7.0711e-3 T/m. The reference may point along it, so the authority
+  // is the drag balance at 7.07e-3 T/m: 164 x 7.0711e-3 / 153.6 = 7.550e-3 m/s by Stokes drag alone,
+  // the quadratic terms a little less; 9e-3 m/s is refused, where the cap alone would allow it.
+  const std::string path = "/tmp/ema_reachable_diagonal_" + std::to_string(::getpid()) + ".toml";
+  std::ofstream(path) << "include = \"" << EMA_CONFIG_DIR << "/feasible_eq29_2d.toml\"\n"
+                      << "[coils]\nactuation_tpm_per_a = [[2.5e-3, 2.5e-3], [2.5e-3, -2.5e-3]]\n"
+                      << "current_limit_a = [2.0, 2.0]\n";
+  const Scenario c = load_scenario(path);
+  const double diagonal = 2.0 / (200.0 * std::sqrt(2.0));
+  EXPECT_NEAR(c.reachable.axis[0].positive.gradient_tpm, 0.01, 1e-12);
+  EXPECT_NEAR(c.reachable.axis[1].positive.gradient_tpm, 0.01, 1e-12);
+  EXPECT_NEAR(c.reachable_gradient_tpm, diagonal, diagonal * 1e-9);
+  EXPECT_LT(c.max_relative_speed_mps, 164.0 * diagonal / 153.6);
+  std::ofstream(path, std::ios::app) << "[limits]\nmax_speed_mps = 9e-3\n";
+  const std::string e = error_of(path);
+  std::remove(path.c_str());
+  EXPECT_NE(e.find("limits.max_speed_mps = 0.009: out of range"), std::string::npos) << e;
+  EXPECT_NE(e.find("the coils' current limits reach only 0.00707107 T/m in the worst direction, diagonals included"),
+            std::string::npos)
+      << e;
 }
 
 }  // namespace
