@@ -146,8 +146,10 @@ const hal::DriverReport& CanCoilBus::poll(std::int64_t now_ns) {
     note(socket_.send(encode(hb)));
   }
   const std::uint32_t to_start = supervisor_.take_nodes_to_start();
+  const std::uint32_t to_reset = supervisor_.take_nodes_to_reset();
   for (std::size_t i = 0; i < node_ids_.size(); ++i) {
     if ((to_start & (1U << i)) != 0) send_nmt(NmtCommand::kStart, node_ids_[i]);
+    if ((to_reset & (1U << i)) != 0) send_nmt(NmtCommand::kResetNode, node_ids_[i]);
   }
   hal::DriverReport& report = supervisor_.report();
   report.interface_down = interface_down_;

@@ -93,9 +93,17 @@ void DriverSupervisor::on_heartbeat(const Decoded<Heartbeat>& d, std::int64_t rx
   }
   if (!accept(n.heartbeat, d.message.counter)) return;
   if (n.start_pending) {
-    if (d.message.state == NodeState::kOperational) n.start_pending = false;
-    else if (d.message.state == NodeState::kBootUp || d.message.state == NodeState::kPreOperational)
+    constexpr std::uint16_t kLostControllerLatch = error_flag::kWatchdogExpired | error_flag::kControllerHeartbeatLost;
+    if (d.message.state == NodeState::kOperational) {
+      n.start_pending = false;
+    } else if (d.message.state == NodeState::kBootUp || d.message.state == NodeState::kPreOperational) {
       nodes_to_start_ |= 1U << i;
+    } else if (d.message.state == NodeState::kStopped && !n.restart_expected &&
+               (d.message.error_flags & kLostControllerLatch) != 0) {
+      // Latched by the loss of a controller before this one: reset it, start it on its boot-up.
+      n.restart_expected = true;
+      nodes_to_reset_ |= 1U << i;
+    }
   }
   hal::DriverNodeStatus& s = report_.nodes[i];
   n.seen = true;
@@ -160,6 +168,13 @@ void DriverSupervisor::expect_start() {
 void DriverSupervisor::cancel_start() {
   for (int i = 0; i < report_.node_count; ++i) nodes_[static_cast<std::size_t>(i)].start_pending = false;
   nodes_to_start_ = 0;
+  nodes_to_reset_ = 0;
+}
+
+std::uint32_t DriverSupervisor::take_nodes_to_reset() {
+  const std::uint32_t n = nodes_to_reset_;
+  nodes_to_reset_ = 0;
+  return n;
 }
 
 std::uint32_t DriverSupervisor::take_nodes_to_start() {

@@ -65,6 +65,13 @@ class DriverSupervisor {
   /// Bit i set: node at index i booted after expect_restart(), or is still pre-operational after
   /// expect_start(), and should be started. Clears the bits.
   std::uint32_t take_nodes_to_start();
+  /// Bit i set: while being started (expect_start()) and not already awaiting a reset's boot-up, node i
+  /// reported STOPPED with a latch that only the loss of a controller sets (setpoint watchdog expired, or
+  /// controller heartbeat lost): the previous controller died and left it latched. It should get an NMT
+  /// reset node, after which its boot-up asks for a start (as after expect_restart()). A node stopped for
+  /// its own fault (over-current, temperature, supply, internal) is not reset: that stays the operator's.
+  /// Asked once per node and start; clears the bits.
+  std::uint32_t take_nodes_to_reset();
 
   hal::DriverReport& report() { return report_; }
   const hal::DriverReport& report() const { return report_; }
@@ -98,6 +105,7 @@ class DriverSupervisor {
   std::int64_t heartbeat_timeout_ns_;
   double scale_a_per_count_;
   std::uint32_t nodes_to_start_ = 0;
+  std::uint32_t nodes_to_reset_ = 0;
 };
 
 }  // namespace ema::drivers::can

@@ -173,6 +173,59 @@ TEST(drivers_DriverSupervisor, NodeStillPreOperationalAfterStartIsStartedAgainUn
   EXPECT_EQ(sup.take_nodes_to_start(), 0U);
 }
 
+Frame stopped_heartbeat(std::uint8_t node, std::uint8_t counter, std::uint16_t flags) {
+  return encode(Heartbeat{node, NodeState::kStopped, flags, counter});
+}
+
+TEST(drivers_DriverSupervisor, ANodeLatchedByALostControllerIsResetOnceAtStartThenStartedOnItsBootUp) {
+  // A controller killed while tracking: its drivers' setpoint watchdog expired (error flags: watchdog
+  // expired + de-energized, STOPPED; docs/can-protocol.md). The next controller's start asks for an NMT
+  // reset of that node only, once, and its boot-up then asks for the start.
+  DriverSupervisor sup(two_nodes());
+  sup.expect_start();
+  const std::uint16_t latched = error_flag::kWatchdogExpired | error_flag::kDeEnergized;
+  sup.on_frame(stopped_heartbeat(4, 5, latched), 0);
+  sup.on_frame(heartbeat(3, 0, NodeState::kPreOperational), 0);
+  EXPECT_EQ(sup.take_nodes_to_reset(), 1U << 1);
+  EXPECT_EQ(sup.take_nodes_to_start(), 1U << 0);
+  sup.on_frame(stopped_heartbeat(4, 6, latched), 1);  // still latched, before the reset took: not again
+  EXPECT_EQ(sup.take_nodes_to_reset(), 0U);
+  sup.on_frame(heartbeat(4, 0, NodeState::kBootUp), 2);
+  EXPECT_EQ(sup.take_nodes_to_start(), 1U << 1);
+  EXPECT_EQ(sup.report().e2e_rejected, 0U);
+}
+
+TEST(drivers_DriverSupervisor, ALostControllerHeartbeatLatchIsResetAtStartToo) {
+  DriverSupervisor sup(two_nodes());
+  sup.expect_start();
+  sup.on_frame(stopped_heartbeat(3, 1, error_flag::kControllerHeartbeatLost | error_flag::kDeEnergized), 0);
+  EXPECT_EQ(sup.take_nodes_to_reset(), 1U << 0);
+}
+
+TEST(drivers_DriverSupervisor, ANodeStoppedForItsOwnFaultOrOutsideAStartIsNotReset) {
+  DriverSupervisor sup(two_nodes());
+  sup.expect_start();
+  // Over-temperature: a fault of the driver, the operator's to judge.
+  sup.on_frame(stopped_heartbeat(3, 1, error_flag::kOverTemperature | error_flag::kDeEnergized), 0);
+  // Stopped without a latch (a clean NMT stop): the NMT start brings it back; no reset.
+  sup.on_frame(stopped_heartbeat(4, 1, 0), 0);
+  EXPECT_EQ(sup.take_nodes_to_reset(), 0U);
+  // Once running (no start pending), a node latched by a lost controller is the supervisor's fault, not
+  // reset behind the operator's back.
+  sup.on_frame(heartbeat(3, 2), 1);
+  sup.on_frame(heartbeat(4, 2), 1);
+  sup.on_frame(stopped_heartbeat(4, 3, error_flag::kWatchdogExpired | error_flag::kDeEnergized), 2);
+  EXPECT_EQ(sup.take_nodes_to_reset(), 0U);
+}
+
+TEST(drivers_DriverSupervisor, TheSafeStateEndsAPendingReset) {
+  DriverSupervisor sup(two_nodes());
+  sup.expect_start();
+  sup.on_frame(stopped_heartbeat(3, 1, error_flag::kWatchdogExpired), 0);
+  sup.cancel_start();
+  EXPECT_EQ(sup.take_nodes_to_reset(), 0U);
+}
+
 TEST(drivers_DriverSupervisor, ArmingNeedsEveryNodeOperationalSinceItsStartOrReset) {
   // Heartbeats within the timeout are not enough: a node that does not apply setpoints (pre-operational,
   // or not yet rebooted after an NMT reset) must keep the link from reading healthy.
