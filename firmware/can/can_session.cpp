@@ -173,9 +173,16 @@ void Session::report_missing_drivers() {
   const hal::DriverReport& r = bus_->poll(clock_.now_ns());
   std::fprintf(stderr, "ema-controller: drivers did not all answer within %.3g s ([can] driver_wait_s):",
                cfg_.can.driver_wait_s);
-  for (int i = 0; i < r.node_count; ++i)
-    if (!r.nodes[static_cast<unsigned>(i)].heartbeat_ok)
-      std::fprintf(stderr, " node %u silent;", r.nodes[static_cast<unsigned>(i)].node_id);
+  for (int i = 0; i < r.node_count; ++i) {
+    const hal::DriverNodeStatus& n = r.nodes[static_cast<unsigned>(i)];
+    if (!n.heartbeat_ok)
+      std::fprintf(stderr, " node %u silent;", n.node_id);
+    else if (!n.operational)
+      // Answering but not operational: e.g. stopped for a fault of its own, which only the operator resets
+      // (docs/can-protocol.md, NMT states; error flags there).
+      std::fprintf(stderr, " node %u not operational (NMT state 0x%02x, error flags 0x%04x);", n.node_id,
+                   static_cast<unsigned>(n.state), static_cast<unsigned>(n.error_flags));
+  }
   std::fprintf(stderr, "%s\n", r.interface_down ? " interface down" : "");
 }
 
