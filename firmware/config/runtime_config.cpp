@@ -15,6 +15,7 @@ void read_runtime(std::optional<Section> s, ControllerConfig& c) {
   r.lock_memory = s->boolean(runtime::lock_memory);
   r.cpu = s->integer(runtime::cpu);
   r.hold_cpu_dma_latency = s->boolean(runtime::hold_cpu_dma_latency);
+  r.require_clock_sync = s->boolean(runtime::require_clock_sync);
   s->finish();
 }
 

@@ -200,6 +200,10 @@ inline constexpr Setting cpu{.table = "runtime", .key = "cpu", .kind = SettingKi
     .help = "CPU the loop thread is pinned to; -1 leaves the affinity alone"};
 inline constexpr Setting hold_cpu_dma_latency{.table = "runtime", .key = "hold_cpu_dma_latency",
     .kind = SettingKind::kBoolean, .fallback = 1, .help = "hold /dev/cpu_dma_latency at 0 us while running"};
+inline constexpr Setting require_clock_sync{.table = "runtime", .key = "require_clock_sync",
+    .kind = SettingKind::kBoolean, .fallback = 0,
+    .help = "the board's clock must be disciplined (NTP, PTP): --check-system fails while the kernel reports it "
+            "unsynchronised"};
 }  // namespace runtime
 
 namespace can {
@@ -355,6 +359,7 @@ inline constexpr const Setting* kBoardSettings[] = {
     &runtime::lock_memory,
     &runtime::cpu,
     &runtime::hold_cpu_dma_latency,
+    &runtime::require_clock_sync,
     &can::interface,
     &can::fd,
     &can::bitrate_bps,
