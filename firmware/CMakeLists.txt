@@ -1,7 +1,7 @@
 # firmware/: what runs on the board: the loop, the supervisor, the configuration, the runtime (rt/), the
-# CAN wiring (can/), and ema-controller. The simulated wiring (sim/) is the one part that links the
-# simulator; ema-controller composes both. No board library includes sim_hal/ or bench/
-# (cmake/BoardBoundary.cmake checks it on every build).
+# CAN wiring (can/), the pre-flight (system_check/), and ema-controller. The simulated wiring (sim/) is
+# the one part that links the simulator; ema-controller composes both. No board library includes
+# sim_hal/ or bench/ (cmake/BoardBoundary.cmake checks it on every build).
 add_library(ema_firmware STATIC
   config/config.cpp
   config/can_config.cpp
@@ -24,9 +24,11 @@ target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_input_decode P
 add_subdirectory(rt)
 add_subdirectory(can)
 add_subdirectory(sim)
+add_subdirectory(system_check)
 
 add_executable(ema-controller main.cpp)
-target_link_libraries(ema-controller PRIVATE ema_firmware_can ema_firmware_sim CLI11::CLI11 ema_warnings)
+target_link_libraries(ema-controller PRIVATE ema_firmware_can ema_firmware_sim ema_system_check CLI11::CLI11
+                      ema_warnings)
 install(TARGETS ema-controller RUNTIME DESTINATION bin)
 
 if(EMA_BUILD_BENCHMARKS)

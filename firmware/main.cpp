@@ -11,6 +11,7 @@
 #include "firmware/sim/sim_session.hpp"
 #include "firmware/sim/sim_settings.hpp"
 #include "firmware/rt/stop_signal.hpp"
+#include "firmware/system_check/system_check.hpp"
 #include "firmware/run_summary.hpp"
 #include "sim_hal/scripted_joystick.hpp"
 
@@ -23,6 +24,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -44,11 +46,16 @@ constexpr const char* kExitStatuses =
     "  5  faulted: a fault latched at some time of the run; the summary says which, when, and where the robot went\n"
     "  6  never armed: no closed-loop cycle; the summary says what arming lacked\n"
     "  7  unstable tuning: the run used a tuning that fails Routh-Hurwitz (--allow-unstable)\n"
-    "  8  interrupted: SIGINT/SIGTERM ended the run (zero current, logs flushed, summary printed)\n";
+    "  8  interrupted: SIGINT/SIGTERM ended the run (zero current, logs flushed, summary printed)\n"
+    "with --check-system (one line per check: pass, warn or fail, with the fix):\n"
+    "  0  every check passed\n"
+    "  9  warnings, no failure: the controller runs as configured; read the warnings\n"
+    "  10 a check failed: the controller would not run as configured; energize nothing until it is fixed\n"
+    "  (2 usage error, including a configuration of the simulated HAL; 3 configuration refused)\n";
 
 /// What the command line asks for.
 struct Request {
-  std::optional<std::string> scenario, log_path, summary_json, check, settings_table;
+  std::optional<std::string> scenario, log_path, summary_json, check, check_system, settings_table;
   ema::firmware::ConfigOverrides overrides;
   bool quiet = false;
 };
@@ -66,6 +73,10 @@ Request parse_command_line(int argc, char** argv) {
                                "validate FILE completely, print the derived values and every setting as read; "
                                "energizes nothing")
                     ->type_name("FILE");
+  auto* system = app.add_option("--check-system", r.check_system,
+                                "check this board against FILE before energizing anything: kernel, real-time "
+                                "limits, CPUs, the CAN link, the joystick, the position port, the clock")
+                     ->type_name("FILE");
   auto* table = app.add_option("--settings-table", r.settings_table,
                                "print the settings table of the controller (board) or of [sim] (sim) as Markdown")
                     ->check(CLI::IsMember({"board", "sim"}));
@@ -79,8 +90,9 @@ Request parse_command_line(int argc, char** argv) {
                "run a tuning that fails the Routh-Hurwitz check (reproduction only; the verdict says so)")
       ->excludes(table);
   app.add_flag("--quiet", r.quiet, "print only the summary")->needs(scenario);
-  scenario->excludes(check)->excludes(table);
-  check->excludes(table);
+  scenario->excludes(check)->excludes(system)->excludes(table);
+  check->excludes(system)->excludes(table);
+  system->excludes(table);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -90,8 +102,9 @@ Request parse_command_line(int argc, char** argv) {
     std::fprintf(stderr, "ema-controller: %s\nrun ema-controller --help for the options\n", e.what());
     std::exit(kExitUsage);
   }
-  if (!r.scenario && !r.check && !r.settings_table) {
-    std::fprintf(stderr, "ema-controller: give --scenario FILE, --check-config FILE or --settings-table board|sim\n"
+  if (!r.scenario && !r.check && !r.check_system && !r.settings_table) {
+    std::fprintf(stderr, "ema-controller: give --scenario FILE, --check-config FILE, --check-system FILE or "
+                         "--settings-table board|sim\n"
                          "run ema-controller --help for the options\n");
     std::exit(kExitUsage);
   }
@@ -196,6 +209,20 @@ int print_settings_table(const std::string& which) {
   return kExitOk;
 }
 
+/// The board's pre-flight; only a configuration of the CAN HAL names the board's resources.
+int check_system(const ema::firmware::Scenario& cfg) {
+  if (cfg.hal != ema::firmware::HalKind::kCan) {
+    std::fprintf(stderr, "ema-controller: --check-system %s: hal.kind = \"sim\" uses nothing of the board; give the "
+                         "configuration the board runs (hal.kind = \"can\")\n", cfg.file.c_str());
+    return kExitUsage;
+  }
+  namespace sc = ema::firmware::system_check;
+  const std::vector<sc::CheckLine> lines = sc::check_system(cfg);
+  std::printf("check-system            %s%s%s\n%s", cfg.file.c_str(), cfg.name.empty() ? "" : " - ", cfg.name.c_str(),
+              sc::format_report(lines).c_str());
+  return sc::exit_status(sc::tally(lines));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -203,11 +230,13 @@ int main(int argc, char** argv) {
   if (r.settings_table) return print_settings_table(*r.settings_table);
   ema::firmware::Scenario cfg;
   try {
-    cfg = ema::firmware::load_scenario(r.check ? *r.check : *r.scenario, r.overrides);
+    cfg = ema::firmware::load_scenario(r.check ? *r.check : r.check_system ? *r.check_system : *r.scenario,
+                                       r.overrides);
   } catch (const ema::firmware::ConfigError& e) {
     std::fprintf(stderr, "ema-controller: configuration refused: %s\n", e.what());
     return kExitConfig;
   }
+  if (r.check_system) return check_system(cfg);
   if (r.check) {
     print_derived(cfg);
     std::printf("settings as read:\n%s", ema::firmware::values_text(cfg.values).c_str());
