@@ -6,7 +6,9 @@ ema_add_gtest(firmware_system_check_test
   LIBS ema_system_check)
 
 # ema-controller --check-system as a process: the host without a CAN interface (a missing interface, a
-# refused priority, usage errors), and inside scripts/vcan-run (a vcan0 up, then down, a busy port).
+# refused priority, usage errors), and inside scripts/vcan-run (a vcan0 up, then down, a busy port; then
+# the kernel's slcan driver on a pseudo terminal: a CAN device with bit timing, right and wrong). About
+# 30 s, most of it booting User-Mode Linux.
 add_test(NAME system_check.executable
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_system_test.py host
                  $<TARGET_FILE:ema-controller> ${PROJECT_SOURCE_DIR}/config)

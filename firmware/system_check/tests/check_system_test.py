@@ -2,17 +2,21 @@
 """ema-controller --check-system as a process: its lines and exit statuses.
 
     check_system_test.py host CONTROLLER CONFIG_DIR   # no CAN here: failures and usage errors
-    check_system_test.py vcan CONTROLLER CONFIG_DIR   # inside scripts/vcan-run: vcan0 up, then broken
+    check_system_test.py vcan CONTROLLER CONFIG_DIR   # inside scripts/vcan-run: vcan0 up, then broken;
+                                                      # then a real CAN device (slcan) with bit timing
 
 Exit statuses of --check-system (firmware/system_check/check_line.hpp): 0 every check passed, 9
 warnings and no failure, 10 a failure; 2 a usage error.
 """
+import fcntl
 import os
 import re
 import socket
+import struct
 import subprocess
 import sys
 import tempfile
+import threading
 
 ALL_PASS, WARNINGS, FAILED, USAGE = 0, 9, 10, 2
 failures = []
@@ -117,6 +121,81 @@ def vcan(controller, config_dir, work):
     check(rc == FAILED, "vcan0 down: exit status 10 (got %d)" % rc)
     check(got.get("can interface", ("",))[0] == "fail" and "is down" in got["can interface"][1]
           and "ip link set vcan0 up" in got["can interface"][1], "the interface line fails: down, with the fix")
+
+    slcan(controller, config_dir, work, runtime)
+
+
+class SlcanLink:
+    """A CAN device of kind "can" with bit timing, without hardware: the kernel's slcan driver on a pseudo
+    terminal (line discipline N_SLCAN). The kernel names it can0 (Linux 6.1); a thread reads the
+    adapter's side, so the driver's commands ("O\\r" on up) are taken and `ip link set up` returns."""
+
+    N_SLCAN, TIOCSETD = 17, 0x5423
+
+    def __enter__(self):
+        release = os.uname().release
+        ko = "/usr/lib/uml/modules/%s/kernel/drivers/net/can/slcan/slcan.ko" % release
+        if not os.path.isdir("/sys/module/slcan"):
+            loaded = subprocess.run(["insmod", ko] if os.path.exists(ko) else ["modprobe", "slcan"],
+                                    capture_output=True, text=True)
+            if loaded.returncode != 0:
+                raise RuntimeError("cannot load slcan: " + loaded.stderr.strip())
+        self.master, self.slave = os.openpty()
+        fcntl.ioctl(self.slave, self.TIOCSETD, struct.pack("i", self.N_SLCAN))
+        threading.Thread(target=self._drain, daemon=True).start()
+        return self
+
+    def _drain(self):
+        try:
+            while os.read(self.master, 256):
+                pass
+        except OSError:
+            pass
+
+    def set(self, bitrate, txqueuelen):
+        for cmd in (["ip", "link", "set", "can0", "down"],
+                    ["ip", "link", "set", "can0", "type", "can", "bitrate", str(bitrate)],
+                    ["ip", "link", "set", "can0", "txqueuelen", str(txqueuelen)],
+                    ["ip", "link", "set", "can0", "up"]):
+            subprocess.run(cmd, check=True)
+
+    def __exit__(self, *exc):
+        os.close(self.slave)
+        os.close(self.master)
+
+
+def slcan(controller, config_dir, work, runtime):
+    # The HIL scenario's link: 2 coils on 2 nodes, classic CAN at 1 Mbit/s, watchdog 10 cycles. Frames:
+    # 1 setpoint frame (4 coils a frame) + SYNC = 2 a cycle; 2 x 10 + 1 heartbeat + 2 NMT starts = 23
+    # needed; one cycle at worst 2 + 3 = 5.
+    cfg = write_config(work, config_dir, "slcan.toml", 'interface = "can0"\nposition_port = 47000', runtime)
+    with SlcanLink() as link:
+        link.set(1000000, 23)
+        rc, out, err = run([controller, "--check-system", cfg])
+        got = lines_of(out)
+        print(out + err)
+        check(rc == WARNINGS, "slcan can0 at 1 Mbit/s: exit status 9 (got %d)" % rc)
+        check(got.get("can interface", ("",))[0] == "pass" and "kind can" in got["can interface"][1],
+              "the interface line passes: kind can, up")
+        check(got.get("can state", ("",))[0] == "pass" and got["can state"][1].startswith("error-active"),
+              "the state line passes: error-active")
+        check(got.get("can bit rate", ("",))[0] == "pass" and got["can bit rate"][1].startswith("1000000 bit/s"),
+              "the bit rate line passes: 1000000 bit/s")
+        # slcan cannot restart from bus-off nor report bus errors: the kernel refuses both settings.
+        check(got.get("can restart-ms", ("",))[0] == "warn" and got["can restart-ms"][1].startswith("restart-ms 0"),
+              "restart-ms 0 warns")
+        check(got.get("can error reporting", ("",))[0] == "warn", "berr-reporting off warns")
+        check(got.get("can txqueuelen", ("",))[0] == "pass", "txqueuelen 23 passes (23 needed)")
+
+        link.set(500000, 4)
+        rc, out, _ = run([controller, "--check-system", cfg])
+        got = lines_of(out)
+        print(out)
+        check(rc == FAILED, "slcan can0 at 500 kbit/s, txqueuelen 4: exit status 10 (got %d)" % rc)
+        check(got.get("can bit rate", ("",))[0] == "fail" and got["can bit rate"][1].startswith("500000 bit/s")
+              and "bitrate 1000000" in got["can bit rate"][1], "the bit rate line fails: 500000 bit/s, with the fix")
+        check(got.get("can txqueuelen", ("",))[0] == "fail" and "txqueuelen 23" in got["can txqueuelen"][1],
+              "txqueuelen 4 fails (one cycle takes 5 at worst), fix txqueuelen 23")
 
 
 def main():
