@@ -16,4 +16,5 @@ add_test(NAME system_check.vcan
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run --interfaces vcan0 --
                  /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_system_test.py vcan
                  $<TARGET_FILE:ema-controller> ${PROJECT_SOURCE_DIR}/config)
-set_tests_properties(system_check.vcan PROPERTIES TIMEOUT 300)
+# Natively it sets the host's vcan0 down for a moment: not beside the other users of vcan0.
+set_tests_properties(system_check.vcan PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0)

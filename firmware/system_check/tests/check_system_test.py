@@ -127,10 +127,11 @@ def vcan(controller, config_dir, work):
 
 class SlcanLink:
     """A CAN device of kind "can" with bit timing, without hardware: the kernel's slcan driver on a pseudo
-    terminal (line discipline N_SLCAN). The kernel names it can0 (Linux 6.1); a thread reads the
-    adapter's side, so the driver's commands ("O\\r" on up) are taken and `ip link set up` returns."""
+    terminal (line discipline N_SLCAN). The kernel names it (can0 on Linux 6.1, the next free canN
+    beside other CAN devices); SIOCGIFNAME on the terminal tells which. A thread reads the adapter's
+    side, so the driver's commands ("O\\r" on up) are taken and `ip link set up` returns."""
 
-    N_SLCAN, TIOCSETD = 17, 0x5423
+    N_SLCAN, TIOCSETD, SIOCGIFNAME = 17, 0x5423, 0x8910
 
     def __enter__(self):
         release = os.uname().release
@@ -142,6 +143,7 @@ class SlcanLink:
                 raise RuntimeError("cannot load slcan: " + loaded.stderr.strip())
         self.master, self.slave = os.openpty()
         fcntl.ioctl(self.slave, self.TIOCSETD, struct.pack("i", self.N_SLCAN))
+        self.name = fcntl.ioctl(self.slave, self.SIOCGIFNAME, bytes(16)).split(b"\0")[0].decode()
         threading.Thread(target=self._drain, daemon=True).start()
         return self
 
@@ -153,10 +155,10 @@ class SlcanLink:
             pass
 
     def set(self, bitrate, txqueuelen):
-        for cmd in (["ip", "link", "set", "can0", "down"],
-                    ["ip", "link", "set", "can0", "type", "can", "bitrate", str(bitrate)],
-                    ["ip", "link", "set", "can0", "txqueuelen", str(txqueuelen)],
-                    ["ip", "link", "set", "can0", "up"]):
+        for cmd in (["ip", "link", "set", self.name, "down"],
+                    ["ip", "link", "set", self.name, "type", "can", "bitrate", str(bitrate)],
+                    ["ip", "link", "set", self.name, "txqueuelen", str(txqueuelen)],
+                    ["ip", "link", "set", self.name, "up"]):
             subprocess.run(cmd, check=True)
 
     def __exit__(self, *exc):
@@ -168,13 +170,14 @@ def slcan(controller, config_dir, work, runtime):
     # The HIL scenario's link: 2 coils on 2 nodes, classic CAN at 1 Mbit/s, watchdog 10 cycles. Frames:
     # 1 setpoint frame (4 coils a frame) + SYNC = 2 a cycle; 2 x 10 + 1 heartbeat + 2 NMT starts = 23
     # needed; one cycle at worst 2 + 3 = 5.
-    cfg = write_config(work, config_dir, "slcan.toml", 'interface = "can0"\nposition_port = 47000', runtime)
     with SlcanLink() as link:
+        cfg = write_config(work, config_dir, "slcan.toml", 'interface = "%s"\nposition_port = 47000' % link.name,
+                           runtime)
         link.set(1000000, 23)
         rc, out, err = run([controller, "--check-system", cfg])
         got = lines_of(out)
         print(out + err)
-        check(rc == WARNINGS, "slcan can0 at 1 Mbit/s: exit status 9 (got %d)" % rc)
+        check(rc == WARNINGS, "slcan %s at 1 Mbit/s: exit status 9 (got %d)" % (link.name, rc))
         check(got.get("can interface", ("",))[0] == "pass" and "kind can" in got["can interface"][1],
               "the interface line passes: kind can, up")
         check(got.get("can state", ("",))[0] == "pass" and got["can state"][1].startswith("error-active"),
@@ -191,7 +194,7 @@ def slcan(controller, config_dir, work, runtime):
         rc, out, _ = run([controller, "--check-system", cfg])
         got = lines_of(out)
         print(out)
-        check(rc == FAILED, "slcan can0 at 500 kbit/s, txqueuelen 4: exit status 10 (got %d)" % rc)
+        check(rc == FAILED, "slcan %s at 500 kbit/s, txqueuelen 4: exit status 10 (got %d)" % (link.name, rc))
         check(got.get("can bit rate", ("",))[0] == "fail" and got["can bit rate"][1].startswith("500000 bit/s")
               and "bitrate 1000000" in got["can bit rate"][1], "the bit rate line fails: 500000 bit/s, with the fix")
         check(got.get("can txqueuelen", ("",))[0] == "fail" and "txqueuelen 23" in got["can txqueuelen"][1],
