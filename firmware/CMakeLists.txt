@@ -22,12 +22,13 @@ target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_input_decode P
                       PRIVATE ema_warnings)
 
 add_subdirectory(rt)
+add_subdirectory(service)
 add_subdirectory(can)
 add_subdirectory(sim)
 
 add_executable(ema-controller main.cpp)
 target_link_libraries(ema-controller PRIVATE ema_firmware_can ema_firmware_sim CLI11::CLI11 ema_warnings)
-install(TARGETS ema-controller RUNTIME DESTINATION bin)
+install(TARGETS ema-controller RUNTIME DESTINATION bin COMPONENT controller)
 
 if(EMA_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -5,4 +5,5 @@ target_link_libraries(ema_firmware PUBLIC ema_can_protocol)
 
 # ema-controller dispatches to it for hal.kind = "can".
 add_library(ema_firmware_can STATIC can_session.cpp link_summary.cpp operator_joystick.cpp timing_log.cpp)
-target_link_libraries(ema_firmware_can PUBLIC ema_firmware ema_can_socket ema_udp ema_rt ema_input PRIVATE ema_warnings)
+target_link_libraries(ema_firmware_can PUBLIC ema_firmware ema_can_socket ema_udp ema_rt ema_input PRIVATE ema_service ema_warnings)
+

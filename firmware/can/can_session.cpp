@@ -16,6 +16,7 @@
 #include "firmware/rt/stop_signal.hpp"
 #include "firmware/rt/telemetry_logger.hpp"
 #include "firmware/run_summary.hpp"
+#include "firmware/service/service_notifier.hpp"
 #include "firmware/wiring.hpp"
 
 #include <atomic>
@@ -116,6 +117,8 @@ class Session final : public rt::CycleTask {
   std::optional<rt::TelemetryLogger<hal::TelemetryRecord, rt::kTelemetryRingCapacity>> logger_;
   std::optional<ControllerLoop> loop_;
   std::optional<rt::FixedRateRunner> runner_;
+  service::LoopProgress progress_;  ///< published every cycle for the service manager's notifier
+  std::optional<service::ServiceNotifier> notifier_;
   std::int64_t end_ns_ = -1;  ///< [ns] loop time to stop at; -1 = until SIGINT/SIGTERM
   bool started_ = false;      ///< the drivers all answered once (the start-up limit no longer applies)
   bool drivers_missing_ = false;
@@ -152,8 +155,12 @@ Session::Session(const ControllerConfig& cfg, const CanRunOptions& options) : cf
 
 void Session::cycle(const rt::CycleInfo&) {
   loop_->cycle();
-  if (end_ns_ >= 0 && clock_.now_ns() >= end_ns_) g_stop.store(true);
   const SupervisorState st = loop_->state();
+  // For the service notifier's thread: relaxed stores, no system call on this thread.
+  progress_.state.store(static_cast<std::uint8_t>(st), std::memory_order_relaxed);
+  progress_.faults.store(loop_->fault_flags(), std::memory_order_relaxed);
+  progress_.cycles.fetch_add(1, std::memory_order_relaxed);
+  if (end_ns_ >= 0 && clock_.now_ns() >= end_ns_) g_stop.store(true);
   if (st != SupervisorState::kBoot && st != SupervisorState::kWaitingForDrivers) started_ = true;
   const auto wait_ns = static_cast<std::int64_t>(cfg_.can.driver_wait_s * 1e9);
   if (!started_ && st == SupervisorState::kWaitingForDrivers && clock_.now_ns() > wait_ns) {
@@ -166,6 +173,8 @@ void Session::run() {
   if (timing_)
     logger_->set_on_poll([this] { timing_->maybe_write(runner_->stats(), ring_->dropped()); });
   logger_->start();
+  // READY=1 once the drivers answered, WATCHDOG=1 while the loop cycles (firmware/service/).
+  notifier_.emplace(progress_);
   runner_->run(g_stop);
 }
 
@@ -180,6 +189,7 @@ void Session::report_missing_drivers() {
 }
 
 int Session::finish() {
+  if (notifier_) notifier_->stop();  // STOPPING=1: the service manager sees the shutdown begin
   if (drivers_missing_) report_missing_drivers();
   if (rt::StopSignals::received() > 0) summary_->mark_interrupted();
   // Shutdown: the supervisor's shutdown state sends zero current and NMT stop in one last cycle.
