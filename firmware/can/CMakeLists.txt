@@ -7,3 +7,10 @@ target_link_libraries(ema_firmware PUBLIC ema_can_protocol)
 add_library(ema_firmware_can STATIC can_session.cpp link_summary.cpp operator_joystick.cpp timing_log.cpp)
 target_link_libraries(ema_firmware_can PUBLIC ema_firmware ema_can_socket ema_udp ema_rt ema_input PRIVATE ema_service ema_warnings)
 
+# The SocketCAN settings a configuration implies (bit rates, restart-ms, txqueuelen), and ema-can-link
+# that prints them for the boot-time link bring-up.
+add_library(ema_can_link_setup STATIC link_setup.cpp)
+target_link_libraries(ema_can_link_setup PUBLIC ema_can_protocol PRIVATE ema_warnings)
+add_executable(ema-can-link link_setup_main.cpp)
+target_link_libraries(ema-can-link PRIVATE ema_can_link_setup ema_firmware ema_warnings)
+install(TARGETS ema-can-link RUNTIME DESTINATION bin COMPONENT controller)
