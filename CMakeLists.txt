@@ -38,6 +38,10 @@ add_subdirectory(sim_hal)
 add_subdirectory(firmware)
 add_subdirectory(bench)
 add_subdirectory(tools)
+# Installing (and so CPack) does not build every target first: scripts/package.sh builds what the
+# packages hold.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
+add_subdirectory(packaging)
 ema_check_board_boundary()
 if(EMA_BUILD_TESTS)
   add_subdirectory(tests)

@@ -10,7 +10,7 @@ target_link_libraries(ema_bench_sim PUBLIC ema_bench ema_firmware_sim ema_can_so
 
 add_executable(ema-bench-sim main.cpp)
 target_link_libraries(ema-bench-sim PRIVATE ema_bench_sim ema_warnings)
-install(TARGETS ema-bench-sim RUNTIME DESTINATION bin)
+install(TARGETS ema-bench-sim RUNTIME DESTINATION bin COMPONENT bench)
 
 if(EMA_BUILD_TESTS)
   ema_add_gtest(bench_test SOURCES tests/test_driver_node.cpp tests/test_frame_faults.cpp

@@ -12,6 +12,9 @@ packages=(
   python3-can python3-canmatrix                  # independent DBC readers for the CAN cross-check
   user-mode-linux kmod iproute2 can-utils        # a real vcan where the host kernel has no CAN
   rt-tests                                       # cyclictest, the reference of scripts/loop-timing.sh
+  lintian dpkg-dev                               # the packages: lintian, dpkg-shlibdeps, dpkg-architecture
+  libsystemd-dev                                 # sd_notify, the service manager's protocol
+  systemd                                        # systemd-analyze: the units verified and scored
 )
 
 missing=()
