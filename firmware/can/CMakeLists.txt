@@ -14,3 +14,7 @@ target_link_libraries(ema_can_link_setup PUBLIC ema_can_protocol PRIVATE ema_war
 add_executable(ema-can-link link_setup_main.cpp)
 target_link_libraries(ema-can-link PRIVATE ema_can_link_setup ema_firmware ema_warnings)
 install(TARGETS ema-can-link RUNTIME DESTINATION bin COMPONENT controller)
+
+if(EMA_BUILD_TESTS)
+  ema_add_gtest(firmware_can_link_setup_test SOURCES tests/test_link_setup.cpp LIBS ema_can_link_setup)
+endif()

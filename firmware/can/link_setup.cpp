@@ -2,7 +2,6 @@
 
 #include "drivers/can/protocol.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace ema::firmware::can {
@@ -18,7 +17,7 @@ LinkSetup link_setup(const drivers::can::CanLinkConfig& link) {
   const int setpoint_frames = link.fd ? 1 : (coils + p::kCoilsPerGroup - 1) / p::kCoilsPerGroup;
   s.frames_per_busiest_cycle = setpoint_frames + 1 /* SYNC */ + 1 /* heartbeat */ +
                                static_cast<int>(link.node_ids.size()) /* NMT */;
-  s.txqueuelen = std::max(10, s.frames_per_busiest_cycle * kQueuedCycles);
+  s.txqueuelen = s.frames_per_busiest_cycle * kQueuedCycles;
   return s;
 }
 

@@ -8,7 +8,8 @@
 // - txqueuelen: the frames of the busiest cycle (the setpoint frames, SYNC, the controller heartbeat and
 //   an NMT command to every node, docs/can-protocol.md), times kQueuedCycles: the kernel's queue holds
 //   that many cycles' worth while the bus is briefly unavailable (error frames, retransmissions, higher
-//   priority traffic), so a burst never meets ENOBUFS; never below the kernel's own default of 10.
+//   priority traffic), so a burst never meets ENOBUFS (at least 4 frames a cycle: 40, above the kernel's
+//   default of 10).
 // Start-up and tools only (allocates).
 #pragma once
 
