@@ -34,8 +34,17 @@ if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
   if(changes)
     string(APPEND EMA_DEB_VERSION ".dirty")
   endif()
-  # The packages are rebuilt from a fresh configure when HEAD moves (scripts/package.sh configures).
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/.git/HEAD)
+  # A build configures again when HEAD moves (a commit, a checkout), so the version follows it; a
+  # worktree's .git is a file, so git names the files.
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --symbolic-full-name HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE head_ref OUTPUT_STRIP_TRAILING_WHITESPACE)
+  foreach(ref HEAD ${head_ref})
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --path-format=absolute --git-path ${ref}
+                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE ref_file OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(EXISTS "${ref_file}")
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${ref_file}")
+    endif()
+  endforeach()
 endif()
 
 # Maintainer: the committer of HEAD unless given.
@@ -52,6 +61,7 @@ endif()
 
 execute_process(COMMAND dpkg-architecture -t ${CMAKE_LIBRARY_ARCHITECTURE} -qDEB_HOST_ARCH
                 OUTPUT_VARIABLE EMA_DEB_ARCH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set(EMA_DEB_TRIPLET "${CMAKE_LIBRARY_ARCHITECTURE}" CACHE INTERNAL "Multiarch triplet of the compiler (tests/packaging/)")
 set(EMA_DEB_ARCH "${EMA_DEB_ARCH}" CACHE INTERNAL "Debian architecture of the packages (scripts/package.sh)")
 if(NOT EMA_DEB_ARCH)
   message(WARNING "packaging: no Debian architecture for the compiler's triplet \"${CMAKE_LIBRARY_ARCHITECTURE}\" "

@@ -16,6 +16,7 @@ target_compile_definitions(ema_config_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SO
 add_dependencies(ema_config_tests ema-controller)
 
 add_subdirectory(hil)
+add_subdirectory(packaging)
 
 # Every frame and datagram decoder under libFuzzer, briefly (clang, its own build directory).
 add_test(NAME fuzz.decoders COMMAND bash ${PROJECT_SOURCE_DIR}/drivers/fuzz/run_fuzzers.sh 5)
