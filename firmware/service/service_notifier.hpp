@@ -2,7 +2,10 @@
 //
 // A thread of its own (SCHED_OTHER, never the real-time one) reads what the loop thread publishes in
 // atomics, its cycle counter and the supervisor's state, and tells the service manager:
-//   READY=1     once, when the supervisor first leaves waiting-for-drivers (every driver answered);
+//   READY=1     once, when the supervisor first leaves waiting-for-drivers: every driver answered (or a
+//               fault latched first: the controller is up, holds the safe state until an operator reset,
+//               and STATUS names the fault; a service that never became ready would be killed and
+//               restarted by the start timeout instead of reporting it);
 //   STATUS=...  the supervisor's state and latched faults, whenever they change;
 //   WATCHDOG=1  every half watchdog period (WATCHDOG_USEC), and only when the loop's cycle counter
 //               advanced since the previous ping: a loop that stopped cycling stops the pings, and the

@@ -31,3 +31,9 @@ foreach(case tracking dbc kill heartbeat faults bench_faults supervisor_faults b
   # processes that share one virtual CPU inside User-Mode Linux.
   set_tests_properties(hil.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 RUN_SERIAL TRUE)
 endforeach()
+
+# The systemd notification protocol of ema-controller for real (tests/hil/notify_test.py): READY only
+# after the drivers answered, WATCHDOG pings only while the loop cycles (its thread stopped alone by
+# ptrace), STOPPING at shutdown. One vcan-run, about 15-40 s.
+add_test(NAME hil.notify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/notify_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(hil.notify PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 RUN_SERIAL TRUE)
