@@ -104,7 +104,13 @@ void EvdevJoystick::init(const JoystickConfig& cfg) {
   }
   decoder_ = JoystickDecoder(dc);
   // Start from the device's true state, except a deadman held at start-up: released until pressed again.
-  if (evdev_) resync_from_device(true);
+  // A pipe cannot be asked: its deadman counts only from a press, so a controller restarted on a stick
+  // still held does not arm from what follows (an autorepeat).
+  if (evdev_) {
+    resync_from_device(true);
+  } else {
+    decoder_.start_unknown();
+  }
   last_event_ns_ = clock_.now_ns();
 }
 

@@ -60,6 +60,10 @@ class JoystickDecoder {
   /// until it is pressed again (after its release): a button held through start-up, stuck or taped down
   /// never arms the coils by itself, as with an enabling device.
   void start(bool deadman, bool reset, const std::array<std::int32_t, 3>& abs_raw) noexcept;
+  /// For a source that cannot be asked for its state (a pipe: no EVIOCGKEY), instead of start(): the
+  /// deadman may be held already, so it reads released until a press (value 1) arrives, as after start()
+  /// with a held deadman; an autorepeat (value 2) is no press.
+  void start_unknown() noexcept { deadman_lost_ = true; }
   /// The deadman was held when start() read the device.
   bool deadman_held_at_start() const noexcept { return held_at_start_; }
 

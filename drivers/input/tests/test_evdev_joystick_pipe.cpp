@@ -144,6 +144,21 @@ TEST(input_EvdevJoystickPipe, AnEventSplitAcrossWritesIsHeldUntilComplete) {
   EXPECT_TRUE(js.read().deadman);
 }
 
+TEST(input_EvdevJoystickPipe, APipesDeadmanCountsOnlyFromAPress) {
+  // A pipe has no EVIOCGKEY: a stick already held when it is opened shows only autorepeats (value 2).
+  // They arm nothing; a release and a fresh press (value 1) do.
+  Pipe p;
+  FakeClock clock;
+  EvdevJoystick js(p.fd[0], bench_stick(), clock);
+  const input_event repeat[2] = {ev(EV_KEY, BTN_TRIGGER, 2), ev(EV_SYN, SYN_REPORT, 0)};
+  p.write_bytes(repeat, sizeof repeat);
+  EXPECT_FALSE(js.read().deadman);
+  const input_event release_press[4] = {ev(EV_KEY, BTN_TRIGGER, 0), ev(EV_SYN, SYN_REPORT, 0),
+                                        ev(EV_KEY, BTN_TRIGGER, 1), ev(EV_SYN, SYN_REPORT, 0)};
+  p.write_bytes(release_press, sizeof release_press);
+  EXPECT_TRUE(js.read().deadman);
+}
+
 TEST(input_EvdevJoystickPipe, NothingToReadLeavesTheStateAndDoesNotBlock) {
   Pipe p;
   FakeClock clock;
