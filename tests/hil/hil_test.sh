@@ -3,6 +3,7 @@
 #
 #   bash tests/hil/hil_test.sh CASE BUILD_DIR
 #   CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | supervisor_faults | bad_input | states
+#         | restart
 #
 # Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
 # both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
@@ -244,6 +245,72 @@ dead_zone = 0.05")
 	if [[ $status -eq 1 || $rc -eq 1 ]]; then return 1; fi
 	[[ $status -ne 0 ]] && return "$status"
 	return "$rc"
+	;;
+restart)
+	# A restart after a crash comes up disarmed. The operator on the evdev FIFO (the states case's
+	# joystick) arms and tracks; the controller is killed (SIGKILL) while tracking and started again on
+	# the same FIFO while the operator still holds the deadman (a held stick shows only autorepeats,
+	# value 2: the FIFO has no EVIOCGKEY to ask); it must command zero current until the deadman is
+	# released and pressed again. The drivers' watchdogs latched at the kill: their fault is cleared by an
+	# operator reset with the deadman released, as after any fault (README.md, Supervisor and faults).
+	# Player time 0 = the first controller's start.
+	mkfifo "$work/js.fifo"
+	ops=$(variant restart "[can]
+run_duration_s = 0
+watchdog_cycles = 40
+heartbeat_timeout_factor = 5
+[joystick]
+source = \"evdev\"
+device = \"$work/js.fifo\"
+deadman_code = 288
+reset_code = 289
+reopen_period_s = 0.1
+[[joystick.axes]]
+code = 0
+min = 0
+max = 1023
+center = 512
+dead_zone = 0.05")
+	kill_at=3.0 restart_at=4.0
+	operator_steps=(0=ABS:0:512,KEY:288:0 1.5=KEY:288:1 2.0=ABS:0:768
+		4.5=KEY:288:2 5.0=KEY:288:2 5.5=KEY:288:2 6.0=KEY:288:2 6.5=KEY:288:2
+		7.0=KEY:288:0,ABS:0:512 7.5=KEY:289:1 7.6=KEY:289:0 9.0=KEY:288:1 10.0=sigint:"$work/restart2.ctrl.pid")
+	candump -L -r 8388608 vcan0 >"$work/restart2.dump" 2>/dev/null &
+	pids+=($!)
+	sleep 0.2
+	"$py" "$here/joystick_player.py" "$work/js.fifo" "$work/restart2.player.log" --wait-for "$work/restart1.ctrl.pid" \
+		"${operator_steps[@]}" >"$work/restart2.player.out" 2>&1 &
+	local player=$!
+	pids+=("$player")
+	for _ in $(seq 200); do [[ -s $work/restart2.player.log ]] && break; sleep 0.05; done
+	"$bench" --scenario "$ops" --truth "$work/restart2.truth.csv" --duration 0 >"$work/restart2.bench.out" 2>&1 &
+	local b=$!
+	pids+=("$b")
+	sleep 0.3
+	"$controller" --scenario "$ops" --log "$work/restart1.ctrl.csv" >"$work/restart1.ctrl.out" 2>&1 &
+	local c1=$!
+	pids+=("$c1")
+	local t0=$EPOCHREALTIME
+	echo "$c1" >"$work/restart1.ctrl.pid"
+	sleep "$kill_at"
+	kill -KILL "$c1"
+	wait "$c1"
+	echo "exit $?" >"$work/restart1.ctrl.rc"
+	# The second start at player time restart_at, whatever the first took to start.
+	sleep "$("$py" -c "import sys; print(max(0.0, $restart_at - ($EPOCHREALTIME - $t0)))")"
+	"$controller" --scenario "$ops" --log "$work/restart2.ctrl.csv" >"$work/restart2.ctrl.out" 2>&1 &
+	local c2=$!
+	pids+=("$c2")
+	echo "$c2" >"$work/restart2.ctrl.pid"
+	wait "$c2"
+	echo "exit $?" >"$work/restart2.ctrl.rc"
+	wait "$player"
+	echo "exit $?" >"$work/restart2.player.rc"
+	kill -INT "$b"
+	wait "$b"
+	kill "${pids[0]}" 2>/dev/null
+	pids=()
+	"$py" "$here/hil_restart_check.py" "$work" "$ops"
 	;;
 *)
 	echo "unknown case $case_name" >&2
