@@ -40,11 +40,8 @@ set_tests_properties(hil.notify PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 R
 
 # A restart after a crash comes up disarmed (hil_test.sh restart, judged by hil_restart_check.py): the
 # controller SIGKILLed while tracking, started again with the deadman held, must command zero current
-# until the deadman is released and pressed again (after the operator reset that clears the drivers'
-# latched watchdog). Disabled: the drivers' setpoint watchdog latches them in STOPPED (heartbeat state
-# 0x04, flags 0x0120) at the kill, the restarted controller sends NMT start only, which a latched node
-# ignores, and it waits for them until [can] driver_wait_s, then exits 1 ("drivers did not all
-# answer"); it never reaches a state the operator's reset acts on. Enable once a restarted controller
-# either resets latched nodes (NMT reset) or reports them as a fault the operator resets.
+# until the deadman is released and pressed again. The kill leaves the drivers latched by their setpoint
+# watchdog (STOPPED, flags 0x0120); the restarted controller resets them at its start
+# (docs/can-protocol.md, NMT states), with no operator reset.
 add_test(NAME hil.restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.sh restart ${PROJECT_BINARY_DIR})
-set_tests_properties(hil.restart PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 RUN_SERIAL TRUE DISABLED TRUE)
+set_tests_properties(hil.restart PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 RUN_SERIAL TRUE)

@@ -28,7 +28,7 @@ def main():
     # firmware/run_summary.cpp exit_status().
     run = OperatorRun(work, "restart2", scenario_path, "8")
     presses = run.step_times(DEADMAN_DOWN)
-    # The presses: the first run's arming at 1.5 s, then the fresh one after the release and the reset.
+    # The presses: the first run's arming at 1.5 s, then the fresh one after the release.
     fresh = [t for t in presses if t > 0.0]
     if not fresh:
         fail("restart2: no fresh press on the second run's time axis")

@@ -251,8 +251,9 @@ restart)
 	# joystick) arms and tracks; the controller is killed (SIGKILL) while tracking and started again on
 	# the same FIFO while the operator still holds the deadman (a held stick shows only autorepeats,
 	# value 2: the FIFO has no EVIOCGKEY to ask); it must command zero current until the deadman is
-	# released and pressed again. The drivers' watchdogs latched at the kill: their fault is cleared by an
-	# operator reset with the deadman released, as after any fault (README.md, Supervisor and faults).
+	# released and pressed again. The drivers' watchdogs latched at the kill; the restarted controller
+	# resets those nodes at its start and starts them on their boot-up (docs/can-protocol.md, NMT states),
+	# so no operator reset is pressed: the release and the fresh press are all it takes.
 	# Player time 0 = the first controller's start.
 	mkfifo "$work/js.fifo"
 	ops=$(variant restart "[can]
@@ -274,7 +275,7 @@ dead_zone = 0.05")
 	kill_at=3.0 restart_at=4.0
 	operator_steps=(0=ABS:0:512,KEY:288:0 1.5=KEY:288:1 2.0=ABS:0:768
 		4.5=KEY:288:2 5.0=KEY:288:2 5.5=KEY:288:2 6.0=KEY:288:2 6.5=KEY:288:2
-		7.0=KEY:288:0,ABS:0:512 7.5=KEY:289:1 7.6=KEY:289:0 9.0=KEY:288:1 10.0=sigint:"$work/restart2.ctrl.pid")
+		7.0=KEY:288:0,ABS:0:512 9.0=KEY:288:1 10.0=sigint:"$work/restart2.ctrl.pid")
 	candump -L -r 8388608 vcan0 >"$work/restart2.dump" 2>/dev/null &
 	pids+=($!)
 	sleep 0.2
