@@ -1,14 +1,8 @@
 # Cross build for 32-bit ARM boards (BeagleBone, Raspberry Pi with a 32-bit OS) with Debian's cross
-# compiler: apt-get install g++-arm-linux-gnueabihf; libraries for the target from the :armhf architecture.
-# Usage: cmake -S . -B build/armhf -DCMAKE_TOOLCHAIN_FILE=toolchains/arm-linux-gnueabihf.cmake
-set(CMAKE_SYSTEM_NAME Linux)
+# compiler and the target's libraries from Debian's armhf multiarch packages, installed by
+# scripts/install-cross-deps.sh (README.md, Cross builds).
+# Usage: cmake --preset armhf (or cmake -S . -B build/armhf -DCMAKE_TOOLCHAIN_FILE=toolchains/arm-linux-gnueabihf.cmake)
+set(EMA_CROSS_TRIPLET arm-linux-gnueabihf)
+set(EMA_CROSS_QEMU qemu-arm-static)
 set(CMAKE_SYSTEM_PROCESSOR arm)
-set(CMAKE_C_COMPILER arm-linux-gnueabihf-gcc)
-set(CMAKE_CXX_COMPILER arm-linux-gnueabihf-g++)
-set(CMAKE_FIND_ROOT_PATH /usr/arm-linux-gnueabihf)
-set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
-set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
-set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
-set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
-# Cross-built tests run on the host under qemu-user.
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-arm-static -L /usr/arm-linux-gnueabihf)
+include(${CMAKE_CURRENT_LIST_DIR}/debian-multiarch.cmake)
