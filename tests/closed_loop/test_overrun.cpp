@@ -3,7 +3,9 @@
 // not the board), armed and tracking; then a burst of cycles is made to compute far past the period, as a
 // stalled loop would. The runner's report reaches the loop the way the CAN wiring forwards it
 // (firmware/can/can_session.cpp). Every assertion is on behaviour (which cycle faulted, what it commanded),
-// none on a timing figure.
+// none on a timing figure: the cycles that overran are the runner's own count, so a slow or loaded host
+// (qemu-user in a cross build, parallel builds) that makes a normal cycle overrun as well changes which
+// cycle must fault, not whether the test passes.
 #include "firmware/sim/scenario.hpp"
 #include "firmware/rt/fixed_rate_runner.hpp"
 #include "firmware/sim/sim_session.hpp"
@@ -85,6 +87,8 @@ struct BurstRun {
   /// Longest run of consecutive cycles that overran, by the runner's own count: the burst, plus any cycle
   /// next to it that the host happened to delay past the period.
   int longest_overrun_run = 0;
+  /// The first cycle that ended a run of overrun_fault_count consecutive overruns, by the same count.
+  std::optional<std::uint64_t> limit_reached_at;
 };
 
 constexpr std::uint64_t kBurstFrom = 40;  // 200 ms: tracking since the first measurement (cycle 2, 10 ms)
@@ -115,6 +119,7 @@ BurstRun run_with_burst(const firmware::Scenario& cfg, std::uint64_t burst_len) 
     const std::uint64_t after = i + 1 < kCycles ? before[i + 1] : r.overruns;
     run_len = after > before[i] ? run_len + 1 : 0;
     r.longest_overrun_run = std::max(r.longest_overrun_run, run_len);
+    if (run_len == cfg.supervisor.overrun_fault_count && !r.limit_reached_at) r.limit_reached_at = i;
   }
   return r;
 }
@@ -128,18 +133,40 @@ void expect_tracking_before_burst(const BurstRun& r) {
   EXPECT_GT(last.current_a.cwiseAbs().maxCoeff(), 0.0);  // holding against the flow
 }
 
+/// Tracking with current flowing in that cycle: zeroing the current after it is then a change to see.
+bool energized_tracking(const hal::TelemetryRecord& rec) {
+  return static_cast<SupervisorState>(rec.state) == SupervisorState::kTracking &&
+         rec.current_a.cwiseAbs().maxCoeff() > 0.0;
+}
+
 TEST(Overrun, BurstOfConsecutiveOverrunsLatchesAndZeroesCurrentTheNextCycle) {
   const firmware::Scenario cfg = scenario_at_200_hz();
   const auto burst = static_cast<std::uint64_t>(cfg.supervisor.overrun_fault_count);  // 3 by default
-  const BurstRun r = run_with_burst(cfg, burst);
-  expect_tracking_before_burst(r);
-  // The runner reports at the end of the burst's last cycle, the count-th overrun in a row (a hiccup in
-  // the cycle just before the burst could only bring the report earlier, never outside the burst).
+  // The fault must come at the end of the first cycle that completes overrun_fault_count overruns in a
+  // row by the runner's own count: the burst's last cycle when only the burst overran, earlier when the
+  // host made cycles before it overrun too, never later (the burst guarantees the run). Hosts do: under
+  // qemu-user the first cycles of a fresh process run code the emulator translates on first use: cycles
+  // 0, 2, 3 or 4 overran the 5 ms period in most runs on a loaded 2-core host, two of them in a row in
+  // about half, and a third in a row latches the fault before the burst. When that happens before the
+  // robot is tracking with current on, the loop had nothing to zero: that run proves nothing and is
+  // repeated (the code is translated by then), up to kAttempts times.
+  constexpr int kAttempts = 5;
+  BurstRun r;
+  int attempt = 0;
+  do {
+    r = run_with_burst(cfg, burst);
+    ++attempt;
+  } while (r.limit_reached_at && *r.limit_reached_at < r.records.size() &&
+           !energized_tracking(r.records[*r.limit_reached_at]) && attempt < kAttempts);
+  ASSERT_TRUE(r.limit_reached_at.has_value()) << "the burst did not make " << burst << " overruns in a row";
+  const std::uint64_t limit_at = *r.limit_reached_at;
+  EXPECT_LT(limit_at, kBurstFrom + burst);
+  ASSERT_LT(limit_at + 1, r.records.size());
+  ASSERT_TRUE(energized_tracking(r.records[limit_at]))
+      << "in each of " << kAttempts << " runs the host stalled " << burst << " cycles in a row before tracking";
   ASSERT_TRUE(r.reported_at.has_value());
-  EXPECT_GE(*r.reported_at, kBurstFrom);
-  EXPECT_LT(*r.reported_at, kBurstFrom + burst);
-  const std::uint64_t next = *r.reported_at + 1;
-  ASSERT_LT(next, r.records.size());
+  EXPECT_EQ(*r.reported_at, limit_at);
+  const std::uint64_t next = limit_at + 1;
   for (std::uint64_t i = 0; i < next; ++i) ASSERT_EQ(r.records[i].fault_flags, 0u) << "cycle " << i;
   EXPECT_EQ(r.records[next].fault_flags, firmware::kFaultOverrun);
   for (std::uint64_t i = next; i < r.records.size(); ++i) {
