@@ -17,7 +17,8 @@ if(EMA_BUILD_TESTS)
                 tests/test_tracker_faults.cpp tests/test_bench_config.cpp LIBS ema_bench_sim)
   target_compile_definitions(bench_test PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   # The executable's option parsing: runs no bus (the options are refused before anything is opened).
+  # In a cross build the bench runs under the emulator (CMAKE_CROSSCOMPILING_EMULATOR, empty on the host).
   add_test(NAME bench.bad_options
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/bench_options_test.sh $<TARGET_FILE:ema-bench-sim>
-                   ${PROJECT_SOURCE_DIR}/config/hil_feasible_eq29_1d.toml)
+                   ${PROJECT_SOURCE_DIR}/config/hil_feasible_eq29_1d.toml ${CMAKE_CROSSCOMPILING_EMULATOR})
 endif()

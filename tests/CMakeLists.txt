@@ -1,4 +1,9 @@
 # tests/: cross-module, closed-loop and host-in-the-loop tests.
+#
+# A cross build (presets aarch64, armhf) runs its tests on this machine under qemu-user and registers only
+# what can run there (README.md, Cross builds): the unit, closed-loop, configuration and verdict tests. A
+# test that starts a program starts it through CMAKE_CROSSCOMPILING_EMULATOR (empty on the host), since a
+# target program cannot be executed directly on the build machine.
 ema_add_gtest(ema_closed_loop_tests
   SOURCES closed_loop/test_exact_linearization.cpp closed_loop/test_tracking.cpp
           closed_loop/test_scenarios.cpp closed_loop/test_tuning_refusal.cpp closed_loop/test_anti_windup.cpp
@@ -11,9 +16,33 @@ target_include_directories(ema_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_
 ema_add_gtest(ema_config_tests
   SOURCES config/test_config_errors.cpp config/test_settings_table.cpp config/test_preflight.cpp
   LIBS ema_bench_sim)
+# EMA_CONTROLLER_COMMAND: the words that start ema-controller, as string literals (the emulator's, then
+# the executable's path).
+set(controller_command "")
+foreach(word IN LISTS CMAKE_CROSSCOMPILING_EMULATOR ITEMS "$<TARGET_FILE:ema-controller>")
+  string(APPEND controller_command "\"${word}\",")
+endforeach()
 target_compile_definitions(ema_config_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-                           EMA_CONTROLLER_EXE="$<TARGET_FILE:ema-controller>")
+                           EMA_CONTROLLER_COMMAND=${controller_command})
 add_dependencies(ema_config_tests ema-controller)
+
+# Every verdict of the simulated HAL with its exit status, usage errors, and SIGINT/SIGTERM mid-run
+# (tests/verdicts/verdicts_test.py); in a cross build ema-controller runs under --emulator.
+set(emulator_options "")
+foreach(word IN LISTS CMAKE_CROSSCOMPILING_EMULATOR)
+  list(APPEND emulator_options --emulator ${word})
+endforeach()
+foreach(case verdicts usage interrupted)
+  add_test(NAME verdicts.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/verdicts/verdicts_test.py ${emulator_options}
+                   $<TARGET_FILE:ema-controller> ${PROJECT_SOURCE_DIR}/config ${case})
+endforeach()
+
+# The rest checks the build machine's side (vcan, User-Mode Linux, libFuzzer, python-can, the sources and
+# documents) and is the same in every build: the host build runs it.
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
 
 add_subdirectory(hil)
 
@@ -30,11 +59,3 @@ add_test(NAME docs.readme_settings_table
 # Every file path cited in the code, the scripts and the documents exists in the repository.
 add_test(NAME docs.cited_paths_exist COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_paths_test.py
          ${PROJECT_SOURCE_DIR})
-
-# Every verdict of the simulated HAL with its exit status, usage errors, and SIGINT/SIGTERM mid-run
-# (tests/verdicts/verdicts_test.py).
-foreach(case verdicts usage interrupted)
-  add_test(NAME verdicts.${case}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/verdicts/verdicts_test.py
-                   $<TARGET_FILE:ema-controller> ${PROJECT_SOURCE_DIR}/config ${case})
-endforeach()

@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # ema-bench-sim refuses malformed fault options before it opens anything: exit status 2 and a message
 # naming the option, the value and the form it expects.
-#   bash bench_options_test.sh BENCH_EXE SCENARIO
+#   bash bench_options_test.sh BENCH_EXE SCENARIO [EMULATOR [ARG...]]
+# EMULATOR: what runs a cross-built bench on this machine (qemu-user); none on the host.
 set -u
-bench=${1:?bench executable}
+bench=("${@:3}" "${1:?bench executable}")
 scenario=${2:?scenario}
 failed=0
 # expect OPTION VALUE FORM: the bench must fail on "OPTION VALUE" with a message holding all three.
 expect() {
 	local out rc
-	out=$("$bench" --scenario "$scenario" --duration 0.01 "$1" "$2" 2>&1 >/dev/null)
+	out=$("${bench[@]}" --scenario "$scenario" --duration 0.01 "$1" "$2" 2>&1 >/dev/null)
 	rc=$?
 	if [[ $rc -ne 2 || $out != *"$1 $2"* || $out != *"$3"* ]]; then
 		echo "FAIL: $1 $2: exit $rc, message: ${out%%$'\n'*}"

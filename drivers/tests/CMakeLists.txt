@@ -6,6 +6,12 @@ ema_add_gtest(drivers_can_unit_test
 
 ema_add_gtest(drivers_can_no_allocation_test SOURCES test_no_allocation.cpp LIBS ema_can_protocol)
 
+# The rest runs python-can and canmatrix, or a real vcan0: not under qemu-user, so not in a cross build
+# (README.md, Cross builds); the host build runs it.
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+
 # The DBC file against the codec, read and written by python-can and canmatrix (Debian's python3).
 add_test(NAME drivers.dbc_crosscheck
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck.py $<TARGET_FILE:ema-canframe>

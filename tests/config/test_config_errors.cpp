@@ -19,6 +19,7 @@
 #include <fstream>
 #include <functional>
 #include <stdexcept>
+#include <vector>
 
 namespace ema::testing {
 namespace {
@@ -105,15 +106,17 @@ class ConfigErrors : public ::testing::Test {
   }
 
   /// ema-controller --scenario scenario, in a child killed after kTimeoutS (so a regression that blocks
-  /// fails instead of hanging the suite), optionally as the unprivileged user nobody.
+  /// fails instead of hanging the suite), optionally as the unprivileged user nobody. EMA_CONTROLLER_COMMAND
+  /// (tests/CMakeLists.txt) is the executable's path, after the emulator's words in a cross build.
   Outcome run_exe(const std::string& scenario, bool as_nobody = false) {
     Outcome o;
     const fs::path log = dir_ / "run.csv";
-    const std::string exe = EMA_CONTROLLER_EXE, log_s = log.string();
+    const std::string log_s = log.string();
+    std::vector<const char*> argv = {EMA_CONTROLLER_COMMAND};
+    argv.insert(argv.end(), {"--scenario", scenario.c_str(), "--log", log_s.c_str(), nullptr});
     const Child c = in_child(
         [&] {
-          const char* argv[] = {exe.c_str(), "--scenario", scenario.c_str(), "--log", log_s.c_str(), nullptr};
-          ::execv(exe.c_str(), const_cast<char* const*>(argv));
+          ::execv(argv[0], const_cast<char* const*>(argv.data()));
           _exit(127);
         },
         as_nobody);

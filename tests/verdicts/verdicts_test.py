@@ -4,7 +4,10 @@ executable: its summary, its --summary-json and its exit status (README.md, Runn
 random instants of a long run: the CSV is whole and ends at a cycle boundary, and the summary's cycle
 count equals its rows.
 
-usage: /usr/bin/python3 tests/verdicts/verdicts_test.py EMA_CONTROLLER CONFIG_DIR [CASE ...]
+usage: /usr/bin/python3 tests/verdicts/verdicts_test.py [--emulator WORD]... EMA_CONTROLLER CONFIG_DIR [CASE ...]
+
+--emulator: a word of the command that runs a cross-built EMA_CONTROLLER on this machine (qemu-user),
+one option per word, in order; none on the host.
 """
 import csv
 import json
@@ -29,7 +32,8 @@ def check(ok, what):
 
 
 def run(exe, args, timeout=120):
-    p = subprocess.run([exe] + args, capture_output=True, text=True, timeout=timeout)
+    """exe: the command that starts ema-controller, a list (the emulator's words, then the executable)."""
+    p = subprocess.run(exe + args, capture_output=True, text=True, timeout=timeout)
     return p.returncode, p.stdout + p.stderr
 
 
@@ -96,8 +100,19 @@ def interrupted(exe, config, tmp, repeats):
     rng = random.Random(20261215)
     for k in range(repeats):
         log, js = os.path.join(tmp, f"sigint{k}.csv"), os.path.join(tmp, f"sigint{k}.json")
-        p = subprocess.Popen([exe, "--scenario", long, "--quiet", "--log", log, "--summary-json", js],
+        p = subprocess.Popen(exe + ["--scenario", long, "--quiet", "--log", log, "--summary-json", js],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        # The random instant counts from the run's start: the log exists once the signal handlers are in
+        # place and the scenario is loaded (firmware/main.cpp, run_simulated). Start-up takes milliseconds
+        # natively and far longer under qemu-user, so a delay counted from the spawn could land before it.
+        started_by = time.monotonic() + 60
+        while not os.path.exists(log) and p.poll() is None and time.monotonic() < started_by:
+            time.sleep(0.01)
+        if not os.path.exists(log):
+            p.kill()
+            out, _ = p.communicate()
+            check(False, f"SIGINT/SIGTERM run {k}: no log {log} after 60 s (exit {p.returncode}): {out[-500:]!r}")
+            continue
         time.sleep(rng.uniform(0.05, 1.0))
         p.send_signal(rng.choice((signal.SIGINT, signal.SIGTERM)))
         out, _ = p.communicate(timeout=60)
@@ -119,8 +134,15 @@ def interrupted(exe, config, tmp, repeats):
 
 
 def main():
-    exe, config = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    cases = sys.argv[3:] or ["verdicts", "usage", "interrupted"]
+    args, emulator = sys.argv[1:], []
+    while len(args) >= 2 and args[0] == "--emulator":
+        emulator.append(args[1])
+        args = args[2:]
+    if len(args) < 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    exe, config = emulator + [os.path.abspath(args[0])], os.path.abspath(args[1])
+    cases = args[2:] or ["verdicts", "usage", "interrupted"]
     with tempfile.TemporaryDirectory() as tmp:
         if "verdicts" in cases:
             verdicts(exe, config, tmp)
