@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace ema::drivers::input {
@@ -187,12 +189,21 @@ TEST(input_Decoder, DeadmanHeldWhenTheDeviceIsOpenedReadsReleasedUntilReleasedAn
 
 TEST(input_EventTime, SaturatesInsteadOfOverflowing) {
   EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, 3, 250)), 3'000'250'000);
+#if LONG_MAX > INT32_MAX
   EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, std::numeric_limits<long>::max(), 0)),
             std::numeric_limits<std::int64_t>::max());
   // Found by fuzz_input_events: seconds that fit alone, overflowing once the microseconds are added
   // (9223372035 s = 9223372035000000000 ns, 1807 ms short of INT64_MAX; 16711680 us is 16.7 s more).
   EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, 9'223'372'035L, 16'711'680L)), std::numeric_limits<std::int64_t>::max());
   EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, -9'223'372'036L, -1'000'000L)), std::numeric_limits<std::int64_t>::min());
+#else
+  // A 32-bit time_t (Debian 12 armhf): the extremes of the fields fit in 64-bit nanoseconds, so they come
+  // out exact, not saturated: 2147483647 s and 2147483647 us are 2147483647000000000 + 2147483647000 ns,
+  // below INT64_MAX (about 9.22e18); -2147483648 s and us likewise above INT64_MIN.
+  constexpr std::int64_t kMax = std::numeric_limits<long>::max(), kMin = std::numeric_limits<long>::min();
+  EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, LONG_MAX, LONG_MAX)), kMax * 1'000'000'000 + kMax * 1'000);
+  EXPECT_EQ(event_time_ns(ev(EV_SYN, 0, 0, LONG_MIN, LONG_MIN)), kMin * 1'000'000'000 + kMin * 1'000);
+#endif
 }
 
 TEST(input_EventFramer, ReassemblesRecordsSplitAcrossReads) {
