@@ -5,6 +5,13 @@ ema_add_gtest(firmware_system_check_test
           test_limits_check.cpp test_sysfs.cpp
   LIBS ema_system_check)
 
+# The rest runs the executable against the build machine's own kernel, limits and CAN interfaces
+# (natively or inside User-Mode Linux, which runs the host's binaries): a host build's tests. A cross
+# build runs the checks above under qemu-user.
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+
 # ema-controller --check-system as a process: the host without a CAN interface (a missing interface, a
 # refused priority, usage errors), and inside scripts/vcan-run (a vcan0 up, then down, a busy port; then
 # the kernel's slcan driver on a pseudo terminal: a CAN device with bit timing, right and wrong). About
