@@ -6,11 +6,14 @@
 # Configures the preset (the version comes from git at configure time), builds only what the packages
 # hold, and runs CPack in the preset's build directory. dpkg-shlibdeps computes the dependencies for the
 # build's own architecture: DEB_HOST_ARCH is set to it, so a cross build finds the target's libraries
-# (the multiarch :arm64 / :armhf packages) and the target's objdump. Prints the packages' paths.
+# (the multiarch :arm64 / :armhf packages, installed by scripts/install-cross-deps.sh) and the target's
+# objdump. Prints the packages' paths.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=${1:-release}
 bash scripts/install-deps.sh
+# A cross preset also needs its compiler and the target's libraries (idempotent).
+case $preset in aarch64 | armhf) bash scripts/install-cross-deps.sh "$preset" ;; esac
 
 cmake --preset "$preset" >/dev/null
 build=$(cmake --preset "$preset" -N 2>/dev/null | sed -n 's/^ *binaryDir *= *//p')

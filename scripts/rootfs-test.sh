@@ -45,9 +45,10 @@ mirror=${mirror:-http://deb.debian.org/debian}
 # Unmounts whatever is mounted under the rootfs, the deepest first (dev/pts before dev).
 cleanup() {
 	local target
-	findmnt -rn -o TARGET | grep "^$root/" | sort -r | while read -r target; do
+	findmnt -rn -o TARGET | { grep "^$root/" || true; } | sort -r | while read -r target; do
 		umount "$target" 2>/dev/null || umount -l "$target" || true
 	done
+	return 0
 }
 trap cleanup EXIT
 trap 'exit 1' INT TERM
@@ -74,9 +75,9 @@ step() {
 	status=$?
 	set -e
 	if [[ $status -eq 0 ]]; then
-		printf 'pass  %-58s %5ds\n' "$name" $((SECONDS - start))
+		printf 'pass  %-66s %5ds\n' "$name" $((SECONDS - start))
 	else
-		printf 'fail  %-58s %5ds  (%s)\n' "$name" $((SECONDS - start)) "${log#"$PWD"/}"
+		printf 'fail  %-66s %5ds  (%s)\n' "$name" $((SECONDS - start)) "${log#"$PWD"/}"
 		tail -n 15 "$log" | sed 's/^/      /'
 		failed=1
 		return 1
