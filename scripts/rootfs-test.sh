@@ -152,13 +152,14 @@ fresh_root() {
 	mount_root
 }
 
+# Builds the packages; their paths (package.sh's output) go to $cache/packages-ARCH for the install.
 package() {
-	bash scripts/package.sh "$preset"
+	bash scripts/package.sh "$preset" | tee "$cache/packages-$arch"
 }
 
 install_package() {
 	local deb
-	deb=$(ls -t out/packages/ema-controller_*_"$arch".deb | head -n 1)
+	deb=$(grep -x "out/packages/ema-controller_.*_$arch\.deb" "$cache/packages-$arch")
 	cp -f "$deb" "$root/tmp/"
 	in_root apt-get update
 	in_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "/tmp/${deb##*/}"
@@ -166,6 +167,7 @@ install_package() {
 }
 
 echo "rootfs test: Debian $suite $arch under qemu-$qemu, mirror $mirror"
+cleanup   # a run killed before its trap left its mounts
 step "tools: debootstrap, qemu-user-static, binfmt-support" tools || exit 1
 step "binfmt_misc: $arch executables run through qemu-$qemu" binfmt || exit 1
 if [[ -f $base ]]; then
