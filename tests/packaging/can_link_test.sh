@@ -17,7 +17,7 @@ cp "$root"/config/*.toml "$root/packaging/config/controller.toml" "$work/"
 out=$("$printer" "$work/controller.toml")
 rc=$?
 check "ema-can-link exits 0" '[[ $rc -eq 0 ]]'
-# controller.toml: interface can0; the included bench file: bitrate_bps = 1e6, classic CAN, 2 coils on
+# controller.toml: interface can0, bitrate_bps = 1e6, classic CAN, 2 coils on
 # 2 nodes: 1 setpoint frame + SYNC + heartbeat + 2 NMT = 5 frames a cycle, 10 cycles = 50.
 check "interface and bit rate from the configuration" '[[ $out == *$'"'"'interface=can0\nbitrate=1000000\nfd=off\n'"'"'* ]]'
 check "txqueuelen of 10 busiest cycles" '[[ $out == *txqueuelen=50* ]]'
