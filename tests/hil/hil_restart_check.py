@@ -21,6 +21,11 @@ from hilcheck.run import read_csv  # noqa: E402
 def main():
     work, scenario_path = sys.argv[1], sys.argv[2]
     first = read_csv(os.path.join(work, "restart1.ctrl.csv"))
+    # SIGKILL can land inside a write: the killed run's last row may be torn, no other.
+    torn = [k for k, r in enumerate(first) if not r.get("state")]
+    (ok if torn in ([], [len(first) - 1]) else fail)(
+        f"restart1: every row whole but possibly the last, which the kill may cut ({len(torn)} torn)")
+    first = [r for r in first if r.get("state")]
     tracked = [r for r in first if int(r["state"]) == TRACKING and any(
         float(v) != 0.0 for k, v in r.items() if k.startswith("i") and k.endswith("_a"))]
     (ok if tracked else fail)(f"restart1: tracked with current before the kill ({len(tracked)} cycles)")
