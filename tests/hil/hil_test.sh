@@ -120,6 +120,28 @@ variant() {
 	echo "$file"
 }
 
+# operator_variant NAME: the scenario driven by an operator on the evdev FIFO $work/js.fifo (the states
+# and restart cases): no run time limit, the longer watchdog and heartbeat timeout those cases explain,
+# the deadman on key 288, the reset on 289, axis 0 on ABS code 0 over 0..1023, reopened 0.1 s after a loss.
+operator_variant() {
+	variant "$1" "[can]
+run_duration_s = 0
+watchdog_cycles = 40
+heartbeat_timeout_factor = 5
+[joystick]
+source = \"evdev\"
+device = \"$work/js.fifo\"
+deadman_code = 288
+reset_code = 289
+reopen_period_s = 0.1
+[[joystick.axes]]
+code = 0
+min = 0
+max = 1023
+center = 512
+dead_zone = 0.05"
+}
+
 # For the runs that judge accuracy and counters, not the heartbeat timeout: 5 heartbeat periods (500 ms)
 # instead of 3. The controller drains the bus before it judges a heartbeat's age, so its own stalls cost
 # nothing; but the bench, descheduled for 200 ms or more by a loaded host (seen inside User-Mode Linux),
@@ -209,22 +231,7 @@ states)
 	# and a process descheduled for 100-300 ms by a loaded host (seen in User-Mode Linux) would otherwise
 	# trip them; kill, heartbeat and bench_faults test those limits themselves.
 	mkfifo "$work/js.fifo"
-	ops=$(variant states "[can]
-run_duration_s = 0
-watchdog_cycles = 40
-heartbeat_timeout_factor = 5
-[joystick]
-source = \"evdev\"
-device = \"$work/js.fifo\"
-deadman_code = 288
-reset_code = 289
-reopen_period_s = 0.1
-[[joystick.axes]]
-code = 0
-min = 0
-max = 1023
-center = 512
-dead_zone = 0.05")
+	ops=$(operator_variant states)
 	# 1. The sequence (player time = the controller's; it is idle well before 1.5 s): arm, stick 1 s,
 	#    centre, release (hold), arm again, device gone (hold), plugged in again, deadman (tracking), SIGINT.
 	operator_steps=(0=ABS:0:512,KEY:288:0 1.5=KEY:288:1 2.0=ABS:0:768 3.0=ABS:0:512 3.5=KEY:288:0
@@ -256,22 +263,7 @@ restart)
 	# so no operator reset is pressed: the release and the fresh press are all it takes.
 	# Player time 0 = the first controller's start.
 	mkfifo "$work/js.fifo"
-	ops=$(variant restart "[can]
-run_duration_s = 0
-watchdog_cycles = 40
-heartbeat_timeout_factor = 5
-[joystick]
-source = \"evdev\"
-device = \"$work/js.fifo\"
-deadman_code = 288
-reset_code = 289
-reopen_period_s = 0.1
-[[joystick.axes]]
-code = 0
-min = 0
-max = 1023
-center = 512
-dead_zone = 0.05")
+	ops=$(operator_variant restart)
 	kill_at=3.0 restart_at=4.0
 	operator_steps=(0=ABS:0:512,KEY:288:0 1.5=KEY:288:1 2.0=ABS:0:768
 		4.5=KEY:288:2 5.0=KEY:288:2 5.5=KEY:288:2 6.0=KEY:288:2 6.5=KEY:288:2
