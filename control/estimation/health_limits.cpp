@@ -51,8 +51,8 @@ HealthLimits derive_health_limits(const EstimatorConfig& cfg) {
   h.history_capacity =
       std::min(kMaxHistory, static_cast<int>(std::ceil((latency_s + 2.0 * period_s) * cfg.loop_rate_hz)) + 4);
   h.starvation_s = 3.0 * period_s + latency_s;
-  h.max_position_sigma_m =
-      std::max(kDefaultMaxPositionSigmaM, 2.0 * prior_position_sigma_m(cfg, period_s + latency_s));
+  h.prior_spread_m = prior_position_sigma_m(cfg, period_s + latency_s);
+  h.max_position_sigma_m = std::max(kDefaultMaxPositionSigmaM, 2.0 * h.prior_spread_m);
   return h;
 }
 

@@ -14,6 +14,9 @@ struct HealthLimits {
   int history_capacity = 0;           ///< [loop cycles] the latency plus two frame periods, and a margin
   double starvation_s = 0.0;          ///< [s] three missing frame periods beyond the largest latency
   double max_position_sigma_m = 0.0;  ///< [m] divergence: above what the reset prior can reach
+  /// [m] sigma_prior(T + L): how far the reset prior spreads before a healthy tracker's second frame; a
+  /// divergence limit at or below it would call the filter diverged at once.
+  double prior_spread_m = 0.0;
 };
 
 /// The rule (docs/physics.md, "Estimator health limits"):

@@ -136,7 +136,7 @@ void read_health_limits(Section& s, ControllerConfig& c) {
   k.starvation_periods = starvation_s * k.measurement_rate_hz;
   k.max_position_sigma_m = s.number_or(st::estimator::max_position_sigma_m, d.max_position_sigma_m);
   if (c.estimator == EstimatorKind::kKalman) {
-    const double reach_m = control::estimation::prior_position_sigma_m(k, first_gap_s);
+    const double reach_m = d.prior_spread_m;
     if (k.max_position_sigma_m <= reach_m)
       s.fail(st::estimator::max_position_sigma_m,
              "= " + number_text(k.max_position_sigma_m) + " m: the filter's prior alone spreads to " +
