@@ -9,8 +9,8 @@ notify_test.sh).
    watchdog (its loop cycles while it waits), and sends no READY=1.
 2. The bench starts: READY=1 arrives, after the bench started, with the supervisor past waiting.
 3. The loop thread alone is stopped (ptrace PTRACE_SEIZE + PTRACE_INTERRUPT of the main thread; the
-   notifier's thread keeps running): after the one ping that may have been decided before the stop, no
-   WATCHDOG=1 for 5 ping intervals. Released (PTRACE_DETACH), the pings come back.
+   notifier's thread keeps running): at most one ping within a ping interval of the stop (earned by the
+   cycles before it), then no WATCHDOG=1 for 5 ping intervals. Released (PTRACE_DETACH), the pings come back.
 4. SIGINT: STOPPING=1, then the controller exits.
 
 The ping interval is half of WATCHDOG_USEC (sd_watchdog_enabled(3)); 400 ms gives 200 ms.
@@ -124,10 +124,15 @@ def main():
         ptrace(PTRACE_INTERRUPT, ctrl.pid)
         os.waitpid(ctrl.pid, WALL)  # returns once the main thread (the loop's) is stopped
         t_stop = time.monotonic()
-        # A ping decided just before the stop may still be on its way: one status poll plus margin.
-        grace = t_stop + STATUS_POLL_S + 0.1
+        # The notifier pings at its next tick when the counter advanced since its previous ping, so cycles
+        # run between that ping and the stop earn one more ping up to one interval (plus a status poll and
+        # margin) after the stop; it is the last: the counter then stands still.
+        grace = t_stop + PING_S + STATUS_POLL_S + 0.1
         time.sleep(grace - t_stop + 5 * PING_S)
-        late = [t - t_stop for t, _ in listener.since(grace, "WATCHDOG=1")]
+        after = [t - t_stop for t, _ in listener.since(t_stop, "WATCHDOG=1")]
+        check(len(after) <= 1 and all(t < grace - t_stop for t in after),
+              f"at most the one ping the cycles before the stop earned, within {grace - t_stop:.2f} s ({after})")
+        late = [t for t in after if t >= grace - t_stop]
         check(not late, f"no WATCHDOG=1 for {5 * PING_S:.1f} s while the loop thread is stopped ({late})")
         check(ctrl.poll() is None, "the controller process is still alive (only its loop thread stopped)")
         t_resume = time.monotonic()
