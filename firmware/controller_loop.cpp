@@ -131,6 +131,7 @@ void ControllerLoop::cycle() {
   ++cycles_;
   update_estimator(in);
   const SupervisorDecision& d = supervise(in);
+  ports_.coils.report_state(controller_state(d.state));
 
   record_.t_ns = in.now_ns;
   record_.saturated = false;

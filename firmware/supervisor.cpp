@@ -18,6 +18,19 @@ const char* to_string(SupervisorState s) {
   return "?";
 }
 
+hal::ControllerState controller_state(SupervisorState s) {
+  switch (s) {
+    case SupervisorState::kBoot:
+    case SupervisorState::kWaitingForDrivers: return hal::ControllerState::kStarting;
+    case SupervisorState::kIdle:
+    case SupervisorState::kTracking:
+    case SupervisorState::kHold: return hal::ControllerState::kOperational;
+    case SupervisorState::kFault:
+    case SupervisorState::kShutdown: return hal::ControllerState::kStopped;
+  }
+  return hal::ControllerState::kStopped;
+}
+
 const char* describe_faults(std::uint32_t bits, char* buf, unsigned size) {
   static const char* const names[] = {"non-finite-output", "driver-heartbeat", "bus",
                                       "estimator",         "driver-emergency", "position-stale",

@@ -12,6 +12,8 @@
 // comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
+#include "hal/coil_bus.hpp"
+
 #include <cstdint>
 
 namespace ema::firmware {
@@ -27,6 +29,11 @@ enum class SupervisorState : std::uint8_t {
 };
 
 const char* to_string(SupervisorState s);
+
+/// What the drivers are told of the controller in each state: starting until the drivers are up,
+/// operational while it sends setpoints it stands behind (zero when disarmed), stopped once a fault has
+/// latched or the controller is shutting down.
+hal::ControllerState controller_state(SupervisorState s);
 
 /// Fault sources, as bits of TelemetryRecord::fault_flags and of the exit summary.
 enum FaultBits : std::uint32_t {

@@ -20,6 +20,13 @@ enum class WriteResult {
   kError,          ///< any other failure of the link
 };
 
+/// What the controller says of itself to the drivers (over CAN, the state byte of its heartbeat).
+enum class ControllerState : std::uint8_t {
+  kStarting,     ///< configuration loaded, the drivers being started: zero current
+  kOperational,  ///< sending setpoints every cycle (zero while disarmed)
+  kStopped,      ///< latched fault or shutdown: the drivers told to stop, zero current until a reset
+};
+
 /// Coil current setpoints to the driver amplifiers.
 class CoilOutput {
  public:
@@ -35,6 +42,9 @@ class CoilOutput {
   /// Sends zero current to every coil and asks the drivers to de-energize. Called on a fault or at
   /// shutdown.
   virtual WriteResult write_safe_state() = 0;
+  /// Tells the output what the controller is now, for the drivers to see. Called every cycle from the
+  /// real-time thread; must not block or allocate. An output without such a message ignores it.
+  virtual void report_state(ControllerState /*state*/) {}
 };
 
 /// Maximum number of driver nodes on the bus.

@@ -85,17 +85,23 @@ hal::WriteResult CanCoilBus::write_currents(const control::CoilVector& current_a
   }
   tx_.clamped_currents += packer_.clamped() - clamped_before;
   ++tx_.cycles;
-  controller_state_ = NodeState::kOperational;
   return send_cycle(cycle_);
 }
 
 hal::WriteResult CanCoilBus::write_safe_state() {
   packer_.pack_zero(cycle_);
-  controller_state_ = NodeState::kStopped;
   supervisor_.cancel_start();
   const hal::WriteResult zero = send_cycle(cycle_);
   const hal::WriteResult stop = send_nmt(NmtCommand::kStop, kNmtAllNodes);
   return zero != hal::WriteResult::kOk ? zero : stop;
+}
+
+void CanCoilBus::report_state(hal::ControllerState state) {
+  switch (state) {
+    case hal::ControllerState::kStarting: controller_state_ = NodeState::kPreOperational; return;
+    case hal::ControllerState::kOperational: controller_state_ = NodeState::kOperational; return;
+    case hal::ControllerState::kStopped: controller_state_ = NodeState::kStopped; return;
+  }
 }
 
 hal::WriteResult CanCoilBus::send_nmt(NmtCommand command, std::uint8_t node_id) {
@@ -138,8 +144,15 @@ const hal::DriverReport& CanCoilBus::poll(std::int64_t now_ns) {
     next_link_check_ns_ = now_ns + kLinkCheckPeriodNs;
     if (!socket_.interface_up()) interface_down_ = true;
   }
-  if (now_ns >= next_controller_heartbeat_ns_) {
-    next_controller_heartbeat_ns_ = now_ns + controller_heartbeat_period_ns_;
+  if (!controller_heartbeat_scheduled_ || now_ns >= next_controller_heartbeat_ns_) {
+    // A fixed schedule: re-anchoring on the sending cycle would add up to a loop period to every
+    // heartbeat period. A stall longer than a period starts a new schedule instead of a burst.
+    const bool stalled = controller_heartbeat_scheduled_ &&
+                         now_ns - next_controller_heartbeat_ns_ >= controller_heartbeat_period_ns_;
+    next_controller_heartbeat_ns_ =
+        (controller_heartbeat_scheduled_ && !stalled ? next_controller_heartbeat_ns_ : now_ns) +
+        controller_heartbeat_period_ns_;
+    controller_heartbeat_scheduled_ = true;
     const Heartbeat hb{controller_node_id_, controller_state_, 0, controller_heartbeat_counter_};
     controller_heartbeat_counter_ = e2e_next_counter(controller_heartbeat_counter_);
     ++tx_.controller_heartbeats;

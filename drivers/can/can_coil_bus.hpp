@@ -46,7 +46,13 @@ class CanCoilBus final : public hal::CoilOutput, public hal::DriverMonitor {
   /// Sends zero setpoints with a SYNC, then NMT stop to every node. Does not block or allocate.
   hal::WriteResult write_safe_state() override;
 
-  /// Drains every received frame, sends the controller heartbeat when due and NMT start to nodes that
+  /// Sets the state byte of the controller's heartbeat (CiA 301: starting is pre-operational 0x7F,
+  /// operational 0x05, stopped 0x04). Does not block or allocate.
+  void report_state(hal::ControllerState state) override;
+
+  /// Drains every received frame, sends the controller heartbeat when due (on a fixed schedule of its
+  /// period from the first poll; after a stall longer than a period, one heartbeat and a new schedule
+  /// rather than a burst) and NMT start to nodes that
   /// booted after request_reset(), and re-evaluates heartbeat timeouts. Called every cycle from the
   /// real-time thread; does not block or allocate.
   const hal::DriverReport& poll(std::int64_t now_ns) override;
@@ -78,8 +84,9 @@ class CanCoilBus final : public hal::CoilOutput, public hal::DriverMonitor {
   std::uint8_t controller_node_id_;
   std::int64_t controller_heartbeat_period_ns_;
   std::int64_t next_controller_heartbeat_ns_ = 0;
+  bool controller_heartbeat_scheduled_ = false;
   std::uint8_t controller_heartbeat_counter_ = 0;
-  NodeState controller_state_ = NodeState::kOperational;
+  NodeState controller_state_ = NodeState::kPreOperational;
   std::int64_t last_kernel_rx_ns_ = 0;
   std::int64_t next_link_check_ns_ = 0;
   bool interface_down_ = false;

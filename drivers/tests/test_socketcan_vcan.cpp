@@ -253,6 +253,66 @@ TEST(drivers_CanCoilBus, PollSendsTheControllerHeartbeatAtItsPeriod) {
   EXPECT_EQ(bus.tx_counters().controller_heartbeats, 2U);
 }
 
+TEST(drivers_CanCoilBus, ControllerHeartbeatKeepsAFixedScheduleWhateverTheLoopPeriod) {
+  auto created = CanCoilBus::create(link_config());
+  ASSERT_TRUE(created.bus) << created.error;
+  CanCoilBus& bus = *created.bus;
+  // A loop whose cycles are 1.03 ms apart, polled for 10.3 s of its time (10,000 cycles). On a fixed
+  // 100 ms schedule from the first poll, a heartbeat is due at 0, 100, ..., 10,300 ms: the cycle at or
+  // after each sends it, 104 in all (10,300 is the 10,000th cycle: 10,000 x 1.03). Re-anchored on the
+  // sending cycle, each period would last ceil(100 / 1.03) = 98 cycles = 100.94 ms: 103 in all.
+  constexpr std::int64_t kCycleNs = 1'030'000;
+  for (std::int64_t k = 0; k <= 10'000; ++k) bus.poll(k * kCycleNs);
+  EXPECT_EQ(bus.tx_counters().controller_heartbeats, 104U);
+}
+
+TEST(drivers_CanCoilBus, ALoopStallLongerThanAPeriodSendsOneHeartbeatNotABurst) {
+  auto created = CanCoilBus::create(link_config());
+  ASSERT_TRUE(created.bus) << created.error;
+  CanCoilBus& bus = *created.bus;
+  bus.poll(0);            // sent: the first poll, the schedule starts here
+  bus.poll(350 * kMs);    // 100, 200 and 300 ms were missed: one heartbeat now, the next due at 450 ms
+  bus.poll(351 * kMs);
+  EXPECT_EQ(bus.tx_counters().controller_heartbeats, 2U);
+  bus.poll(449 * kMs);
+  EXPECT_EQ(bus.tx_counters().controller_heartbeats, 2U);
+  bus.poll(450 * kMs);
+  EXPECT_EQ(bus.tx_counters().controller_heartbeats, 3U);
+}
+
+TEST(drivers_CanCoilBus, ControllerHeartbeatSaysWhatTheControllerReported) {
+  auto created = CanCoilBus::create(link_config());
+  ASSERT_TRUE(created.bus) << created.error;
+  CanSocketOptions o = options();
+  o.filters = {{heartbeat_id(0x7F), 0x7FF}};
+  CanSocket node = open_or_die(o);
+  CanCoilBus& bus = *created.bus;
+  const control::CoilVector zero = control::CoilVector::Zero(4);
+  auto state_sent_at = [&](std::int64_t t_ns) {
+    bus.poll(t_ns);
+    Received got;
+    if (!receive_frame(node, got)) return -1;
+    const auto hb = decode_heartbeat(got.frame);
+    return hb.ok() ? static_cast<int>(hb.message.state) : -2;
+  };
+  // Before any report: the controller is starting (CiA 301 pre-operational, 0x7F).
+  EXPECT_EQ(state_sent_at(0), 0x7F);
+  bus.report_state(hal::ControllerState::kOperational);
+  ASSERT_EQ(bus.write_currents(zero), hal::WriteResult::kOk);
+  EXPECT_EQ(state_sent_at(100 * kMs), 0x05);
+  // A latched fault: the safe state, then zero setpoints every cycle. The byte stays stopped (0x04):
+  // sending setpoints, even zero ones, does not make the controller operational again.
+  bus.report_state(hal::ControllerState::kStopped);
+  ASSERT_EQ(bus.write_safe_state(), hal::WriteResult::kOk);
+  ASSERT_EQ(bus.write_currents(zero), hal::WriteResult::kOk);
+  EXPECT_EQ(state_sent_at(200 * kMs), 0x04);
+  ASSERT_EQ(bus.write_currents(zero), hal::WriteResult::kOk);
+  EXPECT_EQ(state_sent_at(300 * kMs), 0x04);
+  // After the operator's reset the controller starts its drivers again.
+  bus.report_state(hal::ControllerState::kStarting);
+  EXPECT_EQ(state_sent_at(400 * kMs), 0x7F);
+}
+
 TEST(drivers_CanCoilBus, SafeStateSendsZeroSetpointsThenNmtStop) {
   auto created = CanCoilBus::create(link_config());
   ASSERT_TRUE(created.bus) << created.error;

@@ -29,6 +29,67 @@ def check_logs(r):
         f"{timing[-1]['wake_p99_us'] if timing else '?'} us")
 
 
+# What the controller's heartbeat says of each supervisor state (docs/can-protocol.md, HEARTBEAT): CiA 301
+# pre-operational while starting, operational while its setpoints stand, stopped once latched or stopping.
+HEARTBEAT_STATE = {0: 0x7F, WAITING: 0x7F, IDLE: 0x05, TRACKING: 0x05, HOLD: 0x05, FAULT: 0x04, SHUTDOWN: 0x04}
+
+
+def check_controller_heartbeat(r):
+    """The controller's own heartbeat: a fixed schedule, and a state byte that is true of the cycle."""
+    hb_id = 0x700 + r.sc["can"].get("controller_node_id", 0x7F)
+    period = r.sc["can"]["controller_heartbeat_period_s"]
+    hbs = [(tt, d[0]) for tt, i, d in r.cap if i == hb_id and d and r.t[0] <= tt <= r.t[-1]]
+    if len(hbs) < 10:
+        fail(f"{r.name}: {len(hbs)} controller heartbeats in the run")
+        return
+    # Schedule: a heartbeat due at d is sent by the first cycle at or after d, before the cycle after it
+    # starts, so it is late by at most that window (and SLACK for the capture's stamp), whatever the number of periods
+    # since the schedule started; re-anchoring on the sending cycle would add up to a cycle to every period
+    # instead, which grows without bound. A heartbeat a period or more late (a stall) starts a new schedule
+    # at itself. Near that threshold the capture cannot tell which happened, so both schedules stay
+    # candidates until a heartbeat rules one out.
+    candidates = [hbs[0][0]]  # due time of the next heartbeat on each candidate schedule, less one period
+    restarts = 0
+    late_worst = 0.0
+    for tt, _ in hbs[1:]:
+        kept = []
+        for prev_due in candidates:
+            due = prev_due + period
+            late = tt - due
+            if late >= period - SLACK:
+                kept.append(tt)      # a stall: a new schedule from this heartbeat
+                restarts += 1
+            if -SLACK <= late <= r.action_window(due) + SLACK:
+                kept.append(due)
+                late_worst = max(late_worst, late)
+        if not kept:
+            fail(f"{r.name}: controller heartbeat at {tt:.3f} s is off every schedule (due "
+                 f"{', '.join(f'{c + period:.4f}' for c in candidates)} s; the loop's window there "
+                 f"{r.action_window(candidates[0] + period) * 1e3:.1f} ms)")
+            return
+        candidates = sorted(set(kept))[:2]
+    intervals = [b[0] - a[0] for a, b in zip(hbs, hbs[1:]) if b[0] - a[0] < 1.5 * period]
+    mean = sum(intervals) / len(intervals)
+    ok(f"{r.name}: controller heartbeat on a fixed schedule: {len(hbs)} heartbeats, {restarts} restart(s) "
+       f"after a stall, mean interval {mean * 1e3:.3f} ms (period {period * 1e3:.0f} ms), latest "
+       f"{late_worst * 1e3:.2f} ms after its due time (within the loop's window there)")
+    # State byte: sent by a cycle's poll with what the cycle before reported, so it is the mapping of the
+    # state of the row before the last one logged before it (the capture's order against the rows is only
+    # known to SLACK: one row either side is allowed).
+    wrong = []
+    for tt, byte in hbs:
+        j = max((k for k in range(len(r.t)) if r.t[k] <= tt + SLACK), default=None)
+        # Before the first logged cycle reports, the controller is starting (the drivers' start-up).
+        allowed = {HEARTBEAT_STATE[r.state[k]] if k >= 0 else 0x7F
+                   for k in (j - 1, j, j + 1) if j is not None and k < len(r.t)}
+        if j is None or byte not in allowed:
+            wrong.append(f"{tt:.3f} s: 0x{byte:02x} (rows say {sorted(allowed)})")
+    states = sorted({b for _, b in hbs})
+    (ok if not wrong else fail)(
+        f"{r.name}: controller heartbeat state true of the cycle in {len(hbs) - len(wrong)} of {len(hbs)} "
+        f"(bytes seen {['0x%02x' % b for b in states]})" + (f"; wrong: {wrong[:5]}" if wrong else ""))
+
+
 def check_bumpless(r, k):
     # Tracking starts with the reference at the estimate (no deflection: the shaper holds it exactly; at
     # most one step of the largest speed, vmax * period, is allowed).
@@ -64,6 +125,7 @@ def check_shutdown(r):
 
 def check_sequence(r):
     check_logs(r)
+    check_controller_heartbeat(r)
     # (The first step, "ABS:0:512,KEY:288:0", is the initial state: not counted among these.)
     (t_press1, t_press2, t_press3), (t_release,) = r.step_times(DEADMAN_DOWN), r.step_times(DEADMAN_UP)
     t_stick, t_centre, t_close = r.step_times("ABS:0:768")[0], r.step_times("ABS:0:512")[0], r.step_times("close")[0]
@@ -157,6 +219,7 @@ def check_sequence(r):
 
 def check_reset(r, silent_s):
     check_logs(r)
+    check_controller_heartbeat(r)
     sc = r.sc
     (t_press1, t_press2), (t_release,) = r.step_times(DEADMAN_DOWN), r.step_times(DEADMAN_UP)
     t_reset_held, t_reset = r.step_times(RESET_DOWN)
