@@ -22,6 +22,9 @@ std::uint32_t FaultDetector::driver_faults(const hal::DriverReport& drivers, Sup
   const bool operational_expected =
       s == SupervisorState::kIdle || s == SupervisorState::kTracking || s == SupervisorState::kHold;
   if (drivers.bus_off || drivers.interface_down) bits |= kFaultBus;
+  // In every state: setpoints or NMT from someone else reach the drivers whatever this controller does,
+  // and the operator must know before arming (a second controller, a babbling node, a replay).
+  if (drivers.foreign_sender > foreign_sender_seen_) bits |= kFaultForeignSender;
   for (int i = 0; i < drivers.node_count; ++i) {
     const hal::DriverNodeStatus& n = drivers.nodes[static_cast<unsigned>(i)];
     if (n.emergency) bits |= kFaultDriverEmergency;
@@ -48,6 +51,7 @@ std::uint32_t FaultDetector::e2e_fault(std::uint64_t rejected_total) {
 std::uint32_t FaultDetector::detect(std::int64_t now_ns, const hal::DriverReport& drivers, SupervisorState state,
                                     const CycleEvents& events) {
   std::uint32_t bits = driver_faults(drivers, state) | e2e_fault(drivers.e2e_rejected);
+  foreign_sender_seen_ = drivers.foreign_sender;
   if (events.overrun) bits |= kFaultOverrun;
   if (events.non_finite_output) bits |= kFaultNonFiniteOutput;
   if (state != SupervisorState::kBoot && state != SupervisorState::kWaitingForDrivers) {

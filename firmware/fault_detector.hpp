@@ -61,6 +61,7 @@ class FaultDetector {
   bool last_finite_ = true;
   bool last_inside_ = true;
   std::uint64_t last_e2e_rejected_ = 0;
+  std::uint64_t foreign_sender_seen_ = 0;  ///< DriverReport::foreign_sender already reported
   double e2e_bucket_ = 0.0;  ///< leaky bucket of end-to-end rejections
 };
 

@@ -48,6 +48,7 @@ enum FaultBits : std::uint32_t {
   kFaultE2e = 1u << 8,               ///< end-to-end check failures over the threshold
   kFaultOverrun = 1u << 9,           ///< consecutive loop overruns
   kFaultDriverNotOperational = 1u << 10,  ///< a live driver left NMT operational (no EMCY: it applies nothing)
+  kFaultForeignSender = 1u << 11,    ///< a frame on an identifier only this controller sends: another sender
 };
 
 /// Names of the set fault bits, comma separated, into buf. Start-up and exit only.

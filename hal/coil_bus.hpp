@@ -74,6 +74,10 @@ struct DriverReport {
   std::uint64_t tx_queue_full = 0;   ///< setpoint frames dropped at a full interface queue
   std::uint64_t e2e_rejected = 0;    ///< received frames failing their end-to-end check
   std::uint64_t rx_unknown = 0;      ///< received frames with an unexpected identifier or length
+  /// Received frames on an identifier that only this controller sends (its setpoints, SYNC, NMT or its
+  /// own heartbeat): another sender is on the bus (a second controller, a babbling node, a replay tool).
+  std::uint64_t foreign_sender = 0;
+  std::uint32_t foreign_sender_id = 0;  ///< identifier of the newest such frame
 
   /// True when every configured node is alive and operational, none reports an emergency and the bus is
   /// usable: what arming needs.

@@ -11,7 +11,11 @@ constexpr int kMaxFramesPerPoll = 256;  // bounds poll() even on a flooded bus; 
 }  // namespace
 
 std::vector<IdFilter> receive_filters(const CanLinkConfig& config) {
-  std::vector<IdFilter> f;
+  // The identifiers the controller owns, too: the socket never receives its own frames, so one of them
+  // arriving is another sender (DriverSupervisor::on_frame).
+  std::vector<IdFilter> f{{kIdNmt, 0x7FF}, {kIdSync, 0x7FF}, {kIdSetpointFd, 0x7FF},
+                          {heartbeat_id(config.controller_node_id), 0x7FF}};
+  for (int g = 1; g <= kSetpointGroups; ++g) f.push_back({setpoint_group_id(g), 0x7FF});
   for (const std::uint8_t n : config.node_ids) {
     f.push_back({heartbeat_id(n), 0x7FF});
     f.push_back({status_id(n), 0x7FF});

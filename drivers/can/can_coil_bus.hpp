@@ -93,7 +93,8 @@ class CanCoilBus final : public hal::CoilOutput, public hal::DriverMonitor {
   TxCounters tx_{};
 };
 
-/// The receive filters for a configuration: heartbeat, status and emergency of every configured node.
+/// The receive filters for a configuration: heartbeat, status and emergency of every configured node, and
+/// every identifier the controller sends (to detect another sender on them).
 std::vector<IdFilter> receive_filters(const CanLinkConfig& config);
 
 }  // namespace ema::drivers::can

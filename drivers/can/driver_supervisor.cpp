@@ -5,7 +5,8 @@
 namespace ema::drivers::can {
 
 DriverSupervisor::DriverSupervisor(const CanLinkConfig& config)
-    : heartbeat_timeout_ns_(static_cast<std::int64_t>(
+    : controller_node_id_(config.controller_node_id),
+      heartbeat_timeout_ns_(static_cast<std::int64_t>(
           std::llround(config.heartbeat_timeout_factor * config.heartbeat_period_s * 1e9))),
       scale_a_per_count_(config.current_scale_a_per_count) {
   index_of_node_.fill(-1);
@@ -61,10 +62,18 @@ bool DriverSupervisor::accept(E2eReceiver& rx, std::uint8_t counter) {
 void DriverSupervisor::on_frame(const Frame& f, std::int64_t rx_ns) {
   ++rx_.frames;
   const Classified c = classify(f.id);
+  const bool controllers = c.kind == MessageKind::kNmt || c.kind == MessageKind::kSync ||
+                           c.kind == MessageKind::kSetpointFd || c.kind == MessageKind::kSetpointGroup ||
+                           (c.kind == MessageKind::kHeartbeat && c.node_id == controller_node_id_);
+  if (controllers) {
+    ++report_.foreign_sender;
+    report_.foreign_sender_id = f.id;
+    return;
+  }
   const bool from_node = c.kind == MessageKind::kHeartbeat || c.kind == MessageKind::kStatus ||
                          c.kind == MessageKind::kEmcy;
   if (!from_node || node_index(c.node_id) < 0) {
-    // Controller-to-driver traffic, unconfigured nodes and foreign identifiers.
+    // Unconfigured nodes and identifiers outside the protocol.
     ++rx_.unknown_id;
     ++report_.rx_unknown;
     return;

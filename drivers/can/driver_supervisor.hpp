@@ -42,7 +42,9 @@ class DriverSupervisor {
   explicit DriverSupervisor(const CanLinkConfig& config);
 
   /// Applies one received frame (rx_ns: kernel receive time). Malformed or unexpected frames are counted
-  /// and never applied. Called from the real-time thread; does not allocate.
+  /// and never applied. A frame on an identifier that only the controller sends (setpoints, SYNC, NMT,
+  /// the controller's heartbeat) cannot be the controller's own (a socket does not receive what it sends)
+  /// and is counted in the report's foreign_sender. Called from the real-time thread; does not allocate.
   void on_frame(const Frame& f, std::int64_t rx_ns);
 
   /// Applies a bus state change decoded from an error frame. Does not allocate.
@@ -102,6 +104,7 @@ class DriverSupervisor {
   RxCounters rx_{};
   std::array<NodeRx, hal::kMaxDriverNodes> nodes_{};
   std::array<std::int8_t, kMaxNodeId + 1> index_of_node_{};
+  std::uint8_t controller_node_id_;
   std::int64_t heartbeat_timeout_ns_;
   double scale_a_per_count_;
   std::uint32_t nodes_to_start_ = 0;

@@ -85,13 +85,30 @@ TEST(drivers_DriverSupervisor, CounterJumpIsWrongSequence) {
   EXPECT_EQ(sup.report().e2e_rejected, 1U);
 }
 
-TEST(drivers_DriverSupervisor, UnconfiguredNodeAndControllerTrafficAreUnknown) {
+TEST(drivers_DriverSupervisor, UnconfiguredNodeAndForeignIdentifiersAreUnknown) {
   DriverSupervisor sup(two_nodes());
   sup.on_frame(heartbeat(9, 0), 0);
-  sup.on_frame(encode(Sync{0}), 0);
   sup.on_frame(Frame{0x123, 0, false, {}}, 0);
-  EXPECT_EQ(sup.report().rx_unknown, 3U);
-  EXPECT_EQ(sup.counters().unknown_id, 3U);
+  EXPECT_EQ(sup.report().rx_unknown, 2U);
+  EXPECT_EQ(sup.counters().unknown_id, 2U);
+  EXPECT_EQ(sup.report().foreign_sender, 0U);
+}
+
+TEST(drivers_DriverSupervisor, FramesOnTheControllersIdentifiersAreAnotherSender) {
+  // The controller's socket never receives what it sends, so each of these came from somebody else:
+  // SYNC, NMT, a setpoint group, the FD setpoint frame and the controller's own heartbeat (node 0x7F).
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(encode(Sync{0}), 0);
+  sup.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 0);
+  sup.on_frame(Frame{setpoint_group_id(1), 8, false, {}}, 0);
+  sup.on_frame(Frame{kIdSetpointFd, 32, true, {}}, 0);
+  sup.on_frame(heartbeat(two_nodes().controller_node_id, 0), 0);
+  EXPECT_EQ(sup.report().foreign_sender, 5U);
+  EXPECT_EQ(sup.report().foreign_sender_id, heartbeat_id(0x7F));
+  EXPECT_EQ(sup.report().rx_unknown, 0U);
+  // A configured node's heartbeat is not.
+  sup.on_frame(heartbeat(3, 0), 0);
+  EXPECT_EQ(sup.report().foreign_sender, 5U);
 }
 
 TEST(drivers_DriverSupervisor, WrongLengthIsCountedAsUnknown) {

@@ -313,6 +313,25 @@ TEST(drivers_CanCoilBus, ControllerHeartbeatSaysWhatTheControllerReported) {
   EXPECT_EQ(state_sent_at(400 * kMs), 0x7F);
 }
 
+TEST(drivers_CanCoilBus, ASecondSenderOnTheSetpointIdentifiersIsCountedNotItsOwnFrames) {
+  auto created = CanCoilBus::create(link_config());
+  ASSERT_TRUE(created.bus) << created.error;
+  CanCoilBus& bus = *created.bus;
+  CanSocket forger = open_or_die(options());
+  // The bus's own setpoints, SYNC and NMT start (sent by create()) do not come back to its socket.
+  ASSERT_EQ(bus.write_currents(control::CoilVector::Zero(4)), hal::WriteResult::kOk);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(bus.poll(0).foreign_sender, 0U);
+  // The same frames from another socket pass the receive filters and are counted with their identifier.
+  Frame f{setpoint_group_id(1), 8, false, {}};
+  ASSERT_EQ(forger.send(f), SendStatus::kOk);
+  ASSERT_EQ(forger.send(encode(Sync{0})), SendStatus::kOk);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const hal::DriverReport& r = bus.poll(kMs);
+  EXPECT_EQ(r.foreign_sender, 2U);
+  EXPECT_EQ(r.foreign_sender_id, kIdSync);
+}
+
 TEST(drivers_CanCoilBus, SafeStateSendsZeroSetpointsThenNmtStop) {
   auto created = CanCoilBus::create(link_config());
   ASSERT_TRUE(created.bus) << created.error;

@@ -27,6 +27,8 @@ void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverRe
   std::printf("can rx                  %llu frames, %llu unknown, %llu wrong length, %llu emergencies\n",
               static_cast<unsigned long long>(rx.frames), static_cast<unsigned long long>(rx.unknown_id),
               static_cast<unsigned long long>(rx.wrong_length), static_cast<unsigned long long>(rx.emergencies));
+  std::printf("can foreign sender      %llu frames on the controller's identifiers (newest 0x%03x)\n",
+              static_cast<unsigned long long>(r.foreign_sender), r.foreign_sender_id);
   std::printf("can tx                  %llu frames, %llu queue full, %llu errors\n",
               static_cast<unsigned long long>(sock.tx_frames), static_cast<unsigned long long>(sock.tx_queue_full),
               static_cast<unsigned long long>(sock.tx_errors));

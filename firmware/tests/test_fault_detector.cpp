@@ -129,5 +129,19 @@ TEST(FaultDetector, TheLoopsOwnEventsAreReportedAsTheirBits) {
   EXPECT_EQ(d.detect(0, r, SupervisorState::kIdle, {}), static_cast<std::uint32_t>(kFaultBus));
 }
 
+TEST(firmware_FaultDetector, AnotherSenderOnTheControllersIdentifiersIsAFaultInEveryState) {
+  FaultDetector d(config());
+  hal::DriverReport r = one_healthy_node();
+  EXPECT_EQ(d.detect(0, r, SupervisorState::kWaitingForDrivers, {}), 0U);
+  // One forged frame counted since the previous cycle: the fault, already while waiting for the drivers.
+  r.foreign_sender = 1;
+  EXPECT_EQ(d.detect(kMs, r, SupervisorState::kWaitingForDrivers, {}),
+            static_cast<std::uint32_t>(kFaultForeignSender));
+  // Nothing new: no new detection (the supervisor keeps it latched).
+  EXPECT_EQ(d.detect(2 * kMs, r, SupervisorState::kFault, {}), 0U);
+  r.foreign_sender = 2;
+  EXPECT_EQ(d.detect(3 * kMs, r, SupervisorState::kTracking, {}), static_cast<std::uint32_t>(kFaultForeignSender));
+}
+
 }  // namespace
 }  // namespace ema::firmware

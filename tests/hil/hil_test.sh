@@ -3,7 +3,7 @@
 #
 #   bash tests/hil/hil_test.sh CASE BUILD_DIR
 #   CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | supervisor_faults | bad_input | states
-#         | restart
+#         | restart | foreign_sender
 #
 # Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
 # both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
@@ -219,6 +219,25 @@ bad_input)
 	idle=$(variant idle "$patient"$'\nrun_duration_s = 2\n[sim.joystick]\nscript = [[0.0, 0, 0.0]]')
 	run_pair idle --scenario "$idle" --
 	"${check[@]}" bad_input "$work"
+	;;
+foreign_sender)
+	# A second sender on the setpoint identifier 0x201 (cansend; a payload no controller sends, its E2E
+	# trailer invalid): every 50 ms from before the controller starts (run "before"), then one frame 2.7 s
+	# after the run starts, while the controller tracks (run "after": the controller starts 0.5 s after
+	# run_pair and tracks with current flowing 1-1.7 s into its 4 s run).
+	short=$(variant short $'[can]\nrun_duration_s = 4')
+	(while :; do cansend vcan0 201#DEADBEEFDEADBEEF; sleep 0.05; done) &
+	local forger=$!
+	pids+=("$forger")
+	sleep 0.2
+	run_pair before --scenario "$short" --
+	kill "$forger"
+	wait "$forger" 2>/dev/null
+	(sleep 2.7; cansend vcan0 201#DEADBEEFDEADBEEF) &
+	forger=$!
+	run_pair after --scenario "$short" --
+	wait "$forger" 2>/dev/null
+	"${check[@]}" foreign_sender "$work"
 	;;
 states)
 	# The operator on the evdev joystick: a FIFO of struct input_event records. 1 axis on ABS_X, raw
