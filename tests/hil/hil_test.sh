@@ -221,22 +221,22 @@ bad_input)
 	"${check[@]}" bad_input "$work"
 	;;
 foreign_sender)
-	# A second sender on the setpoint identifier 0x201 (cansend; a payload no controller sends, its E2E
-	# trailer invalid): every 50 ms from before the controller starts (run "before"), then one frame 2.7 s
-	# after the run starts, while the controller tracks (run "after": the controller starts 0.5 s after
-	# run_pair and tracks with current flowing 1-1.7 s into its 4 s run).
+	# A second sender on the setpoint identifier 0x201 (tests/hil/forger.py; a payload no controller sends,
+	# its E2E trailer invalid): every 10 ms from before the controller starts (run "before"), then one
+	# frame once the controller has commanded current for 0.2 s (run "after").
 	short=$(variant short $'[can]\nrun_duration_s = 4')
-	(while :; do cansend vcan0 201#DEADBEEFDEADBEEF; sleep 0.05; done) &
+	"$py" "$here/forger.py" vcan0 flood >"$work/before.forger.log" 2>&1 &
 	local forger=$!
 	pids+=("$forger")
-	sleep 0.2
+	for _ in $(seq 100); do [[ -s $work/before.forger.log ]] && break; sleep 0.05; done
 	run_pair before --scenario "$short" --
 	kill "$forger"
 	wait "$forger" 2>/dev/null
-	(sleep 2.7; cansend vcan0 201#DEADBEEFDEADBEEF) &
+	"$py" "$here/forger.py" vcan0 when-tracking >"$work/after.forger.log" 2>&1 &
 	forger=$!
 	run_pair after --scenario "$short" --
-	wait "$forger" 2>/dev/null
+	wait "$forger"
+	echo "exit $?" >>"$work/after.forger.log"
 	"${check[@]}" foreign_sender "$work"
 	;;
 states)

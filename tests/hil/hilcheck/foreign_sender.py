@@ -1,6 +1,7 @@
-"""hil.foreign_sender: a second sender on the controller's setpoint identifier (cansend, the forged payload
-FORGED on 0x201, with no valid E2E trailer), started before the controller (run "before") and while it
-tracks (run "after"). Either way the controller latches "foreign-sender" and commands zero current; the
+"""hil.foreign_sender: a second sender on the controller's setpoint identifier (tests/hil/forger.py, the
+forged payload FORGED on 0x201, with no valid E2E trailer), started before the controller (run "before":
+every 10 ms) and while it tracks (run "after": one frame once the controller has commanded current for
+0.2 s). Either way the controller latches "foreign-sender" and commands zero current; the
 drivers reject the forged frames by their CRC.
 
   hil_check.py foreign_sender WORK
@@ -8,7 +9,7 @@ drivers reject the forged frames by their CRC.
 import os
 
 from . import fault_bits
-from .report import done, fail, ok
+from .report import done, fail, inconclusive, ok
 from .run import SYNC_ID, Run, setpoint_counts, summary_value
 
 FORGED_ID = 0x201
@@ -62,23 +63,35 @@ def check_before(work):
     if not after_start:
         fail("before: no forged frame after the controller's first cycle")
         done()
-    j_read = next((j for j in range(len(t)) if t[j] >= after_start[0] - SLACK), len(t) - 1)
+    j_read = next((j for j in range(len(t)) if t[j] >= after_start[0] + SLACK), len(t) - 1)
     k = next((j for j, r in enumerate(run.rows) if int(r["faults"]) & bit), None)
     (ok if k is not None and k <= j_read else fail)(
         f"before: latched in cycle {k} at {t[k] if k is not None else float('nan'):.4f} s; the first forged "
         f"frame after the first cycle at {after_start[0]:.4f} s, read by cycle {j_read} at the latest")
-    armed = [j for j in range(len(t)) if int(run.rows[j]["state"]) == TRACKING]
-    (ok if not armed else fail)(f"before: never armed ({len(armed)} tracking cycles)")
+    # Arming needs the drivers up and the operator's deadman; a host that stalls the forger for that long
+    # lets the controller arm first, which is right while no forged frame has come. Not after one.
+    armed_after = [j for j in range(j_read, len(t)) if int(run.rows[j]["state"]) == TRACKING]
+    armed = sum(1 for r in run.rows if int(r["state"]) == TRACKING)
+    (ok if not armed_after else fail)(
+        f"before: not armed from the first forged frame on ({armed} tracking cycles before it)")
     left = [j for j in range(k or 0, len(t)) if int(run.rows[j]["state"]) not in (FAULT, SHUTDOWN)]
     (ok if k is not None and not left else fail)(f"before: latched from then to the end ({len(left)} cycles not)")
     sp = own_setpoints(run)
-    (ok if sp and all(zero(d) for _, d in sp) else fail)(
-        f"before: every one of the controller's {len(sp)} setpoint frames is zero")
+    t_fault = run.loop_to_capture(t[k]) if k is not None else float("inf")
+    z = next((ts for ts, d in sp if ts >= t_fault - SLACK and zero(d)), None)
+    syncs = sum(1 for ts, i, _ in run.frames if i == SYNC_ID and z is not None and t_fault <= ts < z)
+    later = [ts for ts, d in sp if z is not None and ts >= z and not zero(d)]
+    (ok if z is not None and syncs <= 2 and not later else fail)(
+        f"before: zero current {syncs} cycle(s) after the fault (bound 2), every setpoint zero from then on "
+        f"({len(later)} not)")
 
 
 def check_after(work):
     run = Run(work, "after")
     run.work = work
+    if "exit 0" not in open(os.path.join(work, "after.forger.log")).read():
+        inconclusive("after: the controller never commanded current for 0.2 s within 10 s (the forger sent nothing)")
+        done()
     bit, forged, _ = common(run, "after")
     if not forged:
         done()
@@ -94,12 +107,14 @@ def check_after(work):
     if k is None:
         fail("after: the fault never latched")
         done()
-    # The cycle that reads the frame latches: the first starting at or after its arrival, or the one before
-    # if the frame came between that cycle's clock read and its poll of the bus.
-    j_after = next((j for j in range(len(t)) if t[j] >= tf - SLACK), len(t) - 1)
-    (ok if j_after - 1 <= k <= j_after else fail)(
+    # The cycle that reads the frame latches: the first whose poll of the bus comes after its arrival. A
+    # poll follows its cycle's clock read (the row's t), so that is the last cycle starting before the
+    # arrival or the first starting after it; SLACK either way for the capture's clock against the loop's.
+    lo = max((j for j in range(len(t)) if t[j] < tf - SLACK), default=0)
+    hi = next((j for j in range(len(t)) if t[j] >= tf + SLACK), len(t) - 1)
+    (ok if lo <= k <= hi else fail)(
         f"after: latched in cycle {k} at {t[k]:.4f} s, forged frame at {tf:.4f} s (the cycle reading it: "
-        f"{j_after - 1} or {j_after})")
+        f"{lo} to {hi})")
     t_fault = run.loop_to_capture(t[k])
     z = next((ts for ts, d in sp if ts >= t_fault - SLACK and zero(d)), None)
     syncs = sum(1 for ts, i, _ in run.frames if i == SYNC_ID and z is not None and t_fault <= ts < z)

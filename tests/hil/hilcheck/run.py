@@ -10,7 +10,6 @@ CLOCK_MONOTONIC, and the bench's times (its options, the truth's t_s) count from
 CLOCK_MONOTONIC. The controller's summary prints its epoch on both clocks and the bench prints its own,
 which puts all three on one axis (class Run).
 """
-import bisect
 import csv
 import os
 import re
@@ -133,20 +132,6 @@ class Run:
         tb = self.bench_ticks
         bench = max((b - a - BENCH_TICK_S for a, b in zip(tb, tb[1:]) if t0 <= b <= t1), default=0.0)
         return loop, max(bench, 0.0)
-
-    def action_window(self, t):
-        """How late (loop time) a cycle's action due at t can be: the first cycle at or after t acts, and
-        does so before the cycle after it starts (a stall inside that cycle delays both)."""
-        ts = self.cycle_times()
-        k = bisect.bisect_left(ts, t)
-        if k + 1 >= len(ts):
-            return 0.0
-        return ts[k + 1] - t
-
-    def cycle_times(self):
-        if not hasattr(self, "_cycle_times"):
-            self._cycle_times = [float(r["t_s"]) for r in self.rows]
-        return self._cycle_times
 
     def setpoints(self):
         return [(t, d) for t, i, d in self.frames if 0x201 <= i <= 0x204 and len(d) == 8]

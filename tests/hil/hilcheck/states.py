@@ -1,6 +1,7 @@
 """hil.states: the supervisor's states driven by the evdev operator, two runs (hil_states_check.py sequence
 and reset). Bounds come from the scenario's numbers and from the largest gap between the loop's cycles
 around each event (User-Mode Linux on a shared host stalls)."""
+import bisect
 import math
 import os
 import re
@@ -38,41 +39,38 @@ def check_controller_heartbeat(r):
     """The controller's own heartbeat: a fixed schedule, and a state byte that is true of the cycle."""
     hb_id = 0x700 + r.sc["can"].get("controller_node_id", 0x7F)
     period = r.sc["can"]["controller_heartbeat_period_s"]
-    hbs = [(tt, d[0]) for tt, i, d in r.cap if i == hb_id and d and r.t[0] <= tt <= r.t[-1]]
+    hbs = [(tt, d[0]) for tt, i, d in r.cap if i == hb_id and d and r.t[0] - SLACK <= tt <= r.t[-1]]
     if len(hbs) < 10:
         fail(f"{r.name}: {len(hbs)} controller heartbeats in the run")
         return
-    # Schedule: a heartbeat due at d is sent by the first cycle at or after d, before the cycle after it
-    # starts, so it is late by at most that window (and SLACK for the capture's stamp), whatever the number of periods
-    # since the schedule started; re-anchoring on the sending cycle would add up to a cycle to every period
-    # instead, which grows without bound. A heartbeat a period or more late (a stall) starts a new schedule
-    # at itself. Near that threshold the capture cannot tell which happened, so both schedules stay
-    # candidates until a heartbeat rules one out.
-    candidates = [hbs[0][0]]  # due time of the next heartbeat on each candidate schedule, less one period
-    restarts = 0
-    late_worst = 0.0
-    for tt, _ in hbs[1:]:
-        kept = []
-        for prev_due in candidates:
-            due = prev_due + period
-            late = tt - due
-            if late >= period - SLACK:
-                kept.append(tt)      # a stall: a new schedule from this heartbeat
-                restarts += 1
-            if -SLACK <= late <= r.action_window(due) + SLACK:
-                kept.append(due)
-                late_worst = max(late_worst, late)
-        if not kept:
-            fail(f"{r.name}: controller heartbeat at {tt:.3f} s is off every schedule (due "
-                 f"{', '.join(f'{c + period:.4f}' for c in candidates)} s; the loop's window there "
-                 f"{r.action_window(candidates[0] + period) * 1e3:.1f} ms)")
+    # Schedule: every cycle's poll compares its clock read (the row's t) with the due time, so the heartbeat
+    # due at d is sent by the first cycle whose t >= d, after that t and before the next cycle's (the
+    # capture stamps the send; SLACK either way for the two clocks). The schedule starts at the first
+    # cycle's t (its poll sends the first heartbeat) and advances a period a heartbeat, whatever cycle sent
+    # it; re-anchoring on the sending cycle would add up to a cycle to every period instead, which grows
+    # without bound. A cycle a period or more past the due time (a stall) sends and starts a new schedule
+    # at its own t.
+    due, restarts, late_worst = r.t[0], 0, 0.0
+    for n, (tt, _) in enumerate(hbs):
+        j = bisect.bisect_left(r.t, due)
+        if j >= len(r.t):
+            fail(f"{r.name}: controller heartbeat at {tt:.4f} s after the last cycle")
             return
-        candidates = sorted(set(kept))[:2]
+        if r.t[j] - due >= period:
+            restarts += 1            # a stall: a new schedule from this cycle
+            due = r.t[j]
+        t_next = r.t[j + 1] if j + 1 < len(r.t) else math.inf
+        if not r.t[j] - SLACK <= tt <= t_next + SLACK:
+            fail(f"{r.name}: controller heartbeat {n} at {tt:.4f} s is off its schedule: due at {due:.4f} s, so "
+                 f"sent by the cycle at {r.t[j]:.4f} s, before the next at {t_next:.4f} s")
+            return
+        late_worst = max(late_worst, tt - due)
+        due += period
     intervals = [b[0] - a[0] for a, b in zip(hbs, hbs[1:]) if b[0] - a[0] < 1.5 * period]
     mean = sum(intervals) / len(intervals)
-    ok(f"{r.name}: controller heartbeat on a fixed schedule: {len(hbs)} heartbeats, {restarts} restart(s) "
-       f"after a stall, mean interval {mean * 1e3:.3f} ms (period {period * 1e3:.0f} ms), latest "
-       f"{late_worst * 1e3:.2f} ms after its due time (within the loop's window there)")
+    ok(f"{r.name}: controller heartbeat on a fixed schedule: {len(hbs)} heartbeats, each sent by the first "
+       f"cycle at or after its due time, {restarts} restart(s) after a stall, mean interval {mean * 1e3:.3f} ms "
+       f"(period {period * 1e3:.0f} ms), the latest captured {late_worst * 1e3:.2f} ms after its due time")
     # State byte: sent by a cycle's poll with what the cycle before reported, so it is the mapping of the
     # state of the row before the last one logged before it (the capture's order against the rows is only
     # known to SLACK: one row either side is allowed).
