@@ -129,6 +129,34 @@ TEST(bench_DriverNode, RepeatedSetpointIsCountedAndTheOriginalStillApplies) {
   EXPECT_DOUBLE_EQ(n.target_a(0), 1.5);
 }
 
+TEST(bench_DriverNode, ACorruptedCopyAfterTheValidFrameNeitherBlocksNorAltersTheCycle) {
+  // docs/can-protocol.md, SYNC rule: the newest frame that passed its E2E check is kept; a copy that fails
+  // it (here corrupted in the wire, or forged) is counted and changes nothing.
+  DriverNode n = started_node();
+  Bus b;
+  n.on_frame(b.setpoint(1.5, 0.5), 0);
+  Frame bad = b.setpoint(4.0, 4.0);
+  bad.data[0] ^= 0x01;
+  n.on_frame(bad, 0);
+  n.on_frame(b.sync(), 0);
+  EXPECT_EQ(n.counters().e2e_wrong_crc, 1U);
+  EXPECT_EQ(n.counters().syncs_applied, 1U);
+  EXPECT_DOUBLE_EQ(n.target_a(0), 1.5);
+  EXPECT_DOUBLE_EQ(n.target_a(1), 0.5);
+}
+
+TEST(bench_DriverNode, ACycleWhoseOnlyFrameFailsItsCheckIsNotApplied) {
+  DriverNode n = started_node();
+  Bus b;
+  b.cycle(n, 0, 1.0, 1.0);
+  Frame bad = b.setpoint(4.0, 4.0);
+  bad.data[7] ^= 0xFF;  // the CRC byte itself
+  n.on_frame(bad, kMs);
+  n.on_frame(b.sync(), kMs);
+  EXPECT_EQ(n.counters().syncs_skipped, 1U);
+  EXPECT_DOUBLE_EQ(n.target_a(0), 1.0);
+}
+
 TEST(bench_DriverNode, CorruptedAndRepeatedControllerHeartbeatsAreCounted) {
   DriverNode n = started_node();
   Heartbeat h;

@@ -49,7 +49,7 @@ def build(nodes, controller_id, scale):
                         [sig("NMT_Command", 0, 8, False), sig("NMT_NodeId", 8, 8, False, lo=0, hi=127)],
                         "Network management (CiA 301): command specifier, node ID (0 = all nodes)."))
     msgs.append(message(0x080, "SYNC", 1, "Controller", [sig("SYNC_Counter", 0, 8, False, lo=0, hi=14)],
-                        "Apply the setpoints whose E2E counter equals SYNC_Counter, all drivers at once."))
+                        "Apply, all drivers at once, the setpoints if for each setpoint frame a driver needs the newest frame since the previous SYNC that passed its E2E check carries SYNC_Counter; frames failing the check are counted and change nothing."))
     fd = [sig(f"Coil{k + 1}_Current", 12 * k, 12, True, scale, lo=amp_lo, hi=amp_hi, unit="A")
           for k in range(16)]
     msgs.append(message(0x200, "SETPOINT_FD", 32, "Controller", fd + e2e(30, "Driver"),
