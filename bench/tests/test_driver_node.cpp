@@ -369,6 +369,31 @@ TEST(bench_DriverNode, LostControllerHeartbeatDeEnergizes) {
   EXPECT_EQ(count_emcy(n.take_outbox(), emcy_code::kControllerHeartbeatLost), 1);
 }
 
+TEST(bench_DriverNode, ADeadControllerTripsTheWatchdogFirstAndNoSecondEmcy) {
+  // docs/can-protocol.md, precedence: both the setpoints and the heartbeat stop. The setpoint watchdog
+  // (3 cycles of 1 ms) expires long before the heartbeat timeout (3 x 100 ms) and latches the node
+  // STOPPED; a stopped node no longer supervises the controller, so no 0x8130 and no flag bit 6 follow.
+  DriverNode n = started_node();
+  Bus b;
+  Heartbeat h;
+  h.node_id = 0x7F;
+  h.state = NodeState::kOperational;
+  n.on_frame(encode(h), 0);
+  b.cycle(n, 0, 0.5, 0.5);
+  for (int k = 0; k <= 500; ++k) n.tick(k * kMs);  // 500 ms of silence
+  const auto out = n.take_outbox();
+  EXPECT_TRUE(n.latched());
+  EXPECT_EQ(count_emcy(out, emcy_code::kWatchdogExpired), 1);
+  EXPECT_EQ(count_emcy(out, emcy_code::kControllerHeartbeatLost), 0);
+  std::uint16_t flags = 0;
+  for (const Frame& f : out) {
+    const auto hb = decode_heartbeat(f);
+    if (hb.ok()) flags = hb.message.error_flags;
+  }
+  EXPECT_NE(flags & error_flag::kWatchdogExpired, 0);
+  EXPECT_EQ(flags & error_flag::kControllerHeartbeatLost, 0);
+}
+
 TEST(bench_DriverNode, StatusReportsTheMeasuredCurrent) {
   DriverNode n = started_node();
   Bus b;
