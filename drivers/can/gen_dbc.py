@@ -1,9 +1,15 @@
 #!/usr/bin/python3
 """Writes ema_coils.dbc, the DBC description of the coil-driver protocol (docs/can-protocol.md).
 
-Usage: gen_dbc.py [--nodes N] [--controller-id ID] [--scale A_PER_COUNT] > ema_coils.dbc
+Usage: gen_dbc.py [--nodes N | --node-ids ID,ID,...] [--controller-id ID] [--scale A_PER_COUNT] > FILE.dbc
 The committed ema_coils.dbc is the output for the defaults (nodes 1..16, controller 0x7F, 0.01 A/count);
-a test checks that it is up to date.
+a test checks that it is up to date. A bench whose node IDs are others (any of 1..127) gets its own file
+with --node-ids, the `[can] node_ids` of its configuration.
+
+The frame format follows Vector's attribute definitions, which CANdb++, CANoe, canmatrix and cantools
+read: the message attribute VFrameFormat (0 StandardCAN, 1 ExtendedCAN, 14 StandardCAN_FD, 15
+ExtendedCAN_FD; the values between are reserved), CANFD_BRS (bit-rate switch, 1 on the FD frame, which
+the controller sends with BRS) and the network attribute BusType "CAN FD" (the bus carries both formats).
 """
 import argparse
 
@@ -83,13 +89,25 @@ def build(nodes, controller_id, scale):
     return sorted(msgs)
 
 
+def node_ids(text):
+    ids = [int(x, 0) for x in text.split(",") if x.strip()]
+    bad = [i for i in ids if not 1 <= i <= 127]
+    if bad or not ids or len(set(ids)) != len(ids):
+        raise argparse.ArgumentTypeError(f"{text!r}: node IDs must be distinct, in 1..127 (bad: {bad})")
+    return sorted(ids)
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--nodes", type=int, default=16)
+    ap.add_argument("--nodes", type=int, default=16, help="nodes 1..N")
+    ap.add_argument("--node-ids", type=node_ids, help="the configured node IDs, comma separated (1..127)")
     ap.add_argument("--controller-id", type=lambda s: int(s, 0), default=0x7F)
     ap.add_argument("--scale", type=float, default=0.01)
     a = ap.parse_args()
-    msgs = build(range(1, a.nodes + 1), a.controller_id, a.scale)
+    nodes = a.node_ids if a.node_ids else list(range(1, a.nodes + 1))
+    if a.controller_id in nodes or not 1 <= a.controller_id <= 127:
+        ap.error(f"--controller-id {a.controller_id}: must be in 1..127 and not a driver's ID")
+    msgs = build(nodes, a.controller_id, a.scale)
     out = [HEADER]
     for can_id, name, dlc, sender, signals, _ in msgs:
         out.append(f"BO_ {can_id} {name}: {dlc} {sender}")
@@ -97,9 +115,16 @@ def main():
         out.append("")
     for can_id, _, _, _, _, comment in msgs:
         out.append(f'CM_ BO_ {can_id} "{comment}";')
-    out.append('BA_DEF_ BO_ "VFrameFormat" ENUM "StandardCAN","ExtendedCAN","StandardCAN_FD","ExtendedCAN_FD";')
+    formats = ["StandardCAN", "ExtendedCAN"] + ["reserved"] * 12 + ["StandardCAN_FD", "ExtendedCAN_FD"]
+    out.append('BA_DEF_ "BusType" STRING ;')
+    out.append('BA_DEF_ BO_ "VFrameFormat" ENUM ' + ",".join(f'"{f}"' for f in formats) + ";")
+    out.append('BA_DEF_ BO_ "CANFD_BRS" ENUM "0","1";')
+    out.append('BA_DEF_DEF_ "BusType" "CAN FD";')
     out.append('BA_DEF_DEF_ "VFrameFormat" "StandardCAN";')
-    out.append('BA_ "VFrameFormat" BO_ 512 2;')
+    out.append('BA_DEF_DEF_ "CANFD_BRS" "1";')
+    out.append('BA_ "BusType" "CAN FD";')
+    out.append(f'BA_ "VFrameFormat" BO_ 512 {formats.index("StandardCAN_FD")};')
+    out.append('BA_ "CANFD_BRS" BO_ 512 1;')
     out.append('VAL_ 0 NMT_Command 1 "Start" 2 "Stop" 128 "EnterPreOperational" 129 "ResetNode" '
                '130 "ResetCommunication" ;')
     for can_id, name, _, _, _, _ in msgs:

@@ -17,6 +17,7 @@ add_test(NAME drivers.dbc_crosscheck
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck.py $<TARGET_FILE:ema-canframe>
           ${PROJECT_SOURCE_DIR}/drivers/can/ema_coils.dbc ${CMAKE_CURRENT_BINARY_DIR}/dbc_crosscheck)
 add_test(NAME drivers.dbc_up_to_date COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_dbc_current.sh)
+add_test(NAME drivers.dbc_for_nodes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_for_nodes_test.py)
 
 # The socket and CanCoilBus on a real vcan0, through scripts/vcan-run (native vcan or User-Mode Linux).
 add_executable(drivers_socketcan_vcan_test test_socketcan_vcan.cpp)

@@ -166,10 +166,30 @@ def python_to_project(tool, db, work):
     print(f"python -> project: {len(expected)} frames, {compared} signals compared")
 
 
+def frame_formats(dbc_path, db):
+    """The frame format as Vector's attributes give it (and canmatrix reads it): the FD frame, 0x200, is
+    StandardCAN_FD with the bit-rate switch, every other frame classic; the bus is declared "CAN FD"
+    (canmatrix does not read a string attribute value with a space back, so that one is read off the
+    file, in the form canmatrix itself writes for a bus with FD frames)."""
+    for f in db.frames:
+        want_fd = f.arbitration_id.id == 0x200
+        fmt = f.attributes.get("VFrameFormat", "StandardCAN")
+        if bool(f.is_fd) != want_fd or fmt != ("StandardCAN_FD" if want_fd else "StandardCAN"):
+            fail(f"{f.name}: is_fd {f.is_fd}, VFrameFormat {fmt!r}")
+        if want_fd and f.attributes.get("CANFD_BRS") != "1":
+            fail(f"{f.name}: CANFD_BRS {f.attributes.get('CANFD_BRS')!r}, the controller sends it with BRS")
+    text = open(dbc_path).read()
+    if 'BA_DEF_ "BusType" STRING' not in text or 'BA_ "BusType" "CAN FD";' not in text:
+        fail('no network attribute BusType "CAN FD"')
+    print(f"frame formats: {sum(1 for f in db.frames if f.is_fd)} FD frame with BRS, "
+          f"{sum(1 for f in db.frames if not f.is_fd)} classic, bus CAN FD")
+
+
 def main():
     tool, dbc, work = sys.argv[1:4]
     os.makedirs(work, exist_ok=True)
     db = canmatrix.formats.loadp_flat(dbc)
+    frame_formats(dbc, db)
     project_to_python(tool, db, work)
     python_to_project(tool, db, work)
     if failures:
