@@ -14,10 +14,14 @@ if(EMA_WERROR)
   target_compile_options(ema_warnings INTERFACE -Werror)
 endif()
 
+# Each GoogleTest case's time limit [s]; a sanitized Debug build runs several times slower (the asan preset
+# sets 900).
+set(EMA_GTEST_TIMEOUT_S 300 CACHE STRING "time limit of each GoogleTest case [s]")
+
 # ema_add_gtest(NAME SOURCES... LIBS...) builds one GoogleTest program and registers its tests.
 function(ema_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ema_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${EMA_GTEST_TIMEOUT_S})
 endfunction()

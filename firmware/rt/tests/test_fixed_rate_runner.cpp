@@ -221,15 +221,15 @@ TEST(rt_RtSetup, ARefusedAffinityGivesOneWarningAndSetUpGoesOn) {
   EXPECT_NE(lines[0].find("CPU 1023"), std::string::npos) << lines[0];
 }
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAddressSanitized = true;  // ASan reserves its shadow memory with mappings of its own
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kAddressSanitized = true;  // ASan and TSan reserve their shadow memory with mappings of their own
 #else
 constexpr bool kAddressSanitized = false;
 #endif
 
 TEST(rt_RtSetup, WithoutPrivilegeItRunsOnWithOneWarningPerMissingFeature) {
   if (kAddressSanitized)
-    GTEST_SKIP() << "under AddressSanitizer mlockall() in the unprivileged child does not fail as on a plain "
+    GTEST_SKIP() << "under a sanitizer mlockall() in the unprivileged child does not fail as on a plain "
                     "build (the runtime's shadow mappings); the plain build (the dev preset CI runs) checks this";
   // In a child process that has given up its privileges (as root: setuid to nobody, RLIMIT_RTPRIO and
   // RLIMIT_MEMLOCK at 0), SCHED_FIFO, mlockall and /dev/cpu_dma_latency are refused. Set-up must report
