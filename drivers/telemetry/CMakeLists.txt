@@ -1,0 +1,16 @@
+# drivers/telemetry/: the telemetry stream from the controller to ema-monitor (docs/telemetry.md).
+
+# The datagram codec: pure, no OS headers (shared with the monitor and the fuzzer). The CRC-32 is the
+# position datagram's.
+add_library(ema_telemetry_datagram STATIC telemetry_datagram.cpp)
+target_include_directories(ema_telemetry_datagram PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ema_telemetry_datagram PUBLIC ema_udp_datagram PRIVATE ema_warnings)
+
+# The non-blocking UDP socket the controller's logger thread sends through.
+add_library(ema_telemetry_sender STATIC telemetry_sender.cpp)
+target_link_libraries(ema_telemetry_sender PUBLIC ema_telemetry_datagram PRIVATE ema_warnings)
+
+if(EMA_BUILD_TESTS)
+  ema_add_gtest(drivers_telemetry_test SOURCES tests/test_telemetry_datagram.cpp tests/test_telemetry_sender.cpp
+                LIBS ema_telemetry_sender)
+endif()
