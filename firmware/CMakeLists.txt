@@ -11,6 +11,7 @@ add_library(ema_firmware STATIC
   config/runtime_config.cpp
   config/settings_text.cpp
   config/supervisor_config.cpp
+  config/telemetry_config.cpp
   controller_loop.cpp
   csv_log.cpp
   fault_detector.cpp
@@ -23,6 +24,7 @@ target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_input_decode P
 
 add_subdirectory(rt)
 add_subdirectory(service)
+add_subdirectory(telemetry)
 add_subdirectory(can)
 add_subdirectory(sim)
 add_subdirectory(system_check)

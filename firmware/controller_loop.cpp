@@ -38,7 +38,11 @@ ControllerLoop::Inputs ControllerLoop::read_inputs() {
   in.joystick = ports_.joystick.read();
   in.measurement = ports_.position.poll();
   in.drivers = &ports_.drivers.poll(in.now_ns);
-  if (in.measurement) detector_.on_measurement(in.now_ns, *in.measurement);
+  if (in.measurement) {
+    detector_.on_measurement(in.now_ns, *in.measurement);
+    ++record_.measurements;
+    record_.tracker_latency_s = control::to_seconds(in.now_ns - in.measurement->timestamp_ns);
+  }
   return in;
 }
 
@@ -57,6 +61,11 @@ void ControllerLoop::update_estimator(const Inputs& in) {
   }
   const control::EstimatorHealth health = estimator_.health();
   estimator_unhealthy_ = cfg_.estimator_faults && (health.starved || health.diverged);
+  record_.estimator_age_s = health.time_since_measurement_s;
+  record_.estimator_sigma_m = health.position_sigma_m.head(cfg_.axes).maxCoeff();
+  record_.estimator_nis = health.nis;
+  record_.estimator_starved = health.starved;
+  record_.estimator_diverged = health.diverged;
 }
 
 const SupervisorDecision& ControllerLoop::supervise(const Inputs& in) {
@@ -126,6 +135,12 @@ void ControllerLoop::record(const SupervisorDecision& d, bool energized) {
   ports_.telemetry.record(record_);
 }
 
+void ControllerLoop::record_drivers(const hal::DriverReport& r) {
+  record_.driver_nodes = r.node_count;
+  for (int i = 0; i < r.node_count; ++i)
+    record_.node_temperature_c[static_cast<unsigned>(i)] = r.nodes[static_cast<unsigned>(i)].temperature_c;
+}
+
 void ControllerLoop::cycle() {
   const Inputs in = read_inputs();
   ++cycles_;
@@ -140,6 +155,7 @@ void ControllerLoop::cycle() {
   record_.y_m = est.position_m;
   record_.vhat_mps = est.velocity_mps;
   record_.vfhat_mps = est.flow_mps;
+  record_drivers(*in.drivers);
   const bool energized = d.closed_loop && act_closed_loop(in, d, est);
   if (!energized) command_zero(d.safe_state || pending_non_finite_);
   record(d, energized);

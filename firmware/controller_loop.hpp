@@ -93,6 +93,8 @@ class ControllerLoop {
   /// Runs the law and writes its currents; false when it wrote nothing (a non-finite output).
   bool act_closed_loop(const Inputs& in, const SupervisorDecision& d, const control::StateEstimate& est);
   void record(const SupervisorDecision& d, bool energized);
+  /// The drivers' figures the live view shows (their temperatures).
+  void record_drivers(const hal::DriverReport& r);
   const control::AxisVector& waypoint_target(double t_s);
   void command_zero(bool safe_state);
   void count_write(hal::WriteResult r) { write_failures_ += r == hal::WriteResult::kOk ? 0 : 1; }

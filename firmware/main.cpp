@@ -7,6 +7,7 @@
 #include "firmware/config/settings.hpp"
 #include "firmware/config/settings_text.hpp"
 #include "firmware/csv_log.hpp"
+#include "firmware/sim/paced_run.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "firmware/sim/sim_session.hpp"
 #include "firmware/sim/sim_settings.hpp"
@@ -58,6 +59,7 @@ struct Request {
   std::optional<std::string> scenario, log_path, summary_json, check, check_system, settings_table;
   ema::firmware::ConfigOverrides overrides;
   bool quiet = false;
+  bool realtime = false;  ///< pace the simulated HAL in real time (a live view can watch it)
 };
 
 /// Parses the command line; exits with 0 after --help, 2 on a usage error.
@@ -90,6 +92,10 @@ Request parse_command_line(int argc, char** argv) {
                "run a tuning that fails the Routh-Hurwitz check (reproduction only; the verdict says so)")
       ->excludes(table);
   app.add_flag("--quiet", r.quiet, "print only the summary")->needs(scenario);
+  app.add_flag("--realtime", r.realtime,
+               "simulated HAL: run in real time on the board's fixed-rate runner and publish the telemetry "
+               "stream ([telemetry], docs/telemetry.md) for ema-monitor")
+      ->needs(scenario);
   scenario->excludes(check)->excludes(system)->excludes(table);
   check->excludes(system)->excludes(table);
   system->excludes(table);
@@ -178,9 +184,18 @@ int run_simulated(const ema::firmware::Scenario& cfg, const Request& r) {
   if (r.log_path) log.emplace(*r.log_path, cfg.axes, static_cast<int>(cfg.actuation.cols()));
   ema::firmware::SimCycleObserver observer;
   if (log) observer = [&log](const ema::firmware::LogRow& row) { log->write(row); };
-  const ema::firmware::RunSummary summary = ema::firmware::run_simulation(cfg, observer, &stop);
-  if (log) log->close();
-  std::printf("%s", ema::firmware::format_summary(summary).c_str());
+  ema::firmware::RunSummary summary;
+  if (r.realtime) {
+    const ema::firmware::PacedRunReport report = ema::firmware::run_paced(cfg, log ? &*log : nullptr, stop);
+    summary = report.summary;
+    if (log) log->close();
+    std::printf("%s%s%s", ema::firmware::format_summary(summary).c_str(), report.timing.c_str(),
+                report.telemetry.c_str());
+  } else {
+    summary = ema::firmware::run_simulation(cfg, observer, &stop);
+    if (log) log->close();
+    std::printf("%s", ema::firmware::format_summary(summary).c_str());
+  }
   if (r.log_path) std::printf("log                     %s\n", r.log_path->c_str());
   if (r.summary_json && !ema::firmware::write_summary_json(*r.summary_json, summary)) {
     std::fprintf(stderr, "ema-controller: cannot write %s\n", r.summary_json->c_str());
@@ -253,6 +268,11 @@ int main(int argc, char** argv) {
   if (!r.quiet) print_derived(cfg);
   try {
     // The board's drivers (firmware/can/can_session.hpp), or the simulated HAL.
+    if (r.realtime && cfg.hal == ema::firmware::HalKind::kCan) {
+      std::fprintf(stderr, "ema-controller: --realtime paces the simulated HAL; %s runs the CAN HAL (hal.kind = "
+                           "\"can\"), which always runs in real time\n", cfg.file.c_str());
+      return kExitUsage;
+    }
     return cfg.hal == ema::firmware::HalKind::kCan ? run_on_can(cfg, r) : run_simulated(cfg, r);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ema-controller: %s\n", e.what());

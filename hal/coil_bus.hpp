@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 namespace ema::hal {
 
@@ -52,6 +53,9 @@ struct DriverNodeStatus {
   std::uint16_t error_flags = 0;   ///< error flags the driver reports (protocol-defined)
   std::uint16_t emergency_code = 0;  ///< error code of the last emergency message
   std::int64_t last_heartbeat_ns = 0;  ///< [ns] arrival time of the newest heartbeat
+  /// [degC] hottest output stage of the node's channels in their newest status frames; NaN: none yet (or a
+  /// driver that reports no temperature)
+  float temperature_c = std::numeric_limits<float>::quiet_NaN();
 };
 
 /// Health of the whole link and of every driver node.

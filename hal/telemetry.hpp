@@ -5,6 +5,10 @@
 #pragma once
 
 #include "control/types.hpp"
+#include "hal/coil_bus.hpp"
+
+#include <array>
+#include <limits>
 
 #include <cstdint>
 
@@ -31,6 +35,17 @@ struct TelemetryRecord {
   std::uint8_t arm_blockers = 0; ///< what arming lacked this cycle (firmware-defined bits)
   std::uint8_t state = 0;        ///< supervisor state (firmware-defined)
   std::uint32_t fault_flags = 0; ///< latched fault sources (firmware-defined)
+  // What the live view shows beside the law (docs/telemetry.md): the tracker, the estimator, the drivers.
+  std::uint64_t measurements = 0;  ///< position measurements the source handed over since start
+  double tracker_latency_s = std::numeric_limits<double>::quiet_NaN();  ///< [s] age of the newest one on arrival
+  double estimator_age_s = 0.0;    ///< [s] age of the estimator's newest accepted measurement
+  double estimator_sigma_m = 0.0;  ///< [m] largest position 1-sigma of any axis
+  double estimator_nis = 0.0;      ///< normalised innovation squared of the last accepted measurement
+  bool estimator_starved = false;
+  bool estimator_diverged = false;
+  int driver_nodes = 0;            ///< driver nodes in node_temperature_c, in the link's node order
+  /// [degC] hottest output stage each node reported in its newest status frames; NaN: no reading
+  std::array<float, kMaxDriverNodes> node_temperature_c{};
 };
 
 /// Where telemetry goes. The loop calls record() once per cycle.

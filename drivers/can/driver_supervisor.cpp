@@ -123,6 +123,11 @@ void DriverSupervisor::on_status(const Decoded<Status>& d, std::int64_t rx_ns) {
   t.supply_v = d.message.supply_counts * kSupplyVoltsPerCount;
   t.error_flags = d.message.error_flags;
   t.received_ns = rx_ns;
+  // The node's figure for the live view: its hottest output stage.
+  float hottest = std::numeric_limits<float>::quiet_NaN();
+  for (const ChannelTelemetry& c : n.channels)
+    if (c.valid && (std::isnan(hottest) || c.temperature_c > hottest)) hottest = c.temperature_c;
+  report_.nodes[static_cast<std::size_t>(node_index(d.message.node_id))].temperature_c = hottest;
 }
 
 void DriverSupervisor::on_emcy(const Decoded<Emcy>& d) {

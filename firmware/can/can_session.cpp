@@ -17,6 +17,7 @@
 #include "firmware/rt/telemetry_logger.hpp"
 #include "firmware/run_summary.hpp"
 #include "firmware/service/service_notifier.hpp"
+#include "firmware/telemetry/telemetry_publisher.hpp"
 #include "firmware/wiring.hpp"
 
 #include <atomic>
@@ -32,21 +33,27 @@ namespace {
 
 std::atomic<bool> g_stop{false};  ///< set by SIGINT/SIGTERM (rt::StopSignals) or by the run's own end
 
-/// The logger thread's end of the telemetry ring: the exit summary and the CSV. On the board there is no
+/// The logger thread's end of the telemetry ring: the exit summary, the CSV and the live telemetry stream
+/// (docs/telemetry.md), which only this thread publishes. On the board there is no
 /// truth: the summary's error is against the estimate, and the log's truth columns are empty
 /// (rt::CsvRecordWriter; ema-bench-sim logs the truth of an emulated bench).
 class SummaryAndLogWriter final : public rt::RecordWriter<hal::TelemetryRecord> {
  public:
-  SummaryAndLogWriter(SummaryAccumulator& summary, CsvLog* log) : summary_(summary) {
+  SummaryAndLogWriter(SummaryAccumulator& summary, CsvLog* log, TelemetryPublisher* publisher,
+                      const rt::TelemetryRing& ring)
+      : summary_(summary), publisher_(publisher), ring_(ring) {
     if (log) csv_.emplace(*log);
   }
   void write(const hal::TelemetryRecord& r) override {
     summary_.add(r, r.y_m);
     if (csv_) csv_->write(r);
+    if (publisher_) publisher_->publish(r, ring_.dropped());
   }
 
  private:
   SummaryAccumulator& summary_;
+  TelemetryPublisher* publisher_;
+  const rt::TelemetryRing& ring_;
   std::optional<rt::CsvRecordWriter> csv_;
 };
 
@@ -113,6 +120,7 @@ class Session final : public rt::CycleTask {
   std::optional<SummaryAccumulator> summary_;
   std::unique_ptr<rt::TelemetryRing> ring_ = std::make_unique<rt::TelemetryRing>();
   rt::RingTelemetrySink<rt::kTelemetryRingCapacity> telemetry_{*ring_};
+  std::unique_ptr<TelemetryPublisher> publisher_;  ///< empty when [telemetry] enabled = false
   std::optional<SummaryAndLogWriter> writer_;
   std::optional<rt::TelemetryLogger<hal::TelemetryRecord, rt::kTelemetryRingCapacity>> logger_;
   std::optional<ControllerLoop> loop_;
@@ -145,7 +153,14 @@ Session::Session(const ControllerConfig& cfg, const CanRunOptions& options) : cf
   // Telemetry leaves the loop thread through a lock-free ring; the logger thread (SCHED_OTHER) feeds the
   // summary and the CSV. The loop never waits for it: a full ring drops the record and counts it.
   summary_.emplace(cfg.max_relative_speed_mps, !cfg.stability.stable);
-  writer_.emplace(*summary_, log_ ? &*log_ : nullptr);
+  if (cfg.telemetry.enabled) {
+    auto tr = TelemetryPublisher::create(cfg, [this]() -> std::optional<rt::TimingSnapshot> {
+      return runner_ ? std::optional<rt::TimingSnapshot>(rt::snapshot(runner_->stats())) : std::nullopt;
+    });
+    if (!tr.publisher) throw std::runtime_error(cfg.file + ": [telemetry] " + tr.error);
+    publisher_ = std::move(tr.publisher);
+  }
+  writer_.emplace(*summary_, log_ ? &*log_ : nullptr, publisher_.get(), *ring_);
   logger_.emplace(*ring_, *writer_);
   loop_.emplace(make_loop_config(cfg), LoopPorts{clock_, *position_, *joystick_, *bus_, *bus_, telemetry_, watchdog_},
                 *estimator_, *stack_, *shaper_);
@@ -212,6 +227,7 @@ int Session::finish() {
   print_link_summary(*bus_, final_report, *position_, runner_->stats(), epoch_ns_, epoch_realtime_ns_, evdev_,
                      logger_->written(), loop_->fault_flags(), loop_->state());
   std::printf("%s", rt::format_summary(final_timing, ring_->dropped()).c_str());
+  if (publisher_) std::printf("%s", publisher_->summary_line().c_str());
   if (options_.log_path) std::printf("log                     %s\n", options_.log_path->c_str());
   if (timing_) std::printf("timing log              %s\n", timing_->path().c_str());
   std::fflush(stdout);

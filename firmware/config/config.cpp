@@ -255,6 +255,7 @@ ControllerConfig load_config(const std::string& path, const ConfigOverrides& ove
   read_control_law(root.optional_table("control"), c);
   read_supervisor(root.optional_table("supervisor"), c);
   read_runtime(root.optional_table("runtime"), c);
+  read_telemetry(root.optional_table("telemetry"), c);
   read_can(root.optional_table("can"), c);
   if (c.hal == HalKind::kCan && !c.can.present)
     root.fail("can", "missing: hal.kind = \"can\" needs a [can] section");

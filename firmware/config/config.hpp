@@ -18,6 +18,7 @@
 #include "firmware/config/joystick_setup.hpp"
 #include "firmware/config/law_config.hpp"
 #include "firmware/config/runtime_config.hpp"
+#include "firmware/config/telemetry_config.hpp"
 #include "firmware/config/supervisor_config.hpp"
 #include <functional>
 #include <optional>
@@ -72,6 +73,7 @@ struct ControllerConfig {
   CanConfig can;          ///< [can]       (firmware/config/can_config.cpp)
   SupervisorConfig supervisor;  ///< [supervisor] (firmware/config/supervisor_config.cpp)
   RuntimeConfig runtime;        ///< [runtime]    (firmware/config/runtime_config.cpp)
+  TelemetryConfig telemetry;    ///< [telemetry]  (firmware/config/telemetry_config.cpp)
   JoystickSetup joystick;       ///< [joystick]   (firmware/config/joystick_setup.cpp)
   std::vector<SettingValue> values;  ///< every setting as read, given or defaulted, in reading order
 

@@ -206,6 +206,19 @@ inline constexpr Setting require_clock_sync{.table = "runtime", .key = "require_
             "unsynchronised"};
 }  // namespace runtime
 
+namespace telemetry {
+inline constexpr Setting enabled{.table = "telemetry", .key = "enabled", .kind = SettingKind::kBoolean,
+    .fallback = 1,
+    .help = "publish the live telemetry stream (docs/telemetry.md) on the CAN HAL and in a paced simulation (--realtime)"};
+inline constexpr Setting destination{.table = "telemetry", .key = "destination", .kind = SettingKind::kText,
+    .default_note = "\"127.0.0.1\"", .help = "IPv4 address the telemetry datagrams are sent to (ema-monitor's host)"};
+inline constexpr Setting port{.table = "telemetry", .key = "port", .kind = SettingKind::kInteger,
+    .range = Range::closed(1, 65535), .fallback = 47100, .help = "UDP port of the telemetry datagrams"};
+inline constexpr Setting rate_hz{.table = "telemetry", .key = "rate_hz", .kind = SettingKind::kNumber,
+    .unit = "Hz", .range = Range::closed(1.0, 1000.0), .range_note = "[1, min(1000, loop.rate_hz)]", .fallback = 100.0,
+    .help = "samples per second of the decimated stream; events are sent as they happen"};
+}  // namespace telemetry
+
 namespace can {
 inline constexpr Setting interface{.table = "can", .key = "interface", .kind = SettingKind::kText,
     .range_note = "1..15 characters", .help = "the SocketCAN interface (can0, vcan0)"};
@@ -360,6 +373,10 @@ inline constexpr const Setting* kBoardSettings[] = {
     &runtime::cpu,
     &runtime::hold_cpu_dma_latency,
     &runtime::require_clock_sync,
+    &telemetry::enabled,
+    &telemetry::destination,
+    &telemetry::port,
+    &telemetry::rate_hz,
     &can::interface,
     &can::fd,
     &can::bitrate_bps,
