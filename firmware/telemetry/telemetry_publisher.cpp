@@ -120,7 +120,7 @@ TelemetryPublisher::TelemetryPublisher(const ControllerConfig& cfg, std::unique_
     : cfg_(cfg), sender_(std::move(sender)), timing_(std::move(timing)), stream_(cfg, session) {}
 
 void TelemetryPublisher::publish(const hal::TelemetryRecord& r, std::uint64_t ring_dropped) {
-  if (stream_.sample_due(r.t_ns) && timing_ && r.t_ns - timing_read_ns_ >= kTimingReadNs) {
+  if (stream_.sample_due(r.t_ns) && timing_ && (!timing_cache_ || r.t_ns - timing_read_ns_ >= kTimingReadNs)) {
     timing_cache_ = timing_();
     timing_read_ns_ = r.t_ns;
   }

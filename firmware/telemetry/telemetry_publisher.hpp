@@ -101,7 +101,7 @@ class TelemetryPublisher {
   LoopTimingReader timing_;
   TelemetryStream stream_;
   std::optional<rt::TimingSnapshot> timing_cache_;
-  std::int64_t timing_read_ns_ = std::numeric_limits<std::int64_t>::min();
+  std::int64_t timing_read_ns_ = 0;  ///< [ns] loop time of timing_cache_
   PublisherCounters counters_;
 };
 
