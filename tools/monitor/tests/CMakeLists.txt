@@ -4,9 +4,12 @@ ema_add_gtest(tools_monitor_test SOURCES test_stream_tracker.cpp test_datagram_j
               ema_firmware_telemetry)
 
 # Malformed datagrams of every kind at the running monitor: counted by reason, never a crash.
-add_test(NAME monitor.malformed
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/malformed_test.py $<TARGET_FILE:ema-monitor>)
-set_tests_properties(monitor.malformed PROPERTIES TIMEOUT 60 LABELS monitor)
+# A page beyond loopback only with a token (monitor.access).
+foreach(case malformed access)
+  add_test(NAME monitor.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/malformed_test.py $<TARGET_FILE:ema-monitor> ${case})
+  set_tests_properties(monitor.${case} PROPERTIES TIMEOUT 60 LABELS monitor)
+endforeach()
 
 # The page in headless Chromium (python3-selenium, chromium-driver) against ema-controller --realtime:
 # about 20 s. The screenshot and the plot of the same run are left in artefacts/.
