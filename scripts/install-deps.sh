@@ -16,7 +16,13 @@ packages=(
   lintian dpkg-dev                               # the packages: lintian, dpkg-shlibdeps, dpkg-architecture
   libsystemd-dev                                 # sd_notify, the service manager's protocol
   systemd                                        # systemd-analyze: the units verified and scored
+  libcivetweb-dev                                # civetweb: ema-monitor's HTTP and WebSocket server
+  chromium chromium-driver python3-selenium      # the live view's test in a real headless browser
+  python3-pil                                    # its screenshot's plot areas checked for content
 )
+# npm fetches the page's plotting library at build time (tools/monitor/web/package-lock.json). Debian's
+# npm package, unless an npm is already on the PATH (a Node.js installed another way conflicts with it).
+command -v npm >/dev/null || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
