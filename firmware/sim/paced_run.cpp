@@ -75,10 +75,14 @@ rt::RunnerConfig runner_config(const Scenario& cfg) {
 
 }  // namespace
 
-PacedRunReport run_paced(const Scenario& cfg, CsvLog* log, const std::atomic<bool>& stop) {
+PacedRunReport run_paced(const Scenario& cfg, CsvLog* log, const std::atomic<bool>& stop,
+                         const SimCycleObserver& on_loop_cycle) {
   auto ring = std::make_unique<RowRing>();
   // The loop thread only pushes: a full ring drops the row and counts it, the loop never waits.
-  SimSession session(cfg, [r = ring.get()](const LogRow& row) { (void)r->try_push(row); });
+  SimSession session(cfg, [r = ring.get(), &on_loop_cycle](const LogRow& row) {
+    (void)r->try_push(row);
+    if (on_loop_cycle) on_loop_cycle(row);
+  });
   std::optional<rt::FixedRateRunner> runner;
   std::unique_ptr<TelemetryPublisher> publisher;
   if (cfg.telemetry.enabled) {

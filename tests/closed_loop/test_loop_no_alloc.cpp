@@ -3,6 +3,7 @@
 // every cycle's telemetry record, so the difference between two records is everything one cycle did;
 // Eigen's heap is forbidden from the second cycle on (EIGEN_RUNTIME_NO_MALLOC aborts on any use).
 #include "closed_loop/sim_fixture.hpp"
+#include "firmware/sim/paced_run.hpp"
 #include "tests/support/counting_new.hpp"
 
 #include <gtest/gtest.h>
@@ -53,6 +54,28 @@ TEST(LoopNoAlloc, TheInjectedFaultPathsAllocateNothing) {
   std::uint64_t cycles = 0;
   EXPECT_EQ(allocations_during_cycles(cfg, &cycles), 0);
   EXPECT_GT(cycles, 2000u);
+}
+
+TEST(LoopNoAlloc, APacedRunPublishingTelemetryAllocatesNothingOnTheLoopThread) {
+  // ema-controller --realtime: the fixed-rate runner, the session's step and the hand-over to the logger
+  // thread, which writes the CSV and publishes the telemetry stream (those allocate on their own thread).
+  firmware::Scenario cfg = shipped("feasible_eq29_2d.toml");
+  cfg.sim.duration_s = 0.5;
+  cfg.runtime.priority = 0;  // this test's thread stays at the default policy for the tests after it
+  cfg.runtime.lock_memory = false;
+  cfg.runtime.hold_cpu_dma_latency = false;
+  long worst = 0, last = -1;
+  std::uint64_t n = 0;
+  const std::atomic<bool> stop{false};
+  const firmware::PacedRunReport report = firmware::run_paced(cfg, nullptr, stop, [&](const firmware::LogRow&) {
+    const long now = thread_allocations();
+    if (last >= 0) worst = std::max(worst, now - last);
+    last = thread_allocations();
+    ++n;
+  });
+  EXPECT_EQ(worst, 0);
+  EXPECT_GT(n, 400u);  // 0.5 s at 1 kHz: 501 cycles
+  EXPECT_NE(report.telemetry.find("samples"), std::string::npos) << report.telemetry;
 }
 
 TEST(LoopNoAlloc, TheCounterSeesAnAllocationInACycle) {
