@@ -10,6 +10,7 @@ Checks, each printed as it is judged:
     thread's CSV writer);
   - the state and the fault the scenario injects (a driver emergency at FAULT_S) appear on the page, and
     no later than BOUND_S after the injection is due counted from the controller's start;
+  - pause freezes the plots while the samples still arrive, and resume brings them up to date;
   - a second run of the controller (a restart) is picked up by the open page on its own, which says so;
   - the screenshot (OUT_DIR/live-view.png) has non-blank plot areas.
 Writes OUT_DIR/live-view.png, OUT_DIR/live-view-run.png (plot_run.py of the same run) and the logs.
@@ -88,6 +89,7 @@ def main():
         ctl = subprocess.Popen([controller, "--scenario", scenario, "--realtime", "--quiet", "--log", csv_path],
                                stdout=ctl_log, stderr=subprocess.STDOUT)
         snapshot = first = second = None
+        pause = {}  # the pause button's check: pressed at 6 s, released a second later
         fault_seen_at = fault_page = None
         shot_taken = False
         while ctl.poll() is None:
@@ -100,6 +102,15 @@ def main():
                 second = s
             if snapshot is None and s["shown"]["v-state"] == "tracking" and t_page > 5.0:
                 snapshot = s
+            if "pressed" not in pause and t_page > 6.0:
+                driver.find_element("id", "pause").click()
+                pause["pressed"] = (wall, page())
+            elif "pressed" in pause and "released" not in pause and wall > pause["pressed"][0] + 1.0:
+                pause["held"] = page()
+                driver.find_element("id", "pause").click()
+                pause["released"] = wall
+            elif "released" in pause and "after" not in pause and wall > pause["released"] + 0.6:
+                pause["after"] = page()
             if fault_seen_at is None and s["shown"]["v-state"] == "fault" and "driver-emergency" in s["shown"]["v-latched"]:
                 fault_seen_at, fault_page = wall, s
             if not shot_taken and t_page > FAULT_S + 1.5:
@@ -115,6 +126,16 @@ def main():
               "the plotted points advance: error plot "
               + (f"{first['errPoints']} points to t = {first['errLastT']:.2f} s, then {second['errPoints']} to "
                  f"{second['errLastT']:.2f} s" if first and second else "never drew two snapshots"))
+
+        if "after" in pause:
+            p0, held, after = pause["pressed"][1], pause["held"], pause["after"]
+            check(held["samples"] > p0["samples"] and held["errLastT"] == p0["errLastT"]
+                  and after["errLastT"] > held["errLastT"],
+                  f"pause freezes the plots while samples still arrive (last plotted t {p0['errLastT']:.2f} s, "
+                  f"still {held['errLastT']:.2f} s a second later with {held['samples'] - p0['samples']} more "
+                  f"samples), and resume brings them up to {after['errLastT']:.2f} s")
+        else:
+            check(False, "the pause button was pressed and released during the run")
 
         rows = read_csv(csv_path)
         if snapshot is None:

@@ -260,8 +260,9 @@ function render() {
   S.dirty = false;
   showValues();
   if (S.paused) return;
-  if (plots.err) plots.err.setData([S.t, ...S.e.slice(0, S.axes)]);
-  if (plots.grad) plots.grad.setData([S.t, S.unorm, S.cap, S.margin]);
+  // Copies: uPlot keeps the arrays it is given, and ours keep growing while a paused plot must not.
+  if (plots.err) plots.err.setData([S.t.slice(), ...S.e.slice(0, S.axes).map((a) => a.slice())]);
+  if (plots.grad) plots.grad.setData([S.t.slice(), S.unorm.slice(), S.cap.slice(), S.margin.slice()]);
   drawXY();
 }
 setInterval(render, 100);
