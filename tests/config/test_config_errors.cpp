@@ -176,6 +176,24 @@ TEST_F(ConfigErrors, CapAboveTheHardLimitIsRefusedWithItsRange) {
   EXPECT_FALSE(o.log_written);
 }
 
+TEST_F(ConfigErrors, TelemetryDestinationThatIsNotAnAddressIsNamed) {
+  const std::string path = write([](toml::table& t) {
+    t.insert_or_assign("telemetry", toml::table{{"destination", "monitor.local"}});
+  });
+  const std::string e = config_error(path);
+  EXPECT_NE(e.find("telemetry.destination = \"monitor.local\": not an IPv4 address"), std::string::npos) << e;
+  EXPECT_EQ(run_exe(path).exit_code, 3);
+}
+
+TEST_F(ConfigErrors, TelemetryFasterThanTheLoopIsRefused) {
+  // A sample is one cycle: the 1 kHz loop of the scenario gives at most 1000 samples per second.
+  const std::string path = write([](toml::table& t) {
+    t.insert_or_assign("telemetry", toml::table{{"rate_hz", 1500.0}});
+  });
+  const std::string e = config_error(path);
+  EXPECT_NE(e.find("telemetry.rate_hz = 1500: out of range, allowed [1, 1000]"), std::string::npos) << e;
+}
+
 TEST_F(ConfigErrors, ReferenceSpeedBeyondTheAuthorityIsRefused) {
   // At the cap the robot cannot move faster than about 1.0 cm/s relative to the blood (docs/physics.md sec. 4).
   const std::string path = write([](toml::table& t) { t["limits"].as_table()->insert_or_assign("max_speed_mps", 0.05); });
