@@ -3,6 +3,16 @@
 # build time and is installed with the page, which loads nothing from anywhere else.
 # Debian's civetweb CMake package also imports the civetweb server program, which libcivetweb-dev does not
 # ship (find_package fails on it): take the library and its header directly.
+# A cross build makes the monitor only where the target's civetweb is installed (scripts/install-cross-deps.sh
+# does not install it): the board's controller does not need it, and the host build always has it.
+if(CMAKE_CROSSCOMPILING)
+  find_library(EMA_CIVETWEB_LIBRARY civetweb)
+  find_path(EMA_CIVETWEB_INCLUDE civetweb.h)
+  if(NOT EMA_CIVETWEB_LIBRARY OR NOT EMA_CIVETWEB_INCLUDE)
+    message(STATUS "ema-monitor: no civetweb for ${CMAKE_LIBRARY_ARCHITECTURE}: not built in this cross build")
+    return()
+  endif()
+endif()
 find_library(EMA_CIVETWEB_LIBRARY civetweb REQUIRED)
 find_path(EMA_CIVETWEB_INCLUDE civetweb.h REQUIRED)
 find_program(EMA_NPM npm REQUIRED)
@@ -53,6 +63,7 @@ install(DIRECTORY ${www_dir}/ DESTINATION share/ema-monitor/www COMPONENT monito
 install(FILES ${npm_dir}/node_modules/uplot/LICENSE DESTINATION share/ema-monitor/www/vendor RENAME uPlot.LICENSE
         COMPONENT monitor OPTIONAL)
 
-if(EMA_BUILD_TESTS)
+# The tests start the programs and a browser on this machine: host builds only.
+if(EMA_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(tests)
 endif()
