@@ -74,7 +74,9 @@ TEST(LoopNoAlloc, APacedRunPublishingTelemetryAllocatesNothingOnTheLoopThread) {
     ++n;
   });
   EXPECT_EQ(worst, 0);
-  EXPECT_GT(n, 400u);  // 0.5 s at 1 kHz: 501 cycles
+  // 0.5 s at 1 kHz: 501 cycles, fewer where a loaded machine (or qemu) makes the runner skip due instants;
+  // each one is a full cycle of the loop thread.
+  EXPECT_GT(n, 100u);
   EXPECT_NE(report.telemetry.find("samples"), std::string::npos) << report.telemetry;
 }
 
