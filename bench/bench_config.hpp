@@ -2,6 +2,7 @@
 // with the scenario it emulates ([sim], [coils], [can]) from the one file the controller also runs.
 #pragma once
 
+#include "bench/truth.hpp"
 #include "firmware/sim/scenario.hpp"
 
 #include <string>
@@ -20,6 +21,7 @@ struct BenchCoilConfig {
 /// A scenario with the bench's hardware.
 struct BenchScenario : firmware::Scenario {
   BenchCoilConfig bench;
+  BenchTruth truth;  ///< how the bench differs from the configuration (--bench-truth FILE)
 };
 
 /// Reads path as ema-bench-sim needs it: the scenario, [bench], and a [can] and a [sim] section.

@@ -10,6 +10,7 @@ using namespace drivers::can;
 DriverNode::DriverNode(const NodeConfig& config, const NodeFaults& faults) : c_(config), faults_(faults) {
   target_a_.assign(c_.channels.size(), 0.0);
   current_a_.assign(c_.channels.size(), 0.0);
+  temperature_rise_c_.assign(c_.channels.size(), 0.0);
   next_status_ns_.assign(c_.channels.size(), 0);
   for (const NodeChannel& ch : c_.channels) groups_[static_cast<std::size_t>(group_of(ch.coil_index))].needed = true;
 }
@@ -182,7 +183,7 @@ void DriverNode::on_sync(std::uint8_t counter, std::int64_t t_ns) {
                                             c_.current_scale_a_per_count);
       const double limited = std::clamp(want, -ch.current_limit_a, ch.current_limit_a);
       if (limited != want) ++n_.currents_limited;
-      target_a_[k] = limited;
+      target_a_[k] = ch.dead ? 0.0 : ch.polarity * limited;
     }
     ++n_.syncs_applied;
     last_applied_ns_ = t_ns;
@@ -221,6 +222,10 @@ void DriverNode::tick(std::int64_t t_ns) {
       const NodeChannel& ch = c_.channels[k];
       const double a = std::exp(-dt_s * ch.resistance_ohm / ch.inductance_h);
       current_a_[k] = target_a_[k] + (current_a_[k] - target_a_[k]) * a;
+      // Output-stage heating, first order towards k i^2.
+      const double rise_c = ch.temperature_rise_c_per_a2 * current_a_[k] * current_a_[k];
+      const double b = std::exp(-dt_s / ch.thermal_time_constant_s);
+      temperature_rise_c_[k] = rise_c + (temperature_rise_c_[k] - rise_c) * b;
     }
     t_ns_ = t_ns;
   }
@@ -274,7 +279,9 @@ void DriverNode::send_status(std::size_t k) {
   // Status counts are int16 (not the setpoints' 12 bits), so an over-current stays visible.
   const double counts = std::round(current_a_[k] / c_.current_scale_a_per_count);
   s.current_counts = static_cast<std::int16_t>(std::clamp(counts, -32767.0, 32767.0));
-  s.temperature_c = static_cast<std::int8_t>(over_temperature_ ? kOverTemperatureC : c_.temperature_c);
+  const double temperature_c = c_.temperature_c + temperature_rise_c_[k];
+  s.temperature_c = static_cast<std::int8_t>(
+      over_temperature_ ? kOverTemperatureC : std::clamp(std::round(temperature_c), -128.0, 127.0));
   s.error_flags = flags_;
   s.supply_counts = static_cast<std::uint8_t>(std::clamp(c_.supply_v / kSupplyVoltsPerCount, 0.0, 255.0));
   s.counter = status_counter_;

@@ -23,6 +23,12 @@ struct NodeChannel {
   double inductance_h = 1e-3;   ///< [H]
   double resistance_ohm = 1.0;  ///< [ohm]
   double current_limit_a = 5.0; ///< [A] the amplifier never drives more than this
+  // A bench that differs from its configuration (bench/bench_truth.hpp):
+  int physical_coil = -1;       ///< coil of the field stage this channel is cabled to; -1: coil_index
+  double polarity = 1.0;        ///< -1: drives (and measures) the opposite of its setpoint
+  bool dead = false;            ///< output stays at 0 A
+  double temperature_rise_c_per_a2 = 0.0;  ///< [degC/A^2] steady heating of the output stage
+  double thermal_time_constant_s = 2.0;    ///< [s]
 };
 
 struct NodeConfig {
@@ -135,6 +141,7 @@ class DriverNode {
   std::array<GroupRx, drivers::can::kSetpointGroups + 1> groups_{};  // index 0: the FD frame
   std::vector<double> target_a_;
   std::vector<double> current_a_;
+  std::vector<double> temperature_rise_c_;  ///< [degC] above NodeConfig::temperature_c, per channel
   std::int64_t t_ns_ = 0;
   std::int64_t last_applied_ns_ = 0;
   bool watchdog_armed_ = false;  ///< a setpoint was applied since NMT start

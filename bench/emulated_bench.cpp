@@ -1,5 +1,7 @@
 #include "bench/emulated_bench.hpp"
 
+#include "bench/bench_truth.hpp"
+
 #include "firmware/rt/monotonic_clock.hpp"
 #include "firmware/sim/sim_session.hpp"
 
@@ -18,6 +20,7 @@ std::vector<DriverNode> make_nodes(const BenchScenario& cfg, const Options& o) {
   const drivers::can::CanLinkConfig& l = cfg.can.link;
   std::vector<DriverNode> nodes;
   for (const std::uint8_t id : l.node_ids) {
+    if (absent(cfg.truth, id)) continue;
     NodeConfig nc;
     nc.node_id = id;
     nc.fd = l.fd;
@@ -35,11 +38,13 @@ std::vector<DriverNode> make_nodes(const BenchScenario& cfg, const Options& o) {
       nc.channels.push_back({l.coils[i].channel, static_cast<int>(i), cfg.bench.inductance_h[i],
                              cfg.bench.resistance_ohm[i], cfg.current_limit_a[static_cast<int>(i)]});
     }
+    apply_truth(cfg.truth, nc);
     NodeFaults nf;
     if (o.hb_stop_node == id) nf.heartbeat_stop_at_s = o.hb_stop_at_s;
     if (o.overtemp_node == id) nf.over_temperature_at_s = o.overtemp_at_s;
     if (o.preop_node == id) nf.pre_operational_at_s = o.preop_at_s;
     nodes.emplace_back(nc, nf);
+    if (duplicated(cfg.truth, id)) nodes.emplace_back(nc, nf);  // a second node set to the same ID
   }
   return nodes;
 }
@@ -82,10 +87,22 @@ void print_counters(const std::vector<DriverNode>& nodes, const FrameFaultInject
   std::printf("bench e2e_rejected %llu\n", static_cast<unsigned long long>(rejected));
 }
 
+/// The true matrix of a bench truth, one line, so that a test can compare an identification with it.
+void print_true_actuation(const control::ActuationMatrix& a) {
+  std::printf("ema-bench-sim: true actuation [T/m/A] rows");
+  for (int r = 0; r < a.rows(); ++r) {
+    std::printf(r ? " ;" : "");
+    for (int c = 0; c < a.cols(); ++c) std::printf(" %.9g", a(r, c));
+  }
+  std::printf("\n");
+}
+
 sim::SimPlantConfig bench_plant(const BenchScenario& cfg) {
   // The currents come from the nodes' own L/R dynamics, so the plant's coil model is ideal.
   sim::SimPlantConfig pc = firmware::plant_config(cfg);
   pc.coil_time_constant_s = 0.0;
+  pc.actuation = true_actuation(cfg);
+  if (cfg.truth.still_phantom) pc.flow = control::FlowProfile{.kind = control::FlowKind::kConstant, .mean_mps = 0.0};
   return pc;
 }
 
@@ -171,6 +188,7 @@ void EmulatedBench::run(const std::atomic<bool>& stop) {
                 o_.udp_port > 0 ? o_.udp_port : cfg_.can.position_port, static_cast<long long>(epoch_ns_),
                 static_cast<long long>(firmware::rt::realtime_at_ns(epoch_ns_)));
   }
+  if (!o_.quiet && cfg_.truth.actuation_tpm_per_a) print_true_actuation(*cfg_.truth.actuation_tpm_per_a);
   std::fflush(stdout);
   for (auto& n : nodes_) n.power_on(0);
   send_all(0);
@@ -257,8 +275,10 @@ void EmulatedBench::advance_physics(std::int64_t t) {
   plant_.advance_to(t);
   for (auto& n : nodes_) {
     n.tick(t);
-    for (std::size_t k = 0; k < n.config().channels.size(); ++k)
-      currents_[n.config().channels[k].coil_index] = n.current_a(k);
+    for (std::size_t k = 0; k < n.config().channels.size(); ++k) {
+      const NodeChannel& ch = n.config().channels[k];
+      currents_[ch.physical_coil >= 0 ? ch.physical_coil : ch.coil_index] = n.current_a(k);
+    }
   }
   plant_.set_current_setpoints(currents_);
   tracker_.set_now(t);

@@ -4,6 +4,7 @@
 // Exit status: 0 after a normal end, 1 when the interface, the UDP socket or the truth log cannot be
 // used, 2 usage error, 3 configuration refused.
 #include "bench/bench_config.hpp"
+#include "bench/bench_truth.hpp"
 #include "bench/emulated_bench.hpp"
 #include "bench/options.hpp"
 
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   bench::BenchScenario cfg;
   try {
     cfg = bench::load_bench_scenario(o.scenario);
+    if (o.bench_truth) cfg.truth = bench::load_bench_truth(*o.bench_truth, cfg);
   } catch (const firmware::ConfigError& e) {
     std::fprintf(stderr, "ema-bench-sim: configuration refused: %s\n", e.what());
     return 3;

@@ -17,6 +17,8 @@ void print_usage(std::FILE* out) {
       "  --udp HOST:PORT        where position datagrams go (default 127.0.0.1:[can] position_port)\n"
       "  --duration S           run time; 0 = until SIGINT/SIGTERM (default [sim] duration_s)\n"
       "  --truth FILE.csv       log the truth every tick: t_mono_ns, t_s, y, v, flow per axis, coil currents\n"
+      "  --bench-truth FILE     the bench as it really is: crossed, inverted or dead channels, missing or\n"
+      "                         duplicated nodes, true actuation matrix, bandwidths, heating, still phantom\n"
       "  --seed N               seed of the frame faults (the sensor noise uses [sim.sensor] seed)\n"
       "  --quiet                print only the counters at exit\n"
       "  --settings-table       print the [bench] settings table as Markdown and exit\n"
@@ -122,6 +124,7 @@ Options parse_options(int argc, char** argv) {
       o.udp_port = static_cast<int>(parse_number(a, v.substr(colon + 1), 1, 65535));
     } else if (a == "--duration") o.duration_s = parse_number(a, value(), 0, 1e6);
     else if (a == "--truth") o.truth = value();
+    else if (a == "--bench-truth") o.bench_truth = value();
     else if (a == "--seed") o.seed = static_cast<std::uint64_t>(parse_number(a, value(), 0, 1e15));
     else if (a == "--quiet") o.quiet = true;
     else if (a == "--rx-drop") o.rx.drop_share = share();

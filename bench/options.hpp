@@ -17,6 +17,7 @@ constexpr double kNever = std::numeric_limits<double>::infinity();  ///< [s] a f
 struct Options {
   std::string scenario;
   std::optional<std::string> interface_name, truth;
+  std::optional<std::string> bench_truth;  ///< --bench-truth FILE: how the bench differs (bench/bench_truth.hpp)
   std::string udp_host = "127.0.0.1";
   int udp_port = -1;
   std::optional<double> duration_s;

@@ -8,6 +8,7 @@ add_library(ema_can_protocol STATIC
   can/can_link_config.cpp
   can/driver_supervisor.cpp
   can/e2e.cpp
+  can/frame_signals.cpp
   can/protocol.cpp
   can/setpoint_packer.cpp
 )

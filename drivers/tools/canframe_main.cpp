@@ -4,9 +4,12 @@
 //   ema-canframe encode FRAMES.log EXPECT.txt  encodes a fixed set of messages; writes the frames as a
 //                                              candump log and, per frame, the signal values it meant
 //   ema-canframe decode FRAMES.log             decodes every frame of a candump log and prints its
-//                                              signals (or the decode error)
+//                                              signals (or the decode error): the text form of
+//                                              emactl decode (drivers/can/frame_signals.hpp), which
+//                                              bench engineers use for CSV
 // Signal lines read "MESSAGE_NAME Signal=value ..." with DBC names and physical values.
 #include "drivers/can/candump.hpp"
+#include "drivers/can/frame_signals.hpp"
 #include "drivers/can/protocol.hpp"
 
 #include <cstdio>
@@ -19,15 +22,14 @@ namespace {
 
 using namespace ema::drivers::can;
 
-constexpr double kScale = kDefaultCurrentScaleAPerCount;  // the scale the committed DBC states
 constexpr std::uint8_t kControllerId = 0x7F;
 
 class Line {
  public:
   explicit Line(const std::string& name) : text_(name) {}
-  Line& add(const char* signal, double value) {
+  Line& add(const std::string& signal, double value) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, " %s=%.10g", signal, value);
+    std::snprintf(buf, sizeof buf, " %s=%.10g", signal.c_str(), value);
     text_ += buf;
     return *this;
   }
@@ -37,87 +39,28 @@ class Line {
   std::string text_;
 };
 
-std::string describe(const SetpointGroup& m) {
-  Line l("SETPOINT_G" + std::to_string(m.group));
-  for (int j = 0; j < kCoilsPerGroup; ++j) {
-    const std::string sig = "Coil" + std::to_string(4 * (m.group - 1) + j + 1) + "_Current";
-    l.add(sig.c_str(), counts_to_current(m.current_counts[static_cast<std::size_t>(j)], kScale));
-  }
-  return l.add("E2E_Counter", m.counter).add("Reserved", 0).str();
-}
-
-std::string describe(const SetpointFd& m) {
-  Line l("SETPOINT_FD");
-  for (int k = 0; k < kMaxCoils; ++k) {
-    const std::string sig = "Coil" + std::to_string(k + 1) + "_Current";
-    l.add(sig.c_str(), counts_to_current(m.current_counts[static_cast<std::size_t>(k)], kScale));
-  }
-  return l.add("E2E_Counter", m.counter).str();
-}
-
-std::string describe(const Sync& m) { return Line("SYNC").add("SYNC_Counter", m.counter).str(); }
-
-std::string describe(const Nmt& m) {
-  return Line("NMT").add("NMT_Command", static_cast<int>(m.command)).add("NMT_NodeId", m.node_id).str();
-}
-
-std::string describe(const Heartbeat& m) {
-  const std::string name = m.node_id == kControllerId ? "HEARTBEAT_CONTROLLER" : "HEARTBEAT_N" + std::to_string(m.node_id);
-  return Line(name)
-      .add("HB_State", static_cast<int>(m.state))
-      .add("HB_ErrorFlags", m.error_flags)
-      .add("E2E_Counter", m.counter)
-      .str();
-}
-
-std::string describe(const Status& m) {
-  return Line("STATUS_N" + std::to_string(m.node_id))
-      .add("Status_Current", counts_to_current(m.current_counts, kScale))
-      .add("Status_Temperature", m.temperature_c)
-      .add("Status_ErrorFlags", m.error_flags)
-      .add("Status_Supply", m.supply_counts * kSupplyVoltsPerCount)
-      .add("Status_Channel", m.channel)
-      .add("E2E_Counter", m.counter)
-      .str();
-}
-
-std::string describe(const Emcy& m) {
-  return Line("EMCY_N" + std::to_string(m.node_id))
-      .add("EMCY_ErrorCode", m.error_code)
-      .add("EMCY_ErrorRegister", m.error_register)
-      .add("EMCY_Channel", m.channel)
-      .add("EMCY_Detail", m.detail)
-      .add("E2E_Counter", m.counter)
-      .str();
-}
-
 // Error texts with '_' for ' ', so that every field stays one whitespace-separated token.
 std::string token(std::string text) {
   for (char& c : text) c = c == ' ' ? '_' : c;
   return text;
 }
 
-template <class D>
-std::string describe_decoded(const D& d, const std::string& name) {
-  if (!d.ok()) return name + " error=" + token(to_string(d.error));
-  return describe(d.message);
+std::string line_of(const FrameSignals& s) {
+  if (!s.error.empty()) return s.message + " error=" + token(s.error);
+  Line l(s.message);
+  for (const auto& [name, value] : s.signals) l.add(name, value);
+  return l.str();
 }
 
-std::string decode_line(const Frame& f) {
-  const Classified c = classify(f.id);
-  char id[16];
-  std::snprintf(id, sizeof id, "ID_%03X", static_cast<unsigned>(f.id));
-  switch (c.kind) {
-    case MessageKind::kNmt: return describe_decoded(decode_nmt(f), id);
-    case MessageKind::kSync: return describe_decoded(decode_sync(f), id);
-    case MessageKind::kSetpointFd: return describe_decoded(decode_setpoint_fd(f), id);
-    case MessageKind::kSetpointGroup: return describe_decoded(decode_setpoint_group(f), id);
-    case MessageKind::kStatus: return describe_decoded(decode_status(f), id);
-    case MessageKind::kHeartbeat: return describe_decoded(decode_heartbeat(f), id);
-    case MessageKind::kEmcy: return describe_decoded(decode_emcy(f), id);
-    case MessageKind::kUnknown: break;
-  }
-  return std::string(id) + " error=unknown_identifier";
+/// "MESSAGE Signal=value ..." or "ID_xxx error=..." from the shared DBC view (frame_signals.hpp).
+std::string decode_line(const Frame& f) { return line_of(frame_signals(f)); }
+
+/// The line of a message as meant, not as decoded back.
+template <class M>
+std::string describe(const M& m) {
+  FrameSignals s;
+  ema::drivers::can::describe(m, s);
+  return line_of(s);
 }
 
 int encode_set(const char* frames_path, const char* expect_path) {
