@@ -1,5 +1,6 @@
 #include "tools/emactl/calibrate.hpp"
 
+#include "control/plant.hpp"
 #include "drivers/udp/udp_position_source.hpp"
 #include "tools/emactl/bus_session.hpp"
 
@@ -31,25 +32,15 @@ Eigen::MatrixXd excitation_patterns(int coils) {
   return p;
 }
 
-namespace {
-
-double drag_speed(const control::PlantCoefficients& p, double s) {
-  // Magnitude of the drag deceleration at speed s (the plant's sign-consistent model).
-  return -s * (p.a1 + p.a2 * s + p.a3 * s / (1.0 + p.a4 * std::sqrt(s)));
-}
-
-}  // namespace
-
 Eigen::VectorXd gradient_for_velocity(const control::PlantCoefficients& p, const Eigen::VectorXd& v) {
-  const double s = v.norm();
-  if (s == 0.0) return Eigen::VectorXd::Zero(v.size());
-  return v * (drag_speed(p, s) / s / p.a5);
+  // The project's plant model (control/plant.hpp), axis by axis: at a steady velocity a5 u = -drag(v).
+  Eigen::VectorXd u(v.size());
+  for (Eigen::Index k = 0; k < v.size(); ++k) u[k] = -control::drag_accel(p, v[k]) / p.a5;
+  return u;
 }
 
-double gradient_per_velocity(const control::PlantCoefficients& p, double s) {
-  const double h = std::max(1e-7, 1e-3 * s);
-  const double lo = std::max(0.0, s - h);
-  return (drag_speed(p, s + h) - drag_speed(p, lo)) / (s + h - lo) / p.a5;
+double gradient_per_velocity(const control::PlantCoefficients& p, double v_mps) {
+  return -control::drag_accel_slope(p, v_mps) / p.a5;
 }
 
 namespace {
@@ -92,6 +83,8 @@ MotionFit fit_from_motion(const Context& ctx, const CalibrateOptions& o, std::st
     const double g = (cfg.actuation * patterns.row(k).transpose()).norm();
     if (g > 0) scale = std::min(scale, o.gradient_share * cfg.gradient_cap_tpm / g);
   }
+  // A whole number of setpoint counts, so that the currents the fit uses are those the drivers apply.
+  scale = std::floor(scale / cfg.can.link.current_scale_a_per_count) * cfg.can.link.current_scale_a_per_count;
   m.scale_a = scale;
   drivers::udp::UdpSourceOptions uo;
   uo.bind_address = cfg.can.position_bind;
@@ -143,7 +136,9 @@ MotionFit fit_from_motion(const Context& ctx, const CalibrateOptions& o, std::st
     slope(track, sigma_m, v, sigma_v);
     m.input.currents_a.row(k) = target.transpose();
     m.input.gradient_tpm.row(k) = gradient_for_velocity(cfg.plant, v).transpose();
-    m.input.sigma_tpm[k] = std::abs(gradient_per_velocity(cfg.plant, v.norm())) * sigma_v;
+    // The gradient figures' 1-sigma: the slope's, through the drag's slope at the fastest axis (the
+    // largest |du/dv|; drag_accel_slope grows in magnitude with the speed).
+    m.input.sigma_tpm[k] = std::abs(gradient_per_velocity(cfg.plant, v.cwiseAbs().maxCoeff())) * sigma_v;
     m.samples_min = std::min<int>(m.samples_min, static_cast<int>(track.t_s.size()));
   }
   e.stop();

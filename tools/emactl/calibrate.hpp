@@ -4,6 +4,7 @@
 // residual the noise explains.
 #pragma once
 
+#include "control/plant.hpp"
 #include "tools/emactl/actuation_fit.hpp"
 #include "tools/emactl/context.hpp"
 #include "tools/emactl/energizer.hpp"
@@ -30,11 +31,11 @@ struct CalibrateOptions {
 /// each as +h and -h in turn (the robot returns towards its start): 2 x order rows of +-1.
 Eigen::MatrixXd excitation_patterns(int coils);
 
-/// [T/m] gradient that holds velocity v_mps steady against the drag of the plant model (still fluid):
-/// a5 u = -(a1 + a2 |v| + a3 |v| / (1 + a4 sqrt|v|)) v.
+/// [T/m] gradient that holds velocity v_mps steady against the drag of the plant model (still fluid),
+/// axis by axis as control/plant.hpp models it: a5 u_k = -(a1 + a2 |v_k| + a3 |v_k| / (1 + a4 sqrt|v_k|)) v_k.
 Eigen::VectorXd gradient_for_velocity(const control::PlantCoefficients& p, const Eigen::VectorXd& v_mps);
-/// [T/m per m/s] d|u| / d|v| of the same relation at speed s_mps.
-double gradient_per_velocity(const control::PlantCoefficients& p, double s_mps);
+/// [T/m per m/s] du/dv of the same relation at v_mps (positive: drag opposes motion).
+double gradient_per_velocity(const control::PlantCoefficients& p, double v_mps);
 
 int run_calibrate(const Context& ctx, const CalibrateOptions& o);
 

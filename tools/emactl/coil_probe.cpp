@@ -49,7 +49,10 @@ CoilProbeResult probe_coil(Energizer& e, BusSession& bus, const CanLinkConfig& l
       temp_before = ch->second.temperature_c;
 
   control::CoilVector target = control::CoilVector::Zero(static_cast<int>(link.coils.size()));
-  const double base_a = 0.8 * r.current_a;
+  // The reported step: as large as the energizer applies at once (step_a), at most half the current, so
+  // that the STATUS frames' current quantization (one count) is a small share of it.
+  const double step_a = std::copysign(std::min(e.limits().step_a, 0.5 * std::abs(r.current_a)), r.current_a);
+  const double base_a = r.current_a - step_a;
   target[coil] = base_a;
   HoldOutcome h = e.hold(target, timing.settle_s);
   // Checks while the step holds, from half the hold on (the current loop has settled by then; a loop

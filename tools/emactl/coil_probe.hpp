@@ -1,5 +1,6 @@
-// One coil energized alone, as emactl coil-test and wiring-check do it: ramp to 80 % of the test
-// current, settle, step to the test current (the step whose response is reported), hold, zero. Every
+// One coil energized alone, as emactl coil-test and wiring-check do it: ramp to the test current less
+// one step (the energizer's step_a, at most half the current), settle, step to the test current (the
+// step whose response is reported), hold, zero. Every
 // channel's STATUS frames are sampled; while the step holds, another channel above the noise threshold,
 // the configured channel at the wrong sign, or any channel beyond its limit fails at once (zero current
 // from the next cycle).
@@ -29,7 +30,7 @@ struct CoilProbeResult {
 };
 
 struct CoilProbeTiming {
-  double settle_s = 0.3;   ///< [s] at 80 % before the step
+  double settle_s = 0.3;   ///< [s] one step below the test current, before the step
   double hold_s = 1.0;     ///< [s] at the test current
   double rest_s = 0.3;     ///< [s] at zero after the coil
 };

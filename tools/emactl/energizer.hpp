@@ -66,6 +66,7 @@ class Energizer {
   void set_frame_hook(std::function<void(const drivers::can::Frame&, double)> hook) { hook_ = std::move(hook); }
 
   double period_s() const { return period_s_; }
+  const EnergizeLimits& limits() const { return limits_; }
   double energized_s() const { return energized_s_; }
   /// [A] largest |setpoint| ever commanded, per coil.
   const control::CoilVector& max_commanded_a() const { return max_commanded_a_; }

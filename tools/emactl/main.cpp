@@ -76,8 +76,10 @@ int main(int argc, char** argv) {
   ct_cmd->add_option("--current", ct.current_a, "test current [A] (signed)")->required();
   ct_cmd->add_option("--duration", ct.duration_s, "hold at the test current [s]")->check(CLI::Range(0.05, 60.0))->capture_default_str();
   add_limits(ct_cmd, ct.limits, arm);
-  ct_cmd->footer("Ramps to 80 % of --current, settles 0.3 s, steps to --current (the step whose response is\n"
-                 "reported: rise time 10-90 % from the STATUS frames, overshoot, steady error), holds, zeroes.\n"
+  ct_cmd->footer("Ramps to --current less one --step (at most half of it), settles 0.3 s, steps to --current\n"
+                 "(the step whose response is reported: rise time 10-90 % from the STATUS frames, overshoot,\n"
+                 "steady error; one count of the status current, 0.01 A by default, limits their resolution),\n"
+                 "holds, zeroes.\n"
                  "From half the hold on, another channel above 10 % of the setpoint, the configured channel\n"
                  "below 50 % or at the wrong sign, or any channel beyond 1.2 x the limit fails at once.\n\n" + std::string(kSafety));
 
@@ -105,7 +107,7 @@ int main(int argc, char** argv) {
   cal_cmd->footer("Still phantom: Hadamard patterns of +-c on every coil (each followed by its opposite), c inside\n"
                   "every coil's limit and the configured matrix's gradient inside --gradient-share of the cap. Per\n"
                   "pattern the robot's steady velocity v is the least-squares slope of the tracked positions, and\n"
-                  "the gradient the drag model needs to hold it is a5 g = -(a1 + a2|v| + a3|v|/(1 + a4 sqrt|v|)) v.\n"
+                  "the gradient the plant model needs to hold it, axis by axis: a5 g = -(a1 + a2|v| + a3|v|/(1 + a4 sqrt|v|)) v.\n"
                   "Each axis row is a weighted least-squares fit, covariance (I^T W I)^-1. Refused (no snippet,\n"
                   "exit 1) when the rank is below the axes or chi2 exceeds its 99.9 % point.\n\n" + std::string(kSafety));
 

@@ -41,8 +41,11 @@ std::vector<ScanFinding> judge_scan(const BusView& view, const CanLinkConfig& li
   const double expected_hb = listen_s / link.heartbeat_period_s;
   for (const std::uint8_t id : link.node_ids)
     if (!view.nodes().count(id) || view.nodes().at(id).heartbeats == 0)
-      out.push_back({"missing", id, "node " + std::to_string(id) + ": configured, no heartbeat in " +
-                                        firmware::number_text(listen_s) + " s"});
+    {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "node %u: configured, no heartbeat in %.2f s", id, listen_s);
+      out.push_back({"missing", id, buf});
+    }
   for (const auto& [id, n] : view.nodes()) {
     if (!configured(link, id)) {
       out.push_back({"unexpected", id, "node " + std::to_string(id) + ": on the bus, not in [can] node_ids"});

@@ -103,9 +103,7 @@ TEST(EmactlFit, DragInversionHoldsTheVelocityOfThePlant) {
   Eigen::VectorXd v(3);
   v << 2e-3, -1e-3, 0.5e-3;
   const Eigen::VectorXd u = gradient_for_velocity(p, v);
-  const double s = v.norm();
-  const Eigen::VectorXd accel = p.a5 * u + (p.a1 + p.a2 * s + p.a3 * s / (1 + p.a4 * std::sqrt(s))) * v;
-  EXPECT_LT(accel.norm(), 1e-12);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(control::plant_accel(p, v[k], 0.0, u[k]), 0.0, 1e-12);
   // Small speeds: du/dv -> -a1 / a5 = 0.9366 T/m per m/s.
   EXPECT_NEAR(gradient_per_velocity(p, 1e-9), 153.6 / 164.0, 1e-3);
 }
