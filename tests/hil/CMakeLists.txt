@@ -45,3 +45,10 @@ set_tests_properties(hil.notify PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 R
 # (docs/can-protocol.md, NMT states), with no operator reset.
 add_test(NAME hil.restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.sh restart ${PROJECT_BINARY_DIR})
 set_tests_properties(hil.restart PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 RUN_SERIAL TRUE)
+
+# Bench commissioning (tests/hil/emactl_test.sh, judged by emactl_check.py): emactl scan, wiring-check,
+# coil-test and calibrate against ema-bench-sim emulating benches that differ from their configuration
+# (config/hil_commissioning_3d.toml, tests/hil/emactl/*.toml), and the safety rules (SIGINT, --arm,
+# another controller, the commissioning limit). One vcan-run for the nine cases, about 70 s.
+add_test(NAME hil.emactl COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/emactl_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(hil.emactl PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 RUN_SERIAL TRUE)

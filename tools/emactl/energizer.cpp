@@ -120,11 +120,16 @@ std::optional<std::string> Energizer::start() {
     if (it == bus_.view().nodes().end() || !it->second.state)
       return "node " + std::to_string(id) + " is configured but sent no heartbeat in " + std::to_string(listen_s) + " s";
     const NodeView& n = it->second;
-    const std::uint16_t lost = error_flag::kWatchdogExpired | error_flag::kControllerHeartbeatLost;
     const std::uint16_t own = error_flag::kOverCurrent | error_flag::kOverTemperature | error_flag::kSupplyUnderVoltage |
                               error_flag::kSupplyOverVoltage | error_flag::kInternal;
     if (n.error_flags & own) return "node " + std::to_string(id) + " reports a fault of its own: " + node_state_text(n);
-    // Latched by a controller that went away (an earlier command killed, the controller stopped): reset it.
+  }
+  // Nodes latched by a controller that went away (an earlier command killed, a controller stopped): reset.
+  // From here on nodes may change state: stop() must leave them de-energized and stopped.
+  sent_ = true;
+  for (const std::uint8_t id : bus_.link().node_ids) {
+    const NodeView& n = bus_.view().nodes().at(id);
+    const std::uint16_t lost = error_flag::kWatchdogExpired | error_flag::kControllerHeartbeatLost;
     if (*n.state == NodeState::kStopped && (n.error_flags & lost)) bus_.send(encode(Nmt{NmtCommand::kResetNode, id}));
   }
   controller_hb_seen_ = t.controller_heartbeats;
@@ -185,6 +190,7 @@ HoldOutcome Energizer::hold(const control::CoilVector& target_a, double duration
 void Energizer::stop() {
   if (stopped_) return;
   stopped_ = true;
+  if (!sent_) return;  // refused before anything was sent: the bus is as it was
   // Zero at once: the next frames carry 0 A (no ramp down: the drivers' current loops take it to zero).
   const control::CoilVector zero = control::CoilVector::Zero(command_a_.size());
   command_a_.setZero();

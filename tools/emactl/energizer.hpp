@@ -87,6 +87,7 @@ class Energizer {
   double next_cycle_s_ = 0.0, next_heartbeat_s_ = 0.0;
   std::uint8_t hb_counter_ = 0;
   bool started_ = false, stopped_ = false;
+  bool sent_ = false;  ///< a frame that may change a node's state was sent
   double energized_s_ = 0.0;
   std::uint64_t sync_seen_ = 0, controller_hb_seen_ = 0, emcy_seen_ = 0;
 };
