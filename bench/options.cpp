@@ -1,6 +1,7 @@
 #include "bench/options.hpp"
 
 #include "bench/bench_settings.hpp"
+#include "bench/truth_settings.hpp"
 #include "firmware/config/settings_text.hpp"
 
 #include <cmath>
@@ -22,6 +23,7 @@ void print_usage(std::FILE* out) {
       "  --seed N               seed of the frame faults (the sensor noise uses [sim.sensor] seed)\n"
       "  --quiet                print only the counters at exit\n"
       "  --settings-table       print the [bench] settings table as Markdown and exit\n"
+      "  --truth-settings-table print the bench truth file's [truth] settings table as Markdown and exit\n"
       "fault injection (shares are 0..1 of the end-to-end protected frames):\n"
       "  --rx-drop|--rx-repeat|--rx-corrupt|--rx-delay SHARE   setpoint frames as the nodes receive them\n"
       "  --tx-drop|--tx-repeat|--tx-corrupt|--tx-delay SHARE   heartbeat/status/EMCY frames the nodes send\n"
@@ -152,6 +154,9 @@ Options parse_options(int argc, char** argv) {
     else if (a == "--settings-table") {
       // The [bench] settings as Markdown (the README's key table).
       std::fputs(firmware::settings_markdown(settings::kBenchSettings).c_str(), stdout);
+      std::exit(0);
+    } else if (a == "--truth-settings-table") {
+      std::fputs(firmware::settings_markdown(settings::kTruthSettings).c_str(), stdout);
       std::exit(0);
     } else if (a == "--help" || a == "-h") {
       print_usage(stdout);

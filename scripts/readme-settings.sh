@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's key table, generated from the settings tables (firmware/config/settings.hpp,
-# firmware/sim/sim_settings.hpp, bench/bench_settings.hpp) by the executables themselves.
+# firmware/sim/sim_settings.hpp, bench/bench_settings.hpp, bench/truth_settings.hpp) by the executables themselves.
 #
 #   scripts/readme-settings.sh CONTROLLER BENCH_SIM [--write]
 #
@@ -26,6 +26,10 @@ trap 'rm -f "$generated" "$generated.readme"' EXIT
 	echo "The emulated bench, \`[bench]\` (\`bench/bench_settings.hpp\`; read by \`ema-bench-sim\`, left alone by the controller):"
 	echo
 	"$bench" --settings-table
+	echo
+	echo "A bench truth file, \`[truth]\` (\`bench/truth_settings.hpp\`; \`ema-bench-sim --bench-truth FILE\`: how the emulated bench differs from its configuration):"
+	echo
+	"$bench" --truth-settings-table
 	echo
 	echo "$end"
 } >"$generated"

@@ -15,7 +15,7 @@ endif()
 # The DBC file against the codec, read and written by python-can and canmatrix (Debian's python3).
 add_test(NAME drivers.dbc_crosscheck
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck.py $<TARGET_FILE:ema-canframe>
-          ${PROJECT_SOURCE_DIR}/drivers/can/ema_coils.dbc ${CMAKE_CURRENT_BINARY_DIR}/dbc_crosscheck)
+          ${PROJECT_SOURCE_DIR}/drivers/can/ema_coils.dbc ${CMAKE_CURRENT_BINARY_DIR}/dbc_crosscheck $<TARGET_FILE:emactl>)
 add_test(NAME drivers.dbc_up_to_date COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_dbc_current.sh)
 
 # The socket and CanCoilBus on a real vcan0, through scripts/vcan-run (native vcan or User-Mode Linux).

@@ -9,8 +9,11 @@ init 0xFF, xorout 0xFF, over data ID low byte, data ID high byte, payload withou
      project meant, and every E2E_CRC must equal the CRC computed here;
   2. every message of the DBC is encoded here with random signal values; ema-canframe must decode every
      signal to the same value, and must reject the corrupted and mis-sized variants.
-Usage: dbc_crosscheck.py EMA_CANFRAME DBC_FILE WORK_DIR
+  3. with EMACTL, the frames of 2 decoded by emactl decode as CSV (one row per frame, a column per DBC
+     signal name): every cell must equal the value encoded here, every rejection must be named.
+Usage: dbc_crosscheck.py EMA_CANFRAME DBC_FILE WORK_DIR [EMACTL]
 """
+import csv
 import os
 import random
 import subprocess
@@ -143,6 +146,7 @@ def python_to_project(tool, db, work):
                         timestamp=t, arbitration_id=can_id, is_extended_id=False, data=data[:-1] + b"\0\0"
                         if len(data) < 8 else data[:-1], is_fd=False))
                     expected.append((frame.name, None, "wrong length"))
+    python_to_emactl.log_and_expected = (frames_log, expected)
     out = subprocess.run([tool, "decode", frames_log], check=True, capture_output=True, text=True).stdout
     lines = [l for l in out.splitlines() if l.strip()]
     if len(lines) != len(expected):
@@ -166,12 +170,44 @@ def python_to_project(tool, db, work):
     print(f"python -> project: {len(expected)} frames, {compared} signals compared")
 
 
+def python_to_emactl(emactl, db):
+    """The frames python_to_project wrote, decoded by emactl decode to CSV."""
+    frames_log, expected = python_to_emactl.log_and_expected
+    out = subprocess.run([emactl, "decode", frames_log], check=True, capture_output=True, text=True).stdout
+    rows = list(csv.DictReader(out.splitlines()))
+    names = {s.name for f in db.frames for s in f.signals} - {CRC_SIGNAL}
+    header = set(rows[0].keys()) if rows else set()
+    if not names <= header:
+        fail(f"emactl decode: CSV lacks the DBC signals {sorted(names - header)}")
+    if len(rows) != len(expected):
+        fail(f"emactl decode: {len(rows)} rows for {len(expected)} frames")
+    compared = 0
+    for row, (name, values, error) in zip(rows, expected):
+        if error is not None:
+            if row["error"] != error:
+                fail(f"emactl decode {name}: expected rejection '{error}', row says '{row['error']}'")
+            continue
+        if row["message"] != name or row["error"]:
+            fail(f"emactl decode {name}: row {row['message']} error '{row['error']}'")
+            continue
+        for sig_name, want in values.items():
+            if row.get(sig_name, "") == "" or not close(row[sig_name], want):
+                fail(f"emactl decode {name}.{sig_name}: python encoded {want}, CSV has '{row.get(sig_name)}'")
+            compared += 1
+        stray = [k for k in names - set(values) if row.get(k)]
+        if stray:
+            fail(f"emactl decode {name}: cells of other messages' signals filled: {stray}")
+    print(f"python -> emactl decode: {len(rows)} rows, {compared} cells compared")
+
+
 def main():
     tool, dbc, work = sys.argv[1:4]
     os.makedirs(work, exist_ok=True)
     db = canmatrix.formats.loadp_flat(dbc)
     project_to_python(tool, db, work)
     python_to_project(tool, db, work)
+    if len(sys.argv) > 4:
+        python_to_emactl(sys.argv[4], db)
     if failures:
         print(f"{len(failures)} mismatches")
         return 1
