@@ -102,9 +102,12 @@ int report(const Context& ctx, const Run& run, bool wiring) {
       const auto& r = run.results[i];
       const auto& d = run.diagnosis[i];
       char buf[300];
+      // The step figures mean something only where one channel followed the setpoint for the whole hold.
+      const bool figures = !r.failed_check && (d.verdict == WiringVerdict::kOk || d.verdict == WiringVerdict::kInverted);
       std::snprintf(buf, sizeof buf, "%4d  %-10s  %-8s  %+5.2f   %-9s  %s; %+d degC\n", r.coil,
                     channel_text(d.configured).c_str(), channel_text(d.observed).c_str(), d.ratio,
-                    to_string(d.verdict), step_text(r.step).c_str(), static_cast<int>(r.temperature_rise_c));
+                    to_string(d.verdict), figures ? step_text(r.step).c_str() : "-",
+                    static_cast<int>(r.temperature_rise_c));
       s << buf;
     }
     for (std::size_t i = 0; i < run.results.size(); ++i) {

@@ -123,6 +123,11 @@ std::optional<std::string> Energizer::start() {
     const std::uint16_t own = error_flag::kOverCurrent | error_flag::kOverTemperature | error_flag::kSupplyUnderVoltage |
                               error_flag::kSupplyOverVoltage | error_flag::kInternal;
     if (n.error_flags & own) return "node " + std::to_string(id) + " reports a fault of its own: " + node_state_text(n);
+    // One producer never repeats a heartbeat counter: two nodes set to one ID would both follow its setpoints.
+    if (n.heartbeat_repeated > 0 || n.heartbeat_out_of_order > 0)
+      return "node " + std::to_string(id) + ": two nodes answer with this ID (heartbeat counter repeated " +
+             std::to_string(n.heartbeat_repeated) + " times, out of order " + std::to_string(n.heartbeat_out_of_order) +
+             " times); see emactl scan";
   }
   // Nodes latched by a controller that went away (an earlier command killed, a controller stopped): reset.
   // From here on nodes may change state: stop() must leave them de-energized and stopped.

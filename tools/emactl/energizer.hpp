@@ -46,7 +46,8 @@ class Energizer {
   /// [A] effective limit of coil j: min(limit_a, current_limit_a[j]).
   double coil_limit_a(int j) const;
 
-  /// Checks that no other controller is on the bus, resets nodes a lost controller left latched, starts
+  /// Checks that no other controller is on the bus and that every configured node answers, once (no two
+  /// nodes with one ID) and without a fault of its own; resets nodes a lost controller left latched, starts
   /// every configured node and cycles zero setpoints until each reports operational. The error names
   /// what was found (the other controller's frames, a missing node, a node's state and error flags).
   std::optional<std::string> start();
