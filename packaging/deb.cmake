@@ -85,7 +85,7 @@ foreach(pkg ema-controller ema-bench-sim)
   list(APPEND EMA_CHANGELOGS ${dir}/changelog.gz)
 endforeach()
 # The manual pages, compressed the same way.
-foreach(page ema-controller ema-can-link ema-bench-sim)
+foreach(page ema-controller ema-can-link emactl ema-bench-sim)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/man/${page}.1.gz)
   add_custom_command(OUTPUT ${out} COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/man
                      COMMAND gzip -9n -c ${CMAKE_CURRENT_SOURCE_DIR}/man/${page}.1 > ${out}
@@ -93,6 +93,7 @@ foreach(page ema-controller ema-can-link ema-bench-sim)
   list(APPEND EMA_CHANGELOGS ${out})
 endforeach()
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/man/ema-controller.1.gz ${CMAKE_CURRENT_BINARY_DIR}/man/ema-can-link.1.gz
+              ${CMAKE_CURRENT_BINARY_DIR}/man/emactl.1.gz
         DESTINATION share/man/man1 COMPONENT controller)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/man/ema-bench-sim.1.gz DESTINATION share/man/man1 COMPONENT bench)
 add_custom_target(ema_deb_changelogs ALL DEPENDS ${EMA_CHANGELOGS})

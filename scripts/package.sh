@@ -18,7 +18,7 @@ case $preset in aarch64 | armhf) bash scripts/install-cross-deps.sh "$preset" ;;
 cmake --preset "$preset" >/dev/null
 build=$(cmake --preset "$preset" -N 2>/dev/null | sed -n 's/^ *binaryDir *= *//p')
 [[ -n $build ]] || build=build/$preset
-cmake --build "$build" --target ema-controller ema-can-link ema-bench-sim ema_deb_changelogs -j"${JOBS:-2}"
+cmake --build "$build" --target ema-controller ema-can-link emactl ema-bench-sim ema_deb_changelogs -j"${JOBS:-2}"
 arch=$(sed -n 's/^EMA_DEB_ARCH:INTERNAL=//p' "$build/CMakeCache.txt")
 [[ -n $arch ]] || { echo "package.sh: $build: no Debian architecture (see the configure warning)" >&2; exit 1; }
 rm -rf "$build/packages"

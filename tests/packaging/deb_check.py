@@ -19,7 +19,8 @@ import tempfile
 
 MUST_HOLD = {
     "ema-controller": [
-        "./usr/bin/ema-controller", "./usr/bin/ema-can-link", "./usr/lib/ema-controller/ema-can-link-up",
+        "./usr/bin/ema-controller", "./usr/bin/ema-can-link", "./usr/bin/emactl",
+        "./usr/lib/ema-controller/ema-can-link-up",
         "./lib/systemd/system/ema-controller.service", "./lib/systemd/system/ema-can-link.service",
         "./usr/lib/sysusers.d/ema-controller.conf", "./lib/udev/rules.d/60-ema-controller.rules",
         "./etc/ema-controller/controller.toml", "./etc/ema-controller/hil_feasible_eq29_1d.toml",

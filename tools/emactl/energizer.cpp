@@ -71,14 +71,16 @@ std::optional<std::string> Energizer::builtin_checks() {
 }
 
 void Energizer::cycle(const control::CoilVector& target_a) {
-  const double max_change_a = std::max(limits_.step_a, limits_.ramp_a_per_s * period_s_);
+  const double ramp_step_a = limits_.ramp_a_per_s * period_s_;
   bool energized = false;
   for (int j = 0; j < command_a_.size(); ++j) {
     // Clamp first: the limit only ever reduces a request; a non-finite request is zero.
     const double lim = coil_limit_a(j);
     const double want = std::isfinite(target_a[j]) ? std::clamp(target_a[j], -lim, lim) : 0.0;
+    // A change up to step_a at once (the reported step); a larger one ramps at ramp_a_per_s.
     const double delta = want - command_a_[j];
-    command_a_[j] = std::abs(delta) <= max_change_a ? want : command_a_[j] + std::copysign(max_change_a, delta);
+    const bool at_once = std::abs(delta) <= std::max(limits_.step_a, ramp_step_a);
+    command_a_[j] = at_once ? want : command_a_[j] + std::copysign(ramp_step_a, delta);
     max_commanded_a_[j] = std::max(max_commanded_a_[j], std::abs(command_a_[j]));
     energized = energized || command_a_[j] != 0.0;
   }
