@@ -51,4 +51,5 @@ set_tests_properties(hil.restart PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 
 # (config/hil_commissioning_3d.toml, tests/hil/emactl/*.toml), and the safety rules (SIGINT, --arm,
 # another controller, the commissioning limit). One vcan-run for the nine cases, about 70 s.
 add_test(NAME hil.emactl COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/emactl_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(hil.emactl PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 RUN_SERIAL TRUE)
+# TIMEOUT: about 70 s alone; seen at 280 s on this 2-core host with load 10 from two other builds.
+set_tests_properties(hil.emactl PROPERTIES TIMEOUT 600 RESOURCE_LOCK ema_vcan0 RUN_SERIAL TRUE)

@@ -164,6 +164,20 @@ def judge_sigint(out):
     check(stops >= set(range(1, 9)), f"sigint: NMT stop to nodes 1..8 after the zero setpoints ({sorted(stops)})")
 
 
+def judge_monitor(out):
+    rc, j = result(out, "monitor")
+    check(rc == 0 and j is not None, f"monitor: exit status {rc}")
+    # Beside a coil-test of 8 coils: two classic setpoint frames per SYNC, and the coil-test's heartbeat.
+    check(j["sync_per_s"] > 0 and abs(j["setpoints_per_s"] - 2 * j["sync_per_s"]) <= 2 / j["window_s"] + 1e-9,
+          f"monitor: {j['setpoints_per_s']:.1f} setpoint frames/s for {j['sync_per_s']:.1f} SYNC/s (two per cycle)")
+    check(j["controller_heartbeats"] > 0, f"monitor: sees the controller heartbeat ({j['controller_heartbeats']})")
+    # Worst-case stuffed classic frames of 1..8 bytes take 65..135 bits (docs/can-protocol.md) at 1 Mbit/s.
+    f = j["frames_per_s"]
+    check(f * 65e-6 - 1e-9 <= j["bus_load"] <= f * 135e-6 + 1e-9,
+          f"monitor: bus load {j['bus_load']:.4f} within {f:.0f} frames/s x [65, 135] us")
+    check(j["error_frames"] == 0 and all(n["e2e_wrong_crc"] == 0 for n in j["nodes"]), "monitor: no error frame, no E2E failure")
+
+
 def judge_refusals(out):
     rc, j = result(out, "no_arm")
     check(rc == 2, f"no_arm: exit status {rc}, expected 2 (usage: --arm missing)")
@@ -252,7 +266,7 @@ def judge_calibrate(out, cfg):
 def main():
     out, cfg_path = sys.argv[1], sys.argv[2]
     cfg = load_config(cfg_path)
-    for judge in (judge_scan, lambda o: judge_wiring(o, cfg), judge_sigint, judge_refusals,
+    for judge in (judge_scan, lambda o: judge_wiring(o, cfg), judge_sigint, judge_monitor, judge_refusals,
                   lambda o: judge_calibrate(o, cfg)):
         try:
             judge(out)

@@ -10,7 +10,8 @@
 #   scan_ok         the bench as configured: scan passes
 #   wiring_faults   coils 0 and 1 swapped, 3 inverted, 5 dead: wiring-check names each
 #   wiring_ok       the bench as configured (5 Hz current loops, heating): wiring-check passes
-#   sigint          SIGINT in the middle of a coil-test: zero setpoints within 2 cycles, then NMT stop
+#   sigint          SIGINT in the middle of a coil-test: zero setpoints within 2 cycles, then NMT stop;
+#                   monitor --once beside it (monitor.json)
 #   no_arm          coil-test without --arm: refused (exit 2), no setpoint on the bus
 #   other_controller  a second controller's heartbeat on the bus: coil-test --arm refused (exit 5), no setpoint
 #   calibrate       still phantom, true matrix 10 % off the configured one: recovered within its noise
@@ -22,7 +23,7 @@ root=$(cd "$here/../.." && pwd -P)
 build=${1:?build dir}
 
 if [[ ${2:-} != --inside ]]; then
-	"$root/scripts/vcan-run" --interfaces vcan0 --timeout "${HIL_TIMEOUT:-280}" \
+	"$root/scripts/vcan-run" --interfaces vcan0 --timeout "${HIL_TIMEOUT:-500}" \
 		-- bash "$here/emactl_test.sh" "$build" --inside || exit $?
 	exec /usr/bin/python3 "$here/emactl_check.py" "$build/tests/hil/emactl" "$root/config/hil_commissioning_3d.toml"
 fi
@@ -61,6 +62,7 @@ finish() {
 	sleep 0.1
 	kill "$dump_pid"; wait "$dump_pid" 2>/dev/null
 	pids=()
+	cp -f "$work"/* "$out"/ 2>/dev/null  # case by case: a run cut short by the timeout keeps what it did
 }
 # run NAME ARGS...: emactl --config CFG --json ARGS, its stdout in NAME.json, stderr in NAME.err, status in NAME.rc.
 run() {
@@ -79,7 +81,11 @@ start wiring_ok correct; run wiring_ok wiring-check --arm --current 0.5 --step 0
 start sigint correct
 "$emactl" --config "$cfg" --json coil-test 2 --current 0.4 --duration 10 --arm > "$work/sigint.json" 2> "$work/sigint.err" &
 emactl_pid=$!
-sleep 2.5
+# monitor beside it: a decoded view of the bus emactl drives (it never sends itself).
+sleep 1.0
+"$emactl" --config "$cfg" --json monitor --once --refresh 0.5 > "$work/monitor.json" 2> "$work/monitor.err"
+echo $? > "$work/monitor.rc"
+sleep 1.0
 # The instant of the signal on CLOCK_REALTIME (candump's clock), without a fork between it and the kill.
 echo "$EPOCHREALTIME" > "$work/sigint.t"
 kill -INT "$emactl_pid"

@@ -6,6 +6,7 @@ add_library(ema_emactl STATIC
   bus_session.cpp
   bus_view.cpp
   calibrate.cpp
+  calibration_io.cpp
   coil_commands.cpp
   coil_probe.cpp
   context.cpp

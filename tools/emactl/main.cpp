@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   ScanOptions scan;
   auto* scan_cmd = app.add_subcommand("scan", "list the nodes on the bus and compare them with the configuration");
   scan_cmd->add_option("--periods", scan.periods, "heartbeat periods to listen for")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
-  scan_cmd->add_flag("--start", scan.start, "send NMT start to the configured nodes first (nothing is energized)");
+  scan_cmd->add_flag("--start", scan.start, "NMT start the configured nodes, listen with the controller heartbeat (no setpoint: nothing is energized), then NMT stop");
   scan_cmd->footer("Without --start no frame is sent. Fails on a missing, unexpected or duplicated node (two nodes\n"
                    "answering with one ID show as repeated heartbeat counters at twice the rate), a node in the\n"
                    "wrong state or with error flags, E2E failures, a configured channel without status.");
