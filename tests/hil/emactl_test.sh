@@ -68,7 +68,8 @@ finish() {
 run() {
 	local name=$1
 	shift
-	"$emactl" --config "$cfg" --json "$@" > "$work/$name.json" 2> "$work/$name.err"
+	# A command that hangs fails its own case (status 124) instead of the whole run's timeout.
+	timeout -s INT 150 "$emactl" --config "$cfg" --json "$@" > "$work/$name.json" 2> "$work/$name.err"
 	echo $? > "$work/$name.rc"
 }
 
