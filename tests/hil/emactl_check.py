@@ -145,13 +145,18 @@ def judge_wiring(out, cfg):
 def judge_sigint(out):
     rc, j = result(out, "sigint")
     check(rc == 8, f"sigint: exit status {rc}, expected 8 (interrupted)")
-    t_kill = float(read(out, "sigint", "t").strip())
+    # Counted from the instant kill() had returned (the signal pending); the shell's time before it only
+    # shows how long it was descheduled around the call.
+    t_before, t_kill = (float(x) for x in read(out, "sigint", "t").split())
+    print(f"      sigint: kill() took {1e3 * (t_kill - t_before):.2f} ms of the shell's time")
     fr = frames(out, "sigint")
     before = [f for f in fr if is_setpoint(f[1]) and f[0] < t_kill]
     flowing = any(abs(setpoint_currents(f[2])[2]) > 0.3 for f in before if f[1] == 0x201)
     check(flowing, "sigint: coil 2 was commanded its 0.4 A before the signal")
     after = [f for f in fr if f[0] >= t_kill]
-    first_zero = next((i for i, f in enumerate(after) if is_setpoint(f[1]) and not any(setpoint_currents(f[2]))), None)
+    # Coil 2 is slot 2 of group 1 (0x201); group 2 (0x202) carries zero throughout. A cycle is G1, G2,
+    # SYNC: the first zero cycle starts at the first all-zero 0x201 frame.
+    first_zero = next((i for i, f in enumerate(after) if f[1] == 0x201 and not any(setpoint_currents(f[2]))), None)
     check(first_zero is not None, "sigint: a zero setpoint follows the signal")
     if first_zero is None:
         return

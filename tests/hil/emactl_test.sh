@@ -87,9 +87,13 @@ sleep 1.0
 "$emactl" --config "$cfg" --json monitor --once --refresh 0.5 > "$work/monitor.json" 2> "$work/monitor.err"
 echo $? > "$work/monitor.rc"
 sleep 1.0
-# The instant of the signal on CLOCK_REALTIME (candump's clock), without a fork between it and the kill.
-echo "$EPOCHREALTIME" > "$work/sigint.t"
+# The instants before and after the kill on CLOCK_REALTIME (candump's clock), without a fork between
+# them and it. The judge counts from the second: the signal is pending by then (emactl may have run
+# between the two while this shell was descheduled, and then sent only what it sent before seeing it).
+t_before=$EPOCHREALTIME
 kill -INT "$emactl_pid"
+t_after=$EPOCHREALTIME
+echo "$t_before $t_after" > "$work/sigint.t"
 wait "$emactl_pid"; echo $? > "$work/sigint.rc"
 finish
 
