@@ -4,7 +4,7 @@
 add_library(ema_bench STATIC driver_node.cpp frame_faults.cpp tracker_faults.cpp)
 target_link_libraries(ema_bench PUBLIC ema_can_protocol ema_udp_datagram ema_sim_hal PRIVATE ema_warnings)
 
-add_library(ema_bench_sim STATIC bench_config.cpp emulated_bench.cpp options.cpp)
+add_library(ema_bench_sim STATIC bench_config.cpp bench_truth.cpp emulated_bench.cpp options.cpp)
 target_link_libraries(ema_bench_sim PUBLIC ema_bench ema_firmware_sim ema_can_socket ema_udp ema_rt
                       PRIVATE ema_warnings)
 
@@ -14,7 +14,7 @@ install(TARGETS ema-bench-sim RUNTIME DESTINATION bin COMPONENT bench)
 
 if(EMA_BUILD_TESTS)
   ema_add_gtest(bench_test SOURCES tests/test_driver_node.cpp tests/test_frame_faults.cpp
-                tests/test_tracker_faults.cpp tests/test_bench_config.cpp LIBS ema_bench_sim)
+                tests/test_tracker_faults.cpp tests/test_bench_config.cpp tests/test_bench_truth.cpp LIBS ema_bench_sim)
   target_compile_definitions(bench_test PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   # The executable's option parsing: runs no bus (the options are refused before anything is opened).
   # In a cross build the bench runs under the emulator (CMAKE_CROSSCOMPILING_EMULATOR, empty on the host).

@@ -2,3 +2,4 @@
 add_subdirectory(compare)
 add_subdirectory(vcan-run)
 add_subdirectory(monitor)
+add_subdirectory(emactl)
