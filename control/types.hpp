@@ -34,6 +34,9 @@ struct PositionMeasurement {
   AxisVector position_m = AxisVector::Zero();  ///< [m] microrobot position per axis
   std::uint32_t sequence = 0;                  ///< tracker's frame counter
   double quality = 1.0;                        ///< [0..1] tracker's confidence; 0 means unusable
+  /// [ns] when the measurement reached the controller, on the same clock as timestamp_ns (0 where the
+  /// source does not say: the simulation)
+  std::int64_t arrival_ns = 0;
 };
 
 /// Desired trajectory at one instant: y_d and its first two derivatives (Assumption 1: y_d in C^2).

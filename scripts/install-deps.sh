@@ -16,6 +16,7 @@ packages=(
   lintian dpkg-dev                               # the packages: lintian, dpkg-shlibdeps, dpkg-architecture
   libsystemd-dev                                 # sd_notify, the service manager's protocol
   systemd                                        # systemd-analyze: the units verified and scored
+  libopenigtlink-dev openigtlink-examples        # OpenIGTLink 1.11: the position source; its examples, tested against
 )
 
 missing=()

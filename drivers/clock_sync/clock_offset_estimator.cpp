@@ -1,5 +1,6 @@
 #include "drivers/clock_sync/clock_offset_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -115,7 +116,13 @@ ClockEvent ClockOffsetEstimator::add(std::int64_t remote_ns, std::int64_t local_
     ++suspects_;
     if (pending_count_ < static_cast<int>(kWindow)) pending_[static_cast<std::size_t>(pending_count_++)] = p;
     if (pending_count_ < options_.step_confirm_pairs) return ClockEvent::kSuspect;
-    const int n = pending_count_;
+    // A stalled receiver also produces a run of late pairs, but they arrive in a burst: their arrivals
+    // span much less time than their stamps. A remote clock set back keeps the arrivals' spacing.
+    const Pair& first = pending_[0];
+    const std::int64_t remote_span = p.remote_ns - first.remote_ns;
+    const std::int64_t local_span = (p.remote_ns + p.offset_ns) - (first.remote_ns + first.offset_ns);
+    if (2 * local_span < remote_span) return ClockEvent::kSuspect;
+    const int n = std::min(pending_count_, static_cast<int>(kWindow));
     restart();
     for (int i = 0; i < n; ++i) push(pending_[static_cast<std::size_t>(i)]);
     fit();

@@ -26,7 +26,9 @@ struct ClockSyncOptions {
   /// [ns] A pair this far below the envelope, or this many consecutive pairs this far above it, is a
   /// step of the remote clock (adjusted by NTP or an operator): the window restarts from the new pairs.
   std::int64_t step_threshold_ns = 50'000'000;
-  /// Consecutive pairs above the envelope by more than step_threshold_ns that make a forward step.
+  /// Consecutive pairs above the envelope by more than step_threshold_ns that confirm the remote clock
+  /// was set back, provided their arrivals span at least half the time their stamps do (a receiver that
+  /// stalled gets its late pairs in a burst instead).
   int step_confirm_pairs = 8;
 };
 

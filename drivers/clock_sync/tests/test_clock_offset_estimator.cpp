@@ -164,5 +164,21 @@ TEST(ClockOffsetEstimator, TheDriftIsClampedToItsLimit) {
   EXPECT_EQ(e.offset_ns(0), 5'000'000);
 }
 
+
+// The receiver stalls 400 ms (a loaded host): 40 frames then arrive in one burst, the first 35 more than
+// 50 ms late. Their arrivals span ~0 while their stamps span 400 ms: not a step, so nothing restarts and
+// the estimate stays on the true line (all other frames at the minimum delay: exact, header).
+TEST(ClockOffsetEstimator, AReceiverStallIsNotAStep) {
+  ClockOffsetEstimator e;
+  for (int i = 0; i < 300; ++i) {
+    const std::int64_t t = i * kPeriodNs;
+    std::int64_t arrival = t + kMinDelayNs;
+    if (i >= 100 && i < 140) arrival = 140 * kPeriodNs + kMinDelayNs + (i - 100) * 1000;  // the burst
+    e.add(t, arrival);
+    EXPECT_NEAR(static_cast<double>(e.to_local_ns(t)), static_cast<double>(t + kMinDelayNs), 2.0) << i;
+  }
+  EXPECT_EQ(e.steps(), 0U);
+}
+
 }  // namespace
 }  // namespace ema::drivers::clock_sync
