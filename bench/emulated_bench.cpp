@@ -140,6 +140,20 @@ EmulatedBench::EmulatedBench(const BenchScenario& cfg, const Options& o)
   auto sr = drivers::can::CanSocket::open(so);
   if (!sr.socket) throw std::runtime_error(sr.error);
   sock_.emplace(std::move(*sr.socket));
+  if (o.igtl) {
+    // server:PORT or client:HOST:PORT (checked by parse_options).
+    drivers::igtl::PublisherOptions po;
+    const std::string& v = *o.igtl;
+    const auto colon = v.rfind(':');
+    po.role = v.rfind("server:", 0) == 0 ? drivers::igtl::LinkRole::kServer : drivers::igtl::LinkRole::kClient;
+    po.port = static_cast<std::uint16_t>(std::stoi(v.substr(colon + 1)));
+    if (po.role == drivers::igtl::LinkRole::kClient) po.host = v.substr(7, colon - 7);
+    po.kind = drivers::igtl::MessageKind::kTransform;
+    std::string error;
+    igtl_ = drivers::igtl::IgtlPublisher::create(po, error);
+    if (!igtl_) throw std::runtime_error(error);
+    igtl_options_ = po;
+  }
   auto ur = drivers::udp::UdpPositionSender::create(
       o.udp_host, static_cast<std::uint16_t>(o.udp_port > 0 ? o.udp_port : cfg.can.position_port));
   if (!ur.sender) throw std::runtime_error(ur.error);
@@ -274,7 +288,43 @@ void EmulatedBench::send_position(std::int64_t t) {
   for (int k = 0; k < cfg_.axes; ++k) d.position_m[static_cast<std::size_t>(k)] = m->position_m[k];
   d.quality = static_cast<float>(m->quality);
   tracker_faults_.apply(t, d);
+  if (igtl_options_) {
+    send_igtl(t, d);
+    return;
+  }
   udp_->send(d);
+}
+
+void EmulatedBench::close_igtl() {
+  if (!igtl_) return;
+  igtl_sent_ += igtl_->counters().sent;
+  igtl_unsent_ += igtl_->counters().unsent;
+  igtl_connections_ += igtl_->counters().connections;
+  igtl_.reset();
+}
+
+// The tracker as an OpenIGTLink peer: the datagram's position in millimetres (OpenIGTLink's unit) as a
+// TRANSFORM, its CLOCK_MONOTONIC stamp in the header. --igtl-restart closes every socket for its span
+// (a restarted tracking computer) and opens them again.
+void EmulatedBench::send_igtl(std::int64_t t, const drivers::udp::PositionDatagram& d) {
+  const auto from = static_cast<std::int64_t>(std::min(o_.igtl_restart_at_s, 1e6) * 1e9);
+  const std::int64_t to = from + static_cast<std::int64_t>(o_.igtl_restart_for_s * 1e9);
+  if (o_.igtl_restart_at_s < kNever && t >= from && t < to) {
+    if (igtl_) ++igtl_restarts_;
+    close_igtl();
+    return;
+  }
+  if (!igtl_) {
+    std::string error;
+    igtl_ = drivers::igtl::IgtlPublisher::create(*igtl_options_, error);
+    if (!igtl_) {
+      std::fprintf(stderr, "ema-bench-sim: %s\n", error.c_str());
+      return;
+    }
+  }
+  Eigen::Vector3d p_mm = Eigen::Vector3d::Zero();
+  for (int k = 0; k < cfg_.axes; ++k) p_mm(k) = d.position_m[static_cast<std::size_t>(k)] * 1e3;
+  igtl_->send(p_mm, d.timestamp_ns);
 }
 
 void EmulatedBench::write_truth_header() {
@@ -294,6 +344,14 @@ void EmulatedBench::write_truth(std::int64_t t) {
 
 void EmulatedBench::report() const {
   print_counters(nodes_, rx_faults_, tx_faults_, tracker_faults_, *udp_, bus_off_dropped_);
+  if (igtl_options_) {
+    const std::uint64_t sent = igtl_sent_ + (igtl_ ? igtl_->counters().sent : 0);
+    const std::uint64_t unsent = igtl_unsent_ + (igtl_ ? igtl_->counters().unsent : 0);
+    const std::uint64_t conns = igtl_connections_ + (igtl_ ? igtl_->counters().connections : 0);
+    std::printf("bench openigtlink: sent %llu unsent %llu connections %llu restarts %llu\n",
+                static_cast<unsigned long long>(sent), static_cast<unsigned long long>(unsent),
+                static_cast<unsigned long long>(conns), static_cast<unsigned long long>(igtl_restarts_));
+  }
   std::printf("bench stalls %llu, %.3f s in total (forgiven to the watchdogs)\n",
               static_cast<unsigned long long>(stalls_), static_cast<double>(stalled_ns_) * 1e-9);
 }

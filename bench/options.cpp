@@ -15,6 +15,9 @@ void print_usage(std::FILE* out) {
       "  --scenario FILE        scenario TOML ([sim] plant/flow/sensor, [coils] actuation, [can] nodes)\n"
       "  --interface NAME       CAN interface (default [can] interface)\n"
       "  --udp HOST:PORT        where position datagrams go (default 127.0.0.1:[can] position_port)\n"
+      "  --igtl server:PORT | client:HOST:PORT\n"
+      "                         publish the tracker as OpenIGTLink TRANSFORM (device \"Tracker\", mm, header\n"
+      "                         timestamp on CLOCK_MONOTONIC) instead of datagrams, listening or connecting\n"
       "  --duration S           run time; 0 = until SIGINT/SIGTERM (default [sim] duration_s)\n"
       "  --truth FILE.csv       log the truth every tick: t_mono_ns, t_s, y, v, flow per axis, coil currents\n"
       "  --seed N               seed of the frame faults (the sensor noise uses [sim.sensor] seed)\n"
@@ -36,6 +39,7 @@ void print_usage(std::FILE* out) {
       "  --position-stop T      tracker stops sending from T (stale stream)\n"
       "  --position-offset T:DX from T every datagram's position on axis 0 is shifted by DX metres\n"
       "  --position-nan T       from T every datagram carries NaN positions (CRC and sequence still valid)\n"
+      "  --igtl-restart T:D     the OpenIGTLink tracker stops at T (its sockets closed) and starts again D later\n"
       "times T are seconds after the bench started; D > 0 seconds\n",
       out);
 }
@@ -146,6 +150,21 @@ Options parse_options(int argc, char** argv) {
       parse_pair(a, value(), "T:DX (T seconds >= 0, DX metres, non-zero, -10 <= DX <= 10)", kTime, o.offset_at_s,
                  kShift, o.offset_m);
     else if (a == "--position-nan") o.nan_at_s = parse_time(a, value());
+    else if (a == "--igtl") {
+      const std::string v = value();
+      if (v.rfind("server:", 0) != 0 && v.rfind("client:", 0) != 0)
+        usage_error("--igtl " + v + ": expected server:PORT or client:HOST:PORT");
+      const auto colon = v.rfind(':');
+      parse_number(a, v.substr(colon + 1), 1, 65535);
+      if (v.rfind("client:", 0) == 0 && colon <= 7) usage_error("--igtl " + v + ": expected client:HOST:PORT");
+      o.igtl = v;
+    } else if (a == "--igtl-restart") {
+      const std::string v = value();
+      const auto colon = v.find(':');
+      if (colon == std::string::npos) usage_error("--igtl-restart " + v + ": expected T:D");
+      o.igtl_restart_at_s = parse_time(a, v.substr(0, colon));
+      o.igtl_restart_for_s = parse_number(a, v.substr(colon + 1), 1e-3, 1e6);
+    }
     else if (a == "--settings-table") {
       // The [bench] settings as Markdown (the README's key table).
       std::fputs(firmware::settings_markdown(settings::kBenchSettings).c_str(), stdout);

@@ -34,6 +34,10 @@ struct Options {
   std::optional<double> freeze_at_s, stop_at_s;
   double offset_at_s = kNever, offset_m = 0.0;
   double nan_at_s = kNever;
+  /// --igtl: publish the tracker as OpenIGTLink TRANSFORM instead of datagrams: "server:PORT" (the
+  /// controller connects, [igtl] role = "client") or "client:HOST:PORT" (it connects to the controller).
+  std::optional<std::string> igtl;
+  double igtl_restart_at_s = kNever, igtl_restart_for_s = 0.0;  ///< --igtl-restart T:D
   bool quiet = false;
 };
 

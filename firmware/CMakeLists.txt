@@ -5,6 +5,7 @@
 add_library(ema_firmware STATIC
   config/config.cpp
   config/can_config.cpp
+  config/igtl_config.cpp
   config/config_reader.cpp
   config/joystick_setup.cpp
   config/law_config.cpp
@@ -18,7 +19,7 @@ add_library(ema_firmware STATIC
   supervisor.cpp
   wiring.cpp
 )
-target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_input_decode PkgConfig::TOMLPLUSPLUS
+target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_input_decode ema_igtl_frame PkgConfig::TOMLPLUSPLUS
                       PRIVATE ema_warnings)
 
 add_subdirectory(rt)

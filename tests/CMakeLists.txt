@@ -67,3 +67,9 @@ add_test(NAME docs.cited_paths_exist COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SO
 add_test(NAME verdicts.preflight_property
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/verdicts/preflight_property_test.py
                  $<TARGET_FILE:ema-controller> ${PROJECT_SOURCE_DIR}/config)
+
+# The loop over OpenIGTLink against the UDP datagram path, in process, both on real loopback sockets.
+ema_add_gtest(ema_position_transport_tests SOURCES closed_loop/test_position_transport.cpp
+              LIBS ema_firmware_sim ema_igtl ema_udp)
+target_compile_definitions(ema_position_transport_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+target_include_directories(ema_position_transport_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop)

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <cerrno>
+#include <ctime>
 #include <cstring>
 #include <limits>
 #include <netinet/in.h>
@@ -12,11 +13,19 @@
 namespace ema::drivers::udp {
 namespace {
 
+std::int64_t monotonic_now_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
 // The loop's measurement of an accepted datagram: its timestamp on the loop's clock, its axes.
-control::PositionMeasurement to_measurement(const PositionDatagram& dg, int axes, std::int64_t offset_ns,
-                                            bool non_finite) {
+control::PositionMeasurement to_measurement(const PositionDatagram& dg, int axes, clock_sync::TimestampMapper& mapper,
+                                            std::int64_t epoch_ns, bool non_finite) {
   control::PositionMeasurement m;
-  m.timestamp_ns = dg.timestamp_ns - offset_ns;
+  const std::int64_t arrival_ns = monotonic_now_ns();
+  m.timestamp_ns = mapper.map(dg.timestamp_ns, arrival_ns);
+  m.arrival_ns = arrival_ns - epoch_ns;
   for (int k = 0; k < axes; ++k) m.position_m[k] = dg.position_m[static_cast<std::size_t>(k)];
   m.sequence = dg.sequence;
   m.quality = dg.quality;
@@ -51,7 +60,8 @@ UdpPositionSource::CreateResult UdpPositionSource::create(const UdpSourceOptions
 }
 
 UdpPositionSource::UdpPositionSource(int sock, std::uint16_t port, const UdpSourceOptions& o)
-    : sock_(sock), port_(port), axes_(o.axes), offset_ns_(o.tracker_to_loop_offset_ns) {}
+    : sock_(sock), port_(port), axes_(o.axes), offset_ns_(o.tracker_to_loop_offset_ns),
+      mapper_(o.clock, o.tracker_to_loop_offset_ns, o.realtime_minus_monotonic_ns) {}
 
 UdpPositionSource::~UdpPositionSource() { ::close(sock_); }
 
@@ -127,7 +137,7 @@ std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
       continue;
     }
     if (newest && !newest_non_finite) ++counters_.superseded;
-    newest = to_measurement(d.datagram, axes_, offset_ns_, non_finite);
+    newest = to_measurement(d.datagram, axes_, mapper_, offset_ns_, non_finite);
     newest_non_finite = non_finite;
   }
   if (newest && !newest_non_finite) ++stats_.received;

@@ -5,6 +5,7 @@
 // the robot must not look like a merely late one).
 #pragma once
 
+#include "drivers/clock_sync/timestamp_mapper.hpp"
 #include "drivers/udp/position_datagram.hpp"
 #include "hal/position_source.hpp"
 
@@ -21,6 +22,12 @@ struct UdpSourceOptions {
   /// [ns] subtracted from every datagram timestamp to put it on the loop's clock. On one host both sides
   /// use CLOCK_MONOTONIC and this is the loop's epoch; a real bench puts its estimated offset here.
   std::int64_t tracker_to_loop_offset_ns = 0;
+  /// How the stamps relate to this host's clocks ([can] position_clock, docs/clock-sync.md): same =
+  /// CLOCK_MONOTONIC (subtract the offset above, the loop's epoch), realtime = CLOCK_REALTIME (also
+  /// subtract realtime_minus_monotonic_ns), estimated = another computer's clock, fitted online from
+  /// (stamp, arrival) pairs.
+  clock_sync::ClockMode clock = clock_sync::ClockMode::kSame;
+  std::int64_t realtime_minus_monotonic_ns = 0;  ///< [ns] CLOCK_REALTIME - CLOCK_MONOTONIC at start
 };
 
 /// Counters by reason, beyond hal::PositionSourceStats (whose rejected_malformed is their sum).
@@ -82,6 +89,7 @@ class UdpPositionSource final : public hal::PositionSource {
   std::uint16_t port_;
   int axes_;
   std::int64_t offset_ns_;
+  clock_sync::TimestampMapper mapper_;
   bool has_last_ = false;
   std::uint32_t last_sequence_ = 0;
   hal::PositionSourceStats stats_{};

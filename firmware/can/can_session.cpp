@@ -2,9 +2,9 @@
 
 #include "control/control_stack.hpp"
 #include "drivers/can/can_coil_bus.hpp"
-#include "drivers/udp/udp_position_source.hpp"
 #include "firmware/can/link_summary.hpp"
 #include "firmware/can/operator_joystick.hpp"
+#include "firmware/can/position_wiring.hpp"
 #include "firmware/can/timing_log.hpp"
 #include "firmware/controller_loop.hpp"
 #include "firmware/csv_log.hpp"
@@ -51,15 +51,6 @@ class SummaryAndLogWriter final : public rt::RecordWriter<hal::TelemetryRecord> 
 };
 
 
-drivers::udp::UdpSourceOptions position_options(const ControllerConfig& cfg, std::int64_t epoch_ns) {
-  drivers::udp::UdpSourceOptions uo;
-  uo.bind_address = cfg.can.position_bind;
-  uo.port = cfg.can.position_port;
-  uo.axes = cfg.axes;
-  uo.tracker_to_loop_offset_ns = epoch_ns;  // one host: both sides stamp with CLOCK_MONOTONIC
-  return uo;
-}
-
 rt::RunnerConfig runner_config(const ControllerConfig& cfg) {
   rt::RunnerConfig rc;
   rc.period_ns = loop_period_ns(cfg);
@@ -99,7 +90,7 @@ class Session final : public rt::CycleTask {
   const std::int64_t epoch_ns_ = rt::monotonic_now_ns();
   const std::int64_t epoch_realtime_ns_ = rt::realtime_at_ns(epoch_ns_);
   rt::MonotonicClock clock_{epoch_ns_};  // loop time from the run's start: scripted inputs start at 0
-  std::unique_ptr<drivers::udp::UdpPositionSource> position_;
+  PositionWiring position_;
   EvdevView evdev_;
   std::unique_ptr<hal::Joystick> joystick_;
   std::optional<CsvLog> log_;
@@ -125,9 +116,7 @@ class Session final : public rt::CycleTask {
 };
 
 Session::Session(const ControllerConfig& cfg, const CanRunOptions& options) : cfg_(cfg), options_(options) {
-  auto pr = drivers::udp::UdpPositionSource::create(position_options(cfg, epoch_ns_));
-  if (!pr.source) throw std::runtime_error(pr.error);
-  position_ = std::move(pr.source);
+  position_ = open_position_source(cfg, epoch_ns_);
   // The operator's device and the log files before the bus: without them nothing may be started.
   joystick_ = make_joystick(cfg, options, clock_, evdev_);
   if (options.log_path) {
@@ -147,7 +136,7 @@ Session::Session(const ControllerConfig& cfg, const CanRunOptions& options) : cf
   summary_.emplace(cfg.max_relative_speed_mps, !cfg.stability.stable);
   writer_.emplace(*summary_, log_ ? &*log_ : nullptr);
   logger_.emplace(*ring_, *writer_);
-  loop_.emplace(make_loop_config(cfg), LoopPorts{clock_, *position_, *joystick_, *bus_, *bus_, telemetry_, watchdog_},
+  loop_.emplace(make_loop_config(cfg), LoopPorts{clock_, position_.source(), *joystick_, *bus_, *bus_, telemetry_, watchdog_},
                 *estimator_, *stack_, *shaper_);
   if (cfg.can.run_duration_s > 0) end_ns_ = clock_.now_ns() + static_cast<std::int64_t>(cfg.can.run_duration_s * 1e9);
   runner_.emplace(runner_config(cfg), *this);
@@ -209,8 +198,9 @@ int Session::finish() {
   if (timing_) timing_->write(final_timing, ring_->dropped());
   const RunSummary summary = summary_->finish();
   std::printf("%s", format_summary(summary).c_str());
-  print_link_summary(*bus_, final_report, *position_, runner_->stats(), epoch_ns_, epoch_realtime_ns_, evdev_,
+  print_link_summary(*bus_, final_report, position_.udp.get(), runner_->stats(), epoch_ns_, epoch_realtime_ns_, evdev_,
                      logger_->written(), loop_->fault_flags(), loop_->state());
+  if (position_.igtl) print_igtl_summary(*position_.igtl);
   std::printf("%s", rt::format_summary(final_timing, ring_->dropped()).c_str());
   if (options_.log_path) std::printf("log                     %s\n", options_.log_path->c_str());
   if (timing_) std::printf("timing log              %s\n", timing_->path().c_str());

@@ -5,13 +5,11 @@
 namespace ema::firmware::can {
 
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
-                        const drivers::udp::UdpPositionSource& pos, const rt::LoopStats& timing, std::int64_t epoch_ns,
+                        const drivers::udp::UdpPositionSource* pos, const rt::LoopStats& timing, std::int64_t epoch_ns,
                         std::int64_t epoch_realtime_ns, const EvdevView& view,
                         std::uint64_t telemetry_written, std::uint32_t fault_flags, SupervisorState state) {
   const auto& rx = bus.supervisor().counters();
   const auto& sock = bus.socket().counters();
-  const hal::PositionSourceStats ps = pos.stats();
-  const auto& pc = pos.counters();
   std::printf("hal                     can %s\n", bus.socket().interface_name().c_str());
   // Both clocks at the epoch, so a capture stamped on CLOCK_REALTIME (candump) joins the log's loop time.
   std::printf("loop epoch              %lld ns CLOCK_MONOTONIC, %lld ns CLOCK_REALTIME\n",
@@ -36,12 +34,16 @@ void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverRe
     std::printf("driver node %-3u         heartbeat_ok %d, emergency %d (0x%04x), state 0x%02x, flags 0x%04x\n",
                 n.node_id, n.heartbeat_ok ? 1 : 0, n.emergency ? 1 : 0, n.emergency_code, n.state, n.error_flags);
   }
-  std::printf("position                %llu received, %llu malformed, %llu non-finite, %llu duplicate, "
-              "%llu reordered, %llu superseded\n",
-              static_cast<unsigned long long>(ps.received), static_cast<unsigned long long>(ps.rejected_malformed),
-              static_cast<unsigned long long>(ps.rejected_non_finite),
-              static_cast<unsigned long long>(ps.rejected_duplicate),
-              static_cast<unsigned long long>(ps.rejected_reordered), static_cast<unsigned long long>(pc.superseded));
+  if (pos) {
+    const hal::PositionSourceStats ps = pos->stats();
+    const auto& pc = pos->counters();
+    std::printf("position                %llu received, %llu malformed, %llu non-finite, %llu duplicate, "
+                "%llu reordered, %llu superseded\n",
+                static_cast<unsigned long long>(ps.received), static_cast<unsigned long long>(ps.rejected_malformed),
+                static_cast<unsigned long long>(ps.rejected_non_finite),
+                static_cast<unsigned long long>(ps.rejected_duplicate),
+                static_cast<unsigned long long>(ps.rejected_reordered), static_cast<unsigned long long>(pc.superseded));
+  }
   if (const drivers::input::EvdevJoystick* evdev = view.device()) {
     // Counters of the device in use at exit (after a reopen, of the newest one).
     const drivers::input::InputCounters ic = evdev->counters();

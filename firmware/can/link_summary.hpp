@@ -12,9 +12,9 @@
 namespace ema::firmware::can {
 
 /// Prints, after the run, the loop's epoch on both clocks, its state and faults, the link's counters, every
-/// driver node, the position stream's counters, the joystick's end state and the telemetry written.
+/// driver node, the UDP position stream's counters (pos null: OpenIGTLink, printed by position_wiring), the joystick's end state and the telemetry written.
 void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverReport& r,
-                        const drivers::udp::UdpPositionSource& pos, const rt::LoopStats& timing, std::int64_t epoch_ns,
+                        const drivers::udp::UdpPositionSource* pos, const rt::LoopStats& timing, std::int64_t epoch_ns,
                         std::int64_t epoch_realtime_ns, const EvdevView& view,
                         std::uint64_t telemetry_written, std::uint32_t fault_flags, SupervisorState state);
 

@@ -77,6 +77,8 @@ void read_can(std::optional<Section> s, ControllerConfig& c) {
 
   k.position_bind = s->text(can::position_bind);
   k.position_port = static_cast<std::uint16_t>(s->integer(can::position_port));
+  k.position_igtl = s->choice(can::position_source) == "openigtlink";
+  k.position_clock = s->choice(can::position_clock);
   k.run_duration_s = s->number(can::run_duration_s);
   k.driver_wait_s = s->number(can::driver_wait_s);
 

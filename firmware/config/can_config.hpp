@@ -18,6 +18,8 @@ struct CanConfig {
   drivers::can::CanLinkConfig link;   ///< interface, bit rates, nodes, coil map, periods, watchdog
   std::string position_bind = "127.0.0.1";  ///< [can] position_bind: IPv4 address the controller listens on
   std::uint16_t position_port = 47000;      ///< [can] position_port: UDP port of the position datagrams
+  bool position_igtl = false;               ///< [can] position_source = "openigtlink": positions from [igtl]
+  std::string position_clock = "same";      ///< [can] position_clock: the datagrams' clock (same|realtime|estimated)
   double run_duration_s = 0.0;  ///< [s] controller run time; 0 = until SIGINT/SIGTERM
   double driver_wait_s = 1.0;   ///< [s] start-up: every driver's heartbeat must arrive within this
 };

@@ -258,6 +258,11 @@ ControllerConfig load_config(const std::string& path, const ConfigOverrides& ove
   read_can(root.optional_table("can"), c);
   if (c.hal == HalKind::kCan && !c.can.present)
     root.fail("can", "missing: hal.kind = \"can\" needs a [can] section");
+  read_igtl(root.optional_table("igtl"), c);
+  if (c.can.position_igtl && !c.igtl.present)
+    root.fail("igtl", "missing: [can] position_source = \"openigtlink\" needs an [igtl] section");
+  if (c.igtl.present && !c.can.position_igtl)
+    root.fail("igtl", "given, but [can] position_source is not \"openigtlink\": the section would do nothing");
   read_joystick(root.optional_table("joystick"), c);
   if (c.hal == HalKind::kCan && !c.joystick.present)
     root.fail("joystick", "missing: hal.kind = \"can\" needs a [joystick] section (source = \"evdev\" for the "

@@ -13,6 +13,7 @@
 #include "control/tuning.hpp"
 #include "control/types.hpp"
 #include "firmware/config/can_config.hpp"
+#include "firmware/config/igtl_config.hpp"
 #include "firmware/config/config_reader.hpp"
 #include "firmware/controller_loop.hpp"
 #include "firmware/config/joystick_setup.hpp"
@@ -70,6 +71,7 @@ struct ControllerConfig {
   HalKind hal = HalKind::kSim;
   LawConfig law;          ///< [control]   (firmware/config/law_config.cpp)
   CanConfig can;          ///< [can]       (firmware/config/can_config.cpp)
+  IgtlConfig igtl;        ///< [igtl]      (firmware/config/igtl_config.cpp)
   SupervisorConfig supervisor;  ///< [supervisor] (firmware/config/supervisor_config.cpp)
   RuntimeConfig runtime;        ///< [runtime]    (firmware/config/runtime_config.cpp)
   JoystickSetup joystick;       ///< [joystick]   (firmware/config/joystick_setup.cpp)

@@ -255,6 +255,12 @@ inline constexpr Setting position_bind{.table = "can", .key = "position_bind", .
     .default_note = "\"127.0.0.1\"", .help = "IPv4 address the position datagrams are received on"};
 inline constexpr Setting position_port{.table = "can", .key = "position_port", .kind = SettingKind::kInteger,
     .range = Range::closed(1, 65535), .fallback = 47000, .help = "UDP port of the position datagrams"};
+inline constexpr Setting position_source{.table = "can", .key = "position_source", .kind = SettingKind::kChoice,
+    .default_note = "\"udp\"", .choices = "udp|openigtlink",
+    .help = "where positions come from: the project's UDP datagram, or OpenIGTLink ([igtl])"};
+inline constexpr Setting position_clock{.table = "can", .key = "position_clock", .kind = SettingKind::kChoice,
+    .default_note = "\"same\"", .choices = "same|realtime|estimated",
+    .help = "UDP datagram stamps: this host's CLOCK_MONOTONIC, its CLOCK_REALTIME, or another clock estimated online"};
 inline constexpr Setting run_duration_s{.table = "can", .key = "run_duration_s", .kind = SettingKind::kNumber,
     .unit = "s", .range = Range::closed(0.0, 1e6), .fallback = 0.0,
     .help = "run time of the controller; 0 = until SIGINT/SIGTERM"};
@@ -262,6 +268,43 @@ inline constexpr Setting driver_wait_s{.table = "can", .key = "driver_wait_s", .
     .unit = "s", .range = Range::closed(0.01, 60.0), .fallback = 1.0,
     .help = "at start every driver's heartbeat must arrive within this"};
 }  // namespace can
+
+namespace igtl {
+inline constexpr Setting role{.table = "igtl", .key = "role", .kind = SettingKind::kChoice, .default_note = "\"server\"",
+    .choices = "server|client",
+    .help = "server: the tracker connects here (3D Slicer style); client: connect to a tracking server (PlusServer)"};
+inline constexpr Setting bind{.table = "igtl", .key = "bind", .kind = SettingKind::kText, .default_note = "\"127.0.0.1\"",
+    .help = "server: IPv4 address listened on (one interface; OpenIGTLink has no authentication)"};
+inline constexpr Setting port{.table = "igtl", .key = "port", .kind = SettingKind::kInteger,
+    .range = Range::closed(1, 65535), .fallback = 18944, .help = "server: port listened on; client: the server's port"};
+inline constexpr Setting host{.table = "igtl", .key = "host", .kind = SettingKind::kText, .default_note = "\"127.0.0.1\"",
+    .help = "client: IPv4 address of the tracking server"};
+inline constexpr Setting allowed_peers{.table = "igtl", .key = "allowed_peers", .kind = SettingKind::kText,
+    .default_note = "\"127.0.0.1\"", .help = "server: comma-separated IPv4 addresses accepted; others are closed unread"};
+inline constexpr Setting message{.table = "igtl", .key = "message", .kind = SettingKind::kChoice,
+    .default_note = "\"transform\"", .choices = "transform|position|tdata",
+    .help = "message type carrying the tool: TRANSFORM, POSITION or TDATA; others are rejected"};
+inline constexpr Setting device{.table = "igtl", .key = "device", .kind = SettingKind::kText, .default_note = "\"\"",
+    .help = "device name required in the header; empty accepts any"};
+inline constexpr Setting element{.table = "igtl", .key = "element", .kind = SettingKind::kText, .default_note = "\"\"",
+    .help = "tdata: the tool's element name; empty takes the first element"};
+inline constexpr Setting units{.table = "igtl", .key = "units", .kind = SettingKind::kChoice, .default_note = "\"mm\"",
+    .choices = "mm|m", .help = "unit of the tracker's positions (OpenIGTLink trackers stream millimetres)"};
+inline constexpr Setting tracker_to_coil{.table = "igtl", .key = "tracker_to_coil", .kind = SettingKind::kMatrix,
+    .unit = "m", .range_note = "4 rows of 4, rigid (rotation orthonormal within 1e-4, determinant +1), last row 0 0 0 1",
+    .default_note = "identity", .help = "homogeneous transform from the tracker's frame to the coil frame, translation in m"};
+inline constexpr Setting clock{.table = "igtl", .key = "clock", .kind = SettingKind::kChoice,
+    .default_note = "\"estimated\"", .choices = "same|realtime|estimated",
+    .help = "header timestamps: this host's CLOCK_MONOTONIC, its CLOCK_REALTIME, or another computer's clock estimated online"};
+inline constexpr Setting reconnect_period_s{.table = "igtl", .key = "reconnect_period_s", .kind = SettingKind::kNumber,
+    .unit = "s", .range = Range::closed(0.01, 60.0), .fallback = 0.5, .help = "client: wait between connection attempts"};
+inline constexpr Setting stream_rate_hz{.table = "igtl", .key = "stream_rate_hz", .kind = SettingKind::kNumber,
+    .unit = "Hz", .range = Range::closed(1.0, 1000.0), .default_note = "estimator.measurement_rate_hz",
+    .help = "client: frame rate asked of the server with STT_TDATA or STT_TRANSFORM"};
+inline constexpr Setting max_message_rate_hz{.table = "igtl", .key = "max_message_rate_hz", .kind = SettingKind::kNumber,
+    .unit = "Hz", .range = Range::closed(1.0, 100000.0), .fallback = 500.0,
+    .help = "messages beyond this rate (0.1 s burst) are a flood: counted and dropped unread"};
+}  // namespace igtl
 
 namespace joystick {
 inline constexpr Setting source{.table = "joystick", .key = "source", .kind = SettingKind::kChoice,
@@ -378,8 +421,24 @@ inline constexpr const Setting* kBoardSettings[] = {
     &can::rx_buffer_bytes,
     &can::position_bind,
     &can::position_port,
+    &can::position_source,
+    &can::position_clock,
     &can::run_duration_s,
     &can::driver_wait_s,
+    &igtl::role,
+    &igtl::bind,
+    &igtl::port,
+    &igtl::host,
+    &igtl::allowed_peers,
+    &igtl::message,
+    &igtl::device,
+    &igtl::element,
+    &igtl::units,
+    &igtl::tracker_to_coil,
+    &igtl::clock,
+    &igtl::reconnect_period_s,
+    &igtl::stream_rate_hz,
+    &igtl::max_message_rate_hz,
     &joystick::source,
     &joystick::device,
     &joystick::deadman_code,

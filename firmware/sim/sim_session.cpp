@@ -61,11 +61,12 @@ sim::SimPlantConfig plant_config(const Scenario& cfg) {
 
 /// Everything the session owns, in construction order: each part is built from the ones above it.
 struct SimSession::Parts {
-  Parts(const Scenario& cfg, SimCycleObserver on_cycle)
+  Parts(const Scenario& cfg, SimCycleObserver on_cycle, const PositionRelay& relay_factory)
       : observer(std::move(on_cycle)),
         period_ns(loop_period_ns(cfg)),
         plant(plant_config(cfg)),
         sensor(cfg.sim.sensor),
+        relay(relay_factory ? relay_factory(sensor) : nullptr),
         joystick(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(), cfg.sim.joystick_disconnect_after_s),
         drivers(plant, static_cast<int>(cfg.actuation.cols()), cfg.sim.faults),
         estimator(make_estimator(cfg, plant)),
@@ -74,7 +75,9 @@ struct SimSession::Parts {
         shaper(cfg.shaper, cfg.axes, cfg.period_s()),
         summary(cfg.max_relative_speed_mps, !cfg.stability.stable),
         telemetry(plant, summary, observer),
-        loop(make_loop_config(cfg), LoopPorts{clock, sensor, joystick, drivers, drivers, telemetry, watchdog},
+        loop(make_loop_config(cfg),
+             LoopPorts{clock, relay ? *relay : static_cast<hal::PositionSource&>(sensor), joystick, drivers, drivers,
+                       telemetry, watchdog},
              faulty_estimator, stack, shaper),
         frame_ns(sensor.period_ns()) {}
 
@@ -83,6 +86,7 @@ struct SimSession::Parts {
   sim::SimPlant plant;
   sim::VirtualClock clock;
   sim::SimPositionSensor sensor;
+  std::unique_ptr<hal::PositionSource> relay;  ///< null: the loop polls the sensor itself
   sim::ScriptedJoystick joystick;
   sim::SimCoilDrivers drivers;
   hal::Watchdog watchdog;
@@ -98,8 +102,8 @@ struct SimSession::Parts {
   std::int64_t cycle = 0;          ///< cycles run so far
 };
 
-SimSession::SimSession(const Scenario& cfg, SimCycleObserver on_cycle)
-    : parts_(std::make_unique<Parts>(cfg, std::move(on_cycle))) {}
+SimSession::SimSession(const Scenario& cfg, SimCycleObserver on_cycle, const PositionRelay& relay)
+    : parts_(std::make_unique<Parts>(cfg, std::move(on_cycle), relay)) {}
 
 SimSession::~SimSession() = default;
 
@@ -129,8 +133,9 @@ void SimSession::interrupt() {
   parts_->summary.mark_interrupted();
 }
 
-RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle, const std::atomic<bool>* stop) {
-  SimSession session(cfg, on_cycle);
+RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle, const std::atomic<bool>* stop,
+                          const PositionRelay& relay) {
+  SimSession session(cfg, on_cycle, relay);
   const auto cycles = static_cast<std::int64_t>(std::llround(cfg.sim.duration_s * cfg.rate_hz));
   for (std::int64_t k = 0; k <= cycles; ++k) {
     if (stop && stop->load(std::memory_order_relaxed)) {

@@ -17,6 +17,10 @@ namespace ema::firmware {
 /// Sees every cycle of a simulated run: what the loop recorded, with the plant's truth.
 using SimCycleObserver = std::function<void(const LogRow&)>;
 
+/// Optional: puts a transport between the simulated tracker and the loop (tests of a position source on
+/// real sockets). Given the tracker, returns the source the loop polls instead.
+using PositionRelay = std::function<std::unique_ptr<hal::PositionSource>(hal::PositionSource& tracker)>;
+
 /// The simulated plant that cfg's [plant], [coils] and [sim] describe (the bench's true actuation matrix is
 /// the calibrated one times 1 + sim.actuation_error). Shared with ema-bench-sim, which sets the coil
 /// model off because its driver nodes carry the coils' L/R.
@@ -29,7 +33,7 @@ sim::SimPlantConfig plant_config(const Scenario& cfg);
 class SimSession {
  public:
   /// Builds everything cfg names; on_cycle (copied) sees every cycle. Start-up only: allocates.
-  explicit SimSession(const Scenario& cfg, SimCycleObserver on_cycle = {});
+  explicit SimSession(const Scenario& cfg, SimCycleObserver on_cycle = {}, const PositionRelay& relay = {});
   ~SimSession();
   SimSession(const SimSession&) = delete;
   SimSession& operator=(const SimSession&) = delete;
@@ -56,6 +60,6 @@ class SimSession {
 /// Runs the configured scenario for sim.duration_s and returns its summary; on_cycle sees every cycle. When
 /// stop is given and becomes true, the run ends at the next cycle boundary (SimSession::interrupt()).
 RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle = {},
-                          const std::atomic<bool>* stop = nullptr);
+                          const std::atomic<bool>* stop = nullptr, const PositionRelay& relay = {});
 
 }  // namespace ema::firmware
