@@ -10,6 +10,7 @@ one module per case, on the reader of a run in hilcheck/run.py.
   hil_check.py bench_faults WORK SCENARIO
   hil_check.py supervisor_faults WORK SCENARIO T SHIFT_M BURST_S NODE
   hil_check.py bad_input WORK
+  hil_check.py igtl      WORK SIM_CSV RESTART_AT_S STALE_FOR_S RECOVER_FOR_S
   hil_check.py fault_bits                 the fault bits as the checkers load them (ctest hil.fault_bits)
 
 WORK/NAME.* are the run's outputs (hilcheck/run.py). Bounds are derived from the scenario's numbers; each
@@ -21,7 +22,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from hilcheck import (bad_input, bench_faults, dbc, fault_bits, faults, heartbeat, kill,  # noqa: E402
+from hilcheck import (bad_input, bench_faults, dbc, fault_bits, faults, heartbeat, igtl, kill,  # noqa: E402
                       supervisor_faults, tracking)
 
 CASES = {
@@ -33,6 +34,7 @@ CASES = {
     "bench_faults": bench_faults.case_bench_faults,
     "supervisor_faults": supervisor_faults.case_supervisor_faults,
     "bad_input": bad_input.case_bad_input,
+    "igtl": igtl.case_igtl,
     "fault_bits": fault_bits.case_fault_bits,
 }
 

@@ -3,7 +3,7 @@
 #
 #   bash tests/hil/hil_test.sh CASE BUILD_DIR
 #   CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | supervisor_faults | bad_input | states
-#         | restart
+#         | restart | igtl
 #
 # Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
 # both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
@@ -252,6 +252,29 @@ states)
 	if [[ $status -eq 1 || $rc -eq 1 ]]; then return 1; fi
 	[[ $status -ne 0 ]] && return "$status"
 	return "$rc"
+	;;
+igtl)
+	# The tracker on OpenIGTLink (docs/openigtlink.md): the controller an OpenIGTLink server on 18944
+	# (Slicer-style), the bench's tracker a client publishing TRANSFORM in mm with its CLOCK_MONOTONIC
+	# stamps (clock = "same": one host). First the tracking comparison: the same 10 s run with datagrams
+	# and with OpenIGTLink, and the in-process reference. Then the tracker restarted at bench time 2.0 s:
+	# for 1.0 s against the HIL file's 0.25 s position timeout and starvation limit (the stale fault,
+	# latched), and for 0.3 s with both limits at 1 s (no fault: the bench reconnects within its 0.2 s
+	# period and the stream resumes).
+	igtl_conf=$'position_source = "openigtlink"\n[igtl]\nrole = "server"\nport = 18944\nclock = "same"'
+	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 10')
+	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; return 1; }
+	# The two accuracy runs, like the states case, allow the drivers' setpoint watchdog 40 cycles (200 ms)
+	# instead of 10: they judge accuracy over the cycles a stall left undisturbed, and a controller
+	# descheduled past 50 ms by the loaded host would otherwise trip it; hil.kill tests the watchdog.
+	accuracy="$patient"$'\nrun_duration_s = 10\nwatchdog_cycles = 40'
+	run_pair udp --scenario "$(variant udp "$accuracy")" --
+	run_pair igtl --scenario "$(variant igtl "$accuracy"$'\n'"$igtl_conf")" -- --igtl client:127.0.0.1:18944
+	short="$patient"$'\nrun_duration_s = 4\n'"$igtl_conf"
+	run_pair stale --scenario "$(variant stale "$short")" -- --igtl client:127.0.0.1:18944 --igtl-restart 2.0:1.0
+	run_pair recover --scenario "$(variant recover "$short"$'\n[supervisor]\nposition_timeout_s = 1\n[estimator]\nstarvation_s = 1')" \
+		-- --igtl client:127.0.0.1:18944 --igtl-restart 2.0:0.3
+	"${check[@]}" igtl "$work" "$work/sim.csv" 2.0 1.0 0.3
 	;;
 restart)
 	# A restart after a crash comes up disarmed. The operator on the evdev FIFO (the states case's
