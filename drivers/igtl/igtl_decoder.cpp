@@ -37,8 +37,8 @@ bool body_size_fits(MessageKind kind, std::uint64_t n) {
 IgtlError pose_from_matrix(::igtl::Matrix4x4& m, Eigen::Vector3d& position) {
   Eigen::Matrix3d r;
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) r(i, j) = m[i][j];
-    position(i) = m[i][3];
+    for (int j = 0; j < 3; ++j) r(i, j) = static_cast<double>(m[i][j]);
+    position(i) = static_cast<double>(m[i][3]);
   }
   if (!r.allFinite() || !position.allFinite()) return IgtlError::kNonFinite;
   const double orthogonality = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
@@ -175,8 +175,8 @@ DecodedMessage IgtlDecoder::decode_body(std::span<const std::uint8_t> body) {
       float q[4] = {0, 0, 0, 1};
       d.position->GetPosition(p);
       d.position->GetQuaternion(q);
-      out.pose.position = Eigen::Vector3d(p[0], p[1], p[2]);
-      const double qn = Eigen::Vector4d(q[0], q[1], q[2], q[3]).norm();
+      out.pose.position = Eigen::Map<const Eigen::Vector3f>(p).cast<double>();
+      const double qn = Eigen::Map<const Eigen::Vector4f>(q).cast<double>().norm();
       if (!out.pose.position.allFinite() || !std::isfinite(qn)) {
         out.error = IgtlError::kNonFinite;
       } else if (std::abs(qn - 1.0) > kRigidTolerance) {
