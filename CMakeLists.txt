@@ -21,6 +21,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
+# OpenIGTLink (the position source of drivers/igtl/): Debian's libopenigtlink-dev is built for the host only
+# (it installs into /usr/lib, not a multiarch directory, so no arm64 or armhf copy can sit beside it). A
+# cross build therefore has no OpenIGTLink: [can] position_source = "openigtlink" is refused there by name.
+if(CMAKE_CROSSCOMPILING)
+  set(EMA_HAVE_IGTL OFF)
+else()
+  find_package(OpenIGTLink REQUIRED)
+  set(EMA_HAVE_IGTL ON)
+endif()
 
 if(EMA_BUILD_TESTS)
   enable_testing()

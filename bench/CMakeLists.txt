@@ -5,8 +5,12 @@ add_library(ema_bench STATIC driver_node.cpp frame_faults.cpp tracker_faults.cpp
 target_link_libraries(ema_bench PUBLIC ema_can_protocol ema_udp_datagram ema_sim_hal PRIVATE ema_warnings)
 
 add_library(ema_bench_sim STATIC bench_config.cpp emulated_bench.cpp options.cpp)
-target_link_libraries(ema_bench_sim PUBLIC ema_bench ema_firmware_sim ema_can_socket ema_udp ema_igtl ema_rt
+target_link_libraries(ema_bench_sim PUBLIC ema_bench ema_firmware_sim ema_can_socket ema_udp ema_rt
                       PRIVATE ema_warnings)
+
+if(EMA_HAVE_IGTL)
+  target_link_libraries(ema_bench_sim PUBLIC ema_igtl)
+endif()
 
 add_executable(ema-bench-sim main.cpp)
 target_link_libraries(ema-bench-sim PRIVATE ema_bench_sim ema_warnings)

@@ -140,6 +140,7 @@ EmulatedBench::EmulatedBench(const BenchScenario& cfg, const Options& o)
   auto sr = drivers::can::CanSocket::open(so);
   if (!sr.socket) throw std::runtime_error(sr.error);
   sock_.emplace(std::move(*sr.socket));
+#ifdef EMA_HAVE_IGTL
   if (o.igtl) {
     // server:PORT or client:HOST:PORT (checked by parse_options).
     drivers::igtl::PublisherOptions po;
@@ -154,6 +155,7 @@ EmulatedBench::EmulatedBench(const BenchScenario& cfg, const Options& o)
     if (!igtl_) throw std::runtime_error(error);
     igtl_options_ = po;
   }
+#endif
   auto ur = drivers::udp::UdpPositionSender::create(
       o.udp_host, static_cast<std::uint16_t>(o.udp_port > 0 ? o.udp_port : cfg.can.position_port));
   if (!ur.sender) throw std::runtime_error(ur.error);
@@ -288,13 +290,16 @@ void EmulatedBench::send_position(std::int64_t t) {
   for (int k = 0; k < cfg_.axes; ++k) d.position_m[static_cast<std::size_t>(k)] = m->position_m[k];
   d.quality = static_cast<float>(m->quality);
   tracker_faults_.apply(t, d);
+#ifdef EMA_HAVE_IGTL
   if (igtl_options_) {
     send_igtl(t, d);
     return;
   }
+#endif
   udp_->send(d);
 }
 
+#ifdef EMA_HAVE_IGTL
 void EmulatedBench::close_igtl() {
   if (!igtl_) return;
   igtl_sent_ += igtl_->counters().sent;
@@ -326,6 +331,7 @@ void EmulatedBench::send_igtl(std::int64_t t, const drivers::udp::PositionDatagr
   for (int k = 0; k < cfg_.axes; ++k) p_mm(k) = d.position_m[static_cast<std::size_t>(k)] * 1e3;
   igtl_->send(p_mm, d.timestamp_ns);
 }
+#endif
 
 void EmulatedBench::write_truth_header() {
   std::fprintf(truth_, "t_mono_ns,t_s");
@@ -344,6 +350,7 @@ void EmulatedBench::write_truth(std::int64_t t) {
 
 void EmulatedBench::report() const {
   print_counters(nodes_, rx_faults_, tx_faults_, tracker_faults_, *udp_, bus_off_dropped_);
+#ifdef EMA_HAVE_IGTL
   if (igtl_options_) {
     const std::uint64_t sent = igtl_sent_ + (igtl_ ? igtl_->counters().sent : 0);
     const std::uint64_t unsent = igtl_unsent_ + (igtl_ ? igtl_->counters().unsent : 0);
@@ -352,6 +359,7 @@ void EmulatedBench::report() const {
                 static_cast<unsigned long long>(sent), static_cast<unsigned long long>(unsent),
                 static_cast<unsigned long long>(conns), static_cast<unsigned long long>(igtl_restarts_));
   }
+#endif
   std::printf("bench stalls %llu, %.3f s in total (forgiven to the watchdogs)\n",
               static_cast<unsigned long long>(stalls_), static_cast<double>(stalled_ns_) * 1e-9);
 }

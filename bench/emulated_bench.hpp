@@ -12,7 +12,9 @@
 #include "bench/options.hpp"
 #include "bench/tracker_faults.hpp"
 #include "drivers/can/socketcan.hpp"
+#ifdef EMA_HAVE_IGTL
 #include "drivers/igtl/igtl_publisher.hpp"
+#endif
 #include "drivers/udp/udp_position_sender.hpp"
 #include "sim_hal/sim_plant.hpp"
 #include "sim_hal/sim_position_sensor.hpp"
@@ -62,12 +64,14 @@ class EmulatedBench {
   const Options& o_;
   std::optional<drivers::can::CanSocket> sock_;
   std::unique_ptr<drivers::udp::UdpPositionSender> udp_;
+#ifdef EMA_HAVE_IGTL
   /// --igtl: the tracker on OpenIGTLink (null while --igtl-restart holds it stopped)
   std::optional<drivers::igtl::PublisherOptions> igtl_options_;
   std::unique_ptr<drivers::igtl::IgtlPublisher> igtl_;
   std::uint64_t igtl_sent_ = 0, igtl_unsent_ = 0, igtl_connections_ = 0, igtl_restarts_ = 0;
   void send_igtl(std::int64_t t, const drivers::udp::PositionDatagram& d);
   void close_igtl();
+#endif
   std::FILE* truth_ = nullptr;
   sim::SimPlant plant_;
   sim::SimPositionSensor tracker_;

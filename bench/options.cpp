@@ -157,6 +157,9 @@ Options parse_options(int argc, char** argv) {
       const auto colon = v.rfind(':');
       parse_number(a, v.substr(colon + 1), 1, 65535);
       if (v.rfind("client:", 0) == 0 && colon <= 7) usage_error("--igtl " + v + ": expected client:HOST:PORT");
+#ifndef EMA_HAVE_IGTL
+      usage_error("--igtl: this build has no OpenIGTLink (a cross build: Debian's libopenigtlink-dev is for the host only)");
+#endif
       o.igtl = v;
     } else if (a == "--igtl-restart") {
       const std::string v = value();

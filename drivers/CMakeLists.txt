@@ -37,5 +37,5 @@ if(EMA_BUILD_FUZZERS)
 endif()
 add_subdirectory(clock_sync)
 add_subdirectory(udp)
-add_subdirectory(igtl)
+add_subdirectory(igtl)  # the OpenIGTLink parts only where EMA_HAVE_IGTL
 add_subdirectory(input)

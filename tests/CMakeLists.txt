@@ -53,6 +53,11 @@ add_test(NAME fuzz.decoders COMMAND bash ${PROJECT_SOURCE_DIR}/drivers/fuzz/run_
 set_tests_properties(fuzz.decoders PROPERTIES TIMEOUT 1200
                      ENVIRONMENT "EMA_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
 
+# The OpenIGTLink decoder under libFuzzer, briefly, from its committed corpus (drivers/igtl/fuzz/run.sh).
+add_test(NAME fuzz.igtl COMMAND bash ${PROJECT_SOURCE_DIR}/drivers/igtl/fuzz/run.sh 5)
+set_tests_properties(fuzz.igtl PROPERTIES TIMEOUT 1200
+                     ENVIRONMENT "EMA_IGTL_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz-igtl")
+
 # The README's key table is the one the settings tables generate (scripts/readme-settings.sh).
 add_test(NAME docs.readme_settings_table
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/readme-settings.sh $<TARGET_FILE:ema-controller>
@@ -69,7 +74,9 @@ add_test(NAME verdicts.preflight_property
                  $<TARGET_FILE:ema-controller> ${PROJECT_SOURCE_DIR}/config)
 
 # The loop over OpenIGTLink against the UDP datagram path, in process, both on real loopback sockets.
+if(EMA_HAVE_IGTL)
 ema_add_gtest(ema_position_transport_tests SOURCES closed_loop/test_position_transport.cpp
               LIBS ema_firmware_sim ema_igtl ema_udp)
 target_compile_definitions(ema_position_transport_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_include_directories(ema_position_transport_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop)
+endif()

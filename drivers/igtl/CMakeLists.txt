@@ -1,11 +1,13 @@
 # drivers/igtl/: the position source on OpenIGTLink (docs/openigtlink.md), through Debian's library
 # (libopenigtlink-dev 1.11), and the tracker's side of it (the emulated bench publishes through it).
-find_package(OpenIGTLink REQUIRED)
-
 # The tracker-to-coil transform and its rigidity check: Eigen only (the configuration reader's).
 add_library(ema_igtl_frame STATIC frame_transform.cpp)
 target_include_directories(ema_igtl_frame PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ema_igtl_frame PUBLIC Eigen3::Eigen PRIVATE ema_warnings)
+
+if(NOT EMA_HAVE_IGTL)
+  return()
+endif()
 
 # The decoding boundary: header and body checks and the library's unpacking; no sockets (the fuzzer's).
 add_library(ema_igtl_decode STATIC igtl_decoder.cpp)

@@ -6,8 +6,11 @@ target_link_libraries(ema_firmware PUBLIC ema_can_protocol)
 # ema-controller dispatches to it for hal.kind = "can".
 add_library(ema_firmware_can STATIC can_session.cpp link_summary.cpp operator_joystick.cpp position_wiring.cpp
             timing_log.cpp)
-target_link_libraries(ema_firmware_can PUBLIC ema_firmware ema_can_socket ema_udp ema_igtl ema_rt ema_input PRIVATE ema_service
+target_link_libraries(ema_firmware_can PUBLIC ema_firmware ema_can_socket ema_udp ema_rt ema_input PRIVATE ema_service
                       ema_warnings)
+if(EMA_HAVE_IGTL)
+  target_link_libraries(ema_firmware_can PUBLIC ema_igtl)
+endif()
 
 # The SocketCAN settings a configuration implies (bit rates, restart-ms, txqueuelen), and ema-can-link
 # that prints them for the boot-time link bring-up.

@@ -200,7 +200,7 @@ int Session::finish() {
   std::printf("%s", format_summary(summary).c_str());
   print_link_summary(*bus_, final_report, position_.udp.get(), runner_->stats(), epoch_ns_, epoch_realtime_ns_, evdev_,
                      logger_->written(), loop_->fault_flags(), loop_->state());
-  if (position_.igtl) print_igtl_summary(*position_.igtl);
+  position_.print_summary();
   std::printf("%s", rt::format_summary(final_timing, ring_->dropped()).c_str());
   if (options_.log_path) std::printf("log                     %s\n", options_.log_path->c_str());
   if (timing_) std::printf("timing log              %s\n", timing_->path().c_str());

@@ -14,13 +14,17 @@ std::int64_t realtime_minus_monotonic_ns() {
   return (static_cast<std::int64_t>(r.tv_sec) - m.tv_sec) * 1'000'000'000 + (r.tv_nsec - m.tv_nsec);
 }
 
+#ifdef EMA_HAVE_IGTL
 drivers::igtl::MessageKind message_kind(const std::string& word) {
   if (word == "position") return drivers::igtl::MessageKind::kPosition;
   if (word == "tdata") return drivers::igtl::MessageKind::kTrackingData;
   return drivers::igtl::MessageKind::kTransform;
 }
+#endif
 
 }  // namespace
+
+#ifdef EMA_HAVE_IGTL
 
 drivers::igtl::IgtlSourceOptions igtl_options(const ControllerConfig& cfg, std::int64_t epoch_ns) {
   const IgtlConfig& k = cfg.igtl;
@@ -43,15 +47,18 @@ drivers::igtl::IgtlSourceOptions igtl_options(const ControllerConfig& cfg, std::
   o.max_message_rate_hz = k.max_message_rate_hz;
   return o;
 }
+#endif
 
 PositionWiring open_position_source(const ControllerConfig& cfg, std::int64_t epoch_ns) {
   PositionWiring w;
+#ifdef EMA_HAVE_IGTL
   if (cfg.can.position_igtl) {
     auto r = drivers::igtl::IgtlPositionSource::create(igtl_options(cfg, epoch_ns));
     if (!r.source) throw std::runtime_error(r.error);
     w.igtl = std::move(r.source);
     return w;
   }
+#endif
   drivers::udp::UdpSourceOptions uo;
   uo.bind_address = cfg.can.position_bind;
   uo.port = cfg.can.position_port;
@@ -65,7 +72,10 @@ PositionWiring open_position_source(const ControllerConfig& cfg, std::int64_t ep
   return w;
 }
 
-void print_igtl_summary(const drivers::igtl::IgtlPositionSource& s) {
+void PositionWiring::print_summary() const {
+#ifdef EMA_HAVE_IGTL
+  if (!igtl) return;
+  const drivers::igtl::IgtlPositionSource& s = *igtl;
   const auto& c = s.counters();
   const auto& l = s.link_counters();
   const hal::PositionSourceStats ps = s.stats();
@@ -83,6 +93,7 @@ void print_igtl_summary(const drivers::igtl::IgtlPositionSource& s) {
               "%llu connect failures, %llu untimed, %llu clock steps\n",
               u(c.messages), u(l.connections), u(l.disconnects), u(l.peers_refused), u(l.connect_failures),
               u(c.untimed), u(c.clock_steps));
+#endif
 }
 
 }  // namespace ema::firmware::can

@@ -259,6 +259,11 @@ ControllerConfig load_config(const std::string& path, const ConfigOverrides& ove
   if (c.hal == HalKind::kCan && !c.can.present)
     root.fail("can", "missing: hal.kind = \"can\" needs a [can] section");
   read_igtl(root.optional_table("igtl"), c);
+#ifndef EMA_HAVE_IGTL
+  if (c.can.position_igtl)
+    root.fail("can", "position_source = \"openigtlink\": this build has no OpenIGTLink (a cross build: Debian's "
+                     "libopenigtlink-dev is built for the host architecture only)");
+#endif
   if (c.can.position_igtl && !c.igtl.present)
     root.fail("igtl", "missing: [can] position_source = \"openigtlink\" needs an [igtl] section");
   if (c.igtl.present && !c.can.position_igtl)

@@ -37,6 +37,12 @@ std::string refusal(const std::string& extra) {
   return ema::testing::config_error(s.path());
 }
 
+#ifndef EMA_HAVE_IGTL
+// A cross build has no OpenIGTLink (Debian's library is built for the host only): the source is refused.
+TEST(firmware_igtl_Config, ThisBuildRefusesTheSourceByName) {
+  EXPECT_NE(refusal(kSelect + "[igtl]\n").find("this build has no OpenIGTLink"), std::string::npos);
+}
+#else
 TEST(firmware_igtl_Config, ASectionLoadsWithItsRigidTransform) {
   // 90 degrees about z, then 10 mm along x in the coil frame (translation in metres).
   TempScenario s(kSelect + "[igtl]\nrole = \"client\"\nhost = \"192.168.1.20\"\nmessage = \"tdata\"\n"
@@ -81,5 +87,7 @@ TEST(firmware_igtl_Config, TheSectionAndTheSourceGoTogether) {
   EXPECT_NE(refusal("[igtl]\nport = 18944\n").find("the section would do nothing"), std::string::npos);
   EXPECT_NE(refusal("[can]\nposition_clock = \"ntp\"\n").find("can.position_clock = \"ntp\""), std::string::npos);
 }
+
+#endif
 
 }  // namespace
