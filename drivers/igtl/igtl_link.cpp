@@ -4,6 +4,7 @@
 #include <igtlTrackingDataMessage.h>
 
 #include <arpa/inet.h>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>

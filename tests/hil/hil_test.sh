@@ -257,7 +257,7 @@ igtl)
 	# The tracker on OpenIGTLink (docs/openigtlink.md): the controller an OpenIGTLink server on 18944
 	# (Slicer-style), the bench's tracker a client publishing TRANSFORM in mm with its CLOCK_MONOTONIC
 	# stamps (clock = "same": one host). First the tracking comparison: the same 10 s run with datagrams
-	# and with OpenIGTLink, and the in-process reference. Then the tracker restarted at bench time 2.0 s:
+	# and with OpenIGTLink, and the in-process reference. Then the tracker restarted at bench time 3.5 s:
 	# for 1.0 s against the HIL file's 0.25 s position timeout and starvation limit (the stale fault,
 	# latched), and for 0.3 s with both limits at 1 s (no fault: the bench reconnects within its 0.2 s
 	# period and the stream resumes).
@@ -270,11 +270,13 @@ igtl)
 	accuracy="$patient"$'\nrun_duration_s = 10\nwatchdog_cycles = 40'
 	run_pair udp --scenario "$(variant udp "$accuracy")" --
 	run_pair igtl --scenario "$(variant igtl "$accuracy"$'\n'"$igtl_conf")" -- --igtl client:127.0.0.1:18944
-	short="$patient"$'\nrun_duration_s = 4\n'"$igtl_conf"
-	run_pair stale --scenario "$(variant stale "$short")" -- --igtl client:127.0.0.1:18944 --igtl-restart 2.0:1.0
+	# The restart at bench time 3.5 s: the controller, started 0.3 s after the bench and slower to come up
+	# on a loaded host, is tracking by then (a restart before it tracked is not judged: hilcheck/igtl.py).
+	short="$patient"$'\nrun_duration_s = 6\n'"$igtl_conf"
+	run_pair stale --scenario "$(variant stale "$short")" -- --igtl client:127.0.0.1:18944 --igtl-restart 3.5:1.0
 	run_pair recover --scenario "$(variant recover "$short"$'\n[supervisor]\nposition_timeout_s = 1\n[estimator]\nstarvation_s = 1')" \
-		-- --igtl client:127.0.0.1:18944 --igtl-restart 2.0:0.3
-	"${check[@]}" igtl "$work" "$work/sim.csv" 2.0 1.0 0.3
+		-- --igtl client:127.0.0.1:18944 --igtl-restart 3.5:0.3
+	"${check[@]}" igtl "$work" "$work/sim.csv" 3.5 1.0 0.3
 	;;
 restart)
 	# A restart after a crash comes up disarmed. The operator on the evdev FIFO (the states case's

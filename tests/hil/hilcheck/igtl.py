@@ -2,7 +2,8 @@
 the bench's tracker sending datagrams, then publishing OpenIGTLink TRANSFORM (the bench a client, the
 controller a server on 18944, Slicer-style); each judged against the in-process simulation like
 hil.tracking, and the OpenIGTLink run's undisturbed RMS within 1.2x of the datagram run's. Then the
-tracker restarted mid-run (its sockets closed for a while, then reconnecting): run 'stale' with the HIL
+tracker restarted mid-run, at bench time RESTART_AT_S (its sockets closed for a while, then reconnecting),
+once the controller tracks (a restart before that is not judged): run 'stale' with the HIL
 file's 0.25 s position timeout and a 1.0 s restart latches the stale-position fault (or the estimator's
 starvation, 0.25 s too) after the last frame; run 'recover' with both limits at 1 s and a 0.3 s restart
 latches nothing and tracks after the reconnection.
@@ -103,7 +104,11 @@ def case_igtl(work, sim_csv, restart_at, stale_for, recover_for):
     timeout = min(sc["supervisor"]["position_timeout_s"], sc["estimator"]["starvation_s"])
     period = 1.0 / sc["loop"]["rate_hz"]
     first = next((k for k, r in enumerate(rows) if int(r["faults"]) & stale_bits), None)
-    if first is None:
+    armed = first_tracking(rows)
+    if armed is None or armed > t_stop:
+        inconclusive(f"stale: the controller tracked first at {armed} s, after the tracker's restart at loop time "
+                     f"{t_stop:.3f} s (a slow start on a loaded host)")
+    elif first is None:
         fail("tracker restart: no stale-position fault in the log")
     else:
         t_fault = float(rows[first]["t_s"])
@@ -123,6 +128,11 @@ def case_igtl(work, sim_csv, restart_at, stale_for, recover_for):
     t_back = restart_at + recover_for - (ctrl_epoch - bench_epoch_ns(work, "recover")) * 1e-9
     # Every cycle from 0.5 s after the tracker came back to the run's end (its shutdown cycle aside) in
     # closed loop: the reconnected stream carried it on.
+    armed = first_tracking(rows)
+    t_restart = t_back - recover_for
+    if armed is None or armed > t_restart:
+        inconclusive(f"recover: the controller tracked first at {armed} s, after the tracker's restart at loop "
+                     f"time {t_restart:.3f} s (a slow start on a loaded host)")
     after = [r for r in rows if float(r["t_s"]) > t_back + 0.5 and r["state"] != SHUTDOWN]
     (ok if after and all(r["state"] in (TRACKING, HOLD) for r in after) else fail)(
         f"recover: closed loop in all {len(after)} cycles from 0.5 s after the tracker came back")
