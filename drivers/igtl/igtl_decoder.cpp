@@ -152,6 +152,10 @@ DecodedMessage IgtlDecoder::decode_body(std::span<const std::uint8_t> body) {
     case MessageKind::kPosition: msg = (d.position = ::igtl::PositionMessage::New()).GetPointer(); break;
     case MessageKind::kTrackingData: msg = (d.tdata = ::igtl::TrackingDataMessage::New()).GetPointer(); break;
   }
+  if (msg == nullptr) {  // the library's New() never returns null; the guard makes that visible
+    out.error = IgtlError::kWrongType;
+    return out;
+  }
   msg->SetMessageHeader(d.header);
   msg->AllocatePack();
   if (static_cast<std::size_t>(msg->GetPackBodySize()) != body.size()) {

@@ -104,6 +104,7 @@ std::string pack_message(MessageKind kind, const std::string& device, const std:
       break;
     }
   }
+  if (msg.IsNull()) return {};  // every kind is handled above; the guard makes that visible
   msg->SetDeviceName(device.c_str());
   stamp(*msg, timestamp_ns);
   msg->Pack();
@@ -237,6 +238,7 @@ bool IgtlPublisher::send(const Eigen::Vector3d& position, std::int64_t timestamp
       msg = impl_->tdata.GetPointer();
       break;
   }
+  if (msg == nullptr) return false;  // every kind is handled above; the guard makes that visible
   stamp(*msg, timestamp_ns);
   msg->Pack();
   return send_raw(msg->GetPackPointer(), msg->GetPackSize());
