@@ -24,7 +24,9 @@ find_package(CLI11 REQUIRED CONFIG)
 # OpenIGTLink (the position source of drivers/igtl/): Debian's libopenigtlink-dev is built for the host only
 # (it installs into /usr/lib, not a multiarch directory, so no arm64 or armhf copy can sit beside it). A
 # cross build therefore has no OpenIGTLink: [can] position_source = "openigtlink" is refused there by name.
-if(CMAKE_CROSSCOMPILING)
+# EMA_WITH_IGTL=OFF builds a host the same way (the cross builds' configuration, checked on the host).
+option(EMA_WITH_IGTL "build the OpenIGTLink position source (host builds; Debian has no cross library)" ON)
+if(CMAKE_CROSSCOMPILING OR NOT EMA_WITH_IGTL)
   set(EMA_HAVE_IGTL OFF)
 else()
   find_package(OpenIGTLink REQUIRED)

@@ -24,7 +24,11 @@ set_tests_properties(hil.fault_bits PROPERTIES ENVIRONMENT "HIL_FAULT_BITS=${EMA
 # with hil_check.py (the judgements are in hilcheck/, one module per case). About 15-25 s each.
 # states: the operator on the evdev joystick (a FIFO of struct input_event), two runs judged by
 # hil_states_check.py, about 25-40 s.
-foreach(case tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input states igtl)
+set(EMA_HIL_CASES tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input states)
+if(EMA_HAVE_IGTL)
+  list(APPEND EMA_HIL_CASES igtl)  # the tracker on OpenIGTLink (docs/openigtlink.md)
+endif()
+foreach(case IN LISTS EMA_HIL_CASES)
   add_test(NAME hil.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.sh ${case} ${PROJECT_BINARY_DIR})
   # Natively all cases share the host's vcan0 and UDP port: one at a time. RUN_SERIAL: nothing else of
   # the suite beside them (the fuzzers take both cores), since their checks read the timing of two
