@@ -8,6 +8,10 @@ add_library(ema_bench_sim STATIC bench_config.cpp bench_truth.cpp emulated_bench
 target_link_libraries(ema_bench_sim PUBLIC ema_bench ema_firmware_sim ema_can_socket ema_udp ema_rt
                       PRIVATE ema_warnings)
 
+if(EMA_HAVE_IGTL)
+  target_link_libraries(ema_bench_sim PUBLIC ema_igtl)
+endif()
+
 add_executable(ema-bench-sim main.cpp)
 target_link_libraries(ema-bench-sim PRIVATE ema_bench_sim ema_warnings)
 install(TARGETS ema-bench-sim RUNTIME DESTINATION bin COMPONENT bench)

@@ -6,6 +6,7 @@
 #   emulated bench or a tool.
 
 set(EMA_BOARD_LIBRARIES ema_control ema_hal ema_can_protocol ema_can_socket ema_udp_datagram ema_udp
+    ema_clock_sync ema_igtl_frame ema_igtl_decode ema_igtl
     ema_input_decode ema_input ema_rt ema_firmware ema_firmware_can ema_system_check)
 set(EMA_NOT_ON_BOARD ema_sim_hal ema_firmware_sim ema_bench ema_bench_sim ema_compare)
 
@@ -29,6 +30,9 @@ endfunction()
 
 function(ema_check_board_boundary)
   foreach(board IN LISTS EMA_BOARD_LIBRARIES)
+    if(NOT TARGET ${board})
+      continue()  # not part of this build (the OpenIGTLink libraries in a cross build)
+    endif()
     set(closure "")
     _ema_link_closure(${board} closure)
     foreach(lib IN LISTS EMA_NOT_ON_BOARD)

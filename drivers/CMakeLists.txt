@@ -36,6 +36,8 @@ endif()
 if(EMA_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+add_subdirectory(clock_sync)
 add_subdirectory(udp)
 add_subdirectory(telemetry)
+add_subdirectory(igtl)  # the OpenIGTLink parts only where EMA_HAVE_IGTL
 add_subdirectory(input)

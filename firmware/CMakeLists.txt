@@ -5,6 +5,7 @@
 add_library(ema_firmware STATIC
   config/config.cpp
   config/can_config.cpp
+  config/igtl_config.cpp
   config/config_reader.cpp
   config/joystick_setup.cpp
   config/law_config.cpp
@@ -19,7 +20,11 @@ add_library(ema_firmware STATIC
   supervisor.cpp
   wiring.cpp
 )
-target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_input_decode PkgConfig::TOMLPLUSPLUS
+if(EMA_HAVE_IGTL)
+  # Everything above the configuration knows whether the OpenIGTLink source exists in this build.
+  target_compile_definitions(ema_firmware PUBLIC EMA_HAVE_IGTL=1)
+endif()
+target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_input_decode ema_igtl_frame PkgConfig::TOMLPLUSPLUS
                       PRIVATE ema_warnings)
 
 add_subdirectory(rt)

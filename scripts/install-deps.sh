@@ -19,6 +19,7 @@ packages=(
   libcivetweb-dev                                # civetweb: ema-monitor's HTTP and WebSocket server
   chromium chromium-driver python3-selenium      # the live view's test in a real headless browser
   python3-pil                                    # its screenshot's plot areas checked for content
+  libopenigtlink-dev openigtlink-examples        # OpenIGTLink 1.11: the position source; its examples, tested against
 )
 # npm fetches the page's plotting library at build time (tools/monitor/web/package-lock.json). Debian's
 # npm package, unless an npm is already on the PATH (a Node.js installed another way conflicts with it).
