@@ -12,7 +12,7 @@
 // comment says otherwise, and never block or allocate; constructors and reset() run at start-up.
 #pragma once
 
-#include "hal/coil_bus.hpp"
+#include "hal/controller_state.hpp"
 
 #include <cstdint>
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "control/types.hpp"
+#include "hal/controller_state.hpp"
 
 #include <array>
 #include <cstdint>
@@ -19,13 +20,6 @@ enum class WriteResult {
   kBusOff,         ///< controller is bus-off
   kInterfaceDown,  ///< interface missing or down
   kError,          ///< any other failure of the link
-};
-
-/// What the controller says of itself to the drivers (over CAN, the state byte of its heartbeat).
-enum class ControllerState : std::uint8_t {
-  kStarting,     ///< configuration loaded, the drivers being started: zero current
-  kOperational,  ///< sending setpoints every cycle (zero while disarmed)
-  kStopped,      ///< latched fault or shutdown: the drivers told to stop, zero current until a reset
 };
 
 /// Coil current setpoints to the driver amplifiers.
