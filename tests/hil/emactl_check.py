@@ -142,31 +142,31 @@ def judge_wiring(out, cfg):
         check(2 <= c["temperature_rise_c"] <= 5, f"wiring_ok: coil {c['coil']} temperature rise {c['temperature_rise_c']} degC in [2, 5]")
 
 
-def judge_sigint(out):
-    rc, j = result(out, "sigint")
-    check(rc == 8, f"sigint: exit status {rc}, expected 8 (interrupted)")
+def judge_sigint(out, name="sigint"):
+    rc, j = result(out, name)
+    check(rc == 8, f"{name}: exit status {rc}, expected 8 (interrupted)")
     # Counted from the instant kill() had returned (the signal pending); the shell's time before it only
     # shows how long it was descheduled around the call.
-    t_before, t_kill = (float(x) for x in read(out, "sigint", "t").split())
-    print(f"      sigint: kill() took {1e3 * (t_kill - t_before):.2f} ms of the shell's time")
-    fr = frames(out, "sigint")
+    t_before, t_kill = (float(x) for x in read(out, name, "t").split())
+    print(f"      {name}: kill() took {1e3 * (t_kill - t_before):.2f} ms of the shell's time")
+    fr = frames(out, name)
     before = [f for f in fr if is_setpoint(f[1]) and f[0] < t_kill]
     flowing = any(abs(setpoint_currents(f[2])[2]) > 0.3 for f in before if f[1] == 0x201)
-    check(flowing, "sigint: coil 2 was commanded its 0.4 A before the signal")
+    check(flowing, f"{name}: coil 2 was commanded its 0.4 A before the signal")
     after = [f for f in fr if f[0] >= t_kill]
     # Coil 2 is slot 2 of group 1 (0x201); group 2 (0x202) carries zero throughout. A cycle is G1, G2,
     # SYNC: the first zero cycle starts at the first all-zero 0x201 frame.
     first_zero = next((i for i, f in enumerate(after) if f[1] == 0x201 and not any(setpoint_currents(f[2]))), None)
-    check(first_zero is not None, "sigint: a zero setpoint follows the signal")
+    check(first_zero is not None, f"{name}: a zero setpoint follows the signal")
     if first_zero is None:
         return
     syncs = sum(1 for f in after[:first_zero] if f[1] == 0x080)
-    check(syncs <= 2, f"sigint: {syncs} SYNC cycle(s) between the signal and the first zero setpoint, at most 2")
+    check(syncs <= 2, f"{name}: {syncs} SYNC cycle(s) between the signal and the first zero setpoint, at most 2")
     later = [f for f in after[first_zero:] if is_setpoint(f[1])]
-    check(all(not any(setpoint_currents(f[2])) for f in later), f"sigint: every later setpoint is zero ({len(later)} frames)")
+    check(all(not any(setpoint_currents(f[2])) for f in later), f"{name}: every later setpoint is zero ({len(later)} frames)")
     t_zero = after[first_zero][0]
     stops = {f[2][1] for f in after if f[1] == 0x000 and f[2][0] == 0x02 and f[0] >= t_zero}
-    check(stops >= set(range(1, 9)), f"sigint: NMT stop to nodes 1..8 after the zero setpoints ({sorted(stops)})")
+    check(stops >= set(range(1, 9)), f"{name}: NMT stop to nodes 1..8 after the zero setpoints ({sorted(stops)})")
 
 
 def judge_monitor(out):
@@ -193,6 +193,16 @@ def judge_refusals(out):
     for name in ("no_arm", "other_controller"):
         sent = [f for f in frames(out, name) if is_setpoint(f[1]) or f[1] == 0x080]
         check(not sent, f"{name}: no setpoint or SYNC on the bus ({len(sent)} frames)")
+
+
+def judge_coil_limit(out):
+    # Every coil's own current_limit_a is 0.3 A in the configuration emactl read, below the 0.5 A
+    # commissioning limit and the 0.5 A asked: the request is reduced to 0.3 A, never refused or exceeded.
+    rc, j = result(out, "coil_limit")
+    sp = [abs(x) for f in frames(out, "coil_limit") if is_setpoint(f[1]) for x in setpoint_currents(f[2])]
+    worst = max(sp, default=0.0)
+    check(sp and 0.25 <= worst <= 0.3 + 1e-9,
+          f"coil_limit: largest setpoint {worst:.2f} A for 0.5 A asked, coil limit 0.3 A (exit status {rc})")
 
 
 def judge_limit(out, names):
@@ -271,13 +281,14 @@ def judge_calibrate(out, cfg):
 def main():
     out, cfg_path = sys.argv[1], sys.argv[2]
     cfg = load_config(cfg_path)
-    for judge in (judge_scan, lambda o: judge_wiring(o, cfg), judge_sigint, judge_monitor, judge_refusals,
+    for judge in (judge_scan, lambda o: judge_wiring(o, cfg), judge_sigint, lambda o: judge_sigint(o, "sigterm"),
+                  judge_coil_limit, judge_monitor, judge_refusals,
                   lambda o: judge_calibrate(o, cfg)):
         try:
             judge(out)
         except (OSError, KeyError, ValueError, TypeError) as e:
             check(False, f"{getattr(judge, '__name__', 'judge')}: outputs unreadable: {e!r}")
-    judge_limit(out, ["wiring_faults", "wiring_ok", "sigint", "calibrate", "rank_deficient"])
+    judge_limit(out, ["wiring_faults", "wiring_ok", "sigint", "sigterm", "coil_limit", "calibrate", "rank_deficient"])
     print(f"{len(failures)} check(s) failed" if failures else "every check passed")
     return 1 if failures else 0
 

@@ -12,6 +12,9 @@
 #   wiring_ok       the bench as configured (5 Hz current loops, heating): wiring-check passes
 #   sigint          SIGINT in the middle of a coil-test: zero setpoints within 2 cycles, then NMT stop;
 #                   monitor --once beside it (monitor.json)
+#   sigterm         SIGTERM in the middle of a coil-test: the same as SIGINT
+#   coil_limit      coils whose own current_limit_a (0.3 A) is below the commissioning limit (0.5 A): a
+#                   coil-test asked for 0.5 A commands at most 0.3 A in every frame
 #   no_arm          coil-test without --arm: refused (exit 2), no setpoint on the bus
 #   other_controller  a second controller's heartbeat on the bus: coil-test --arm refused (exit 5), no setpoint
 #   calibrate       still phantom, true matrix 10 % off the configured one: recovered within its noise
@@ -95,6 +98,28 @@ kill -INT "$emactl_pid"
 t_after=$EPOCHREALTIME
 echo "$t_before $t_after" > "$work/sigint.t"
 wait "$emactl_pid"; echo $? > "$work/sigint.rc"
+finish
+
+start sigterm correct
+"$emactl" --config "$cfg" --json coil-test 2 --current 0.4 --duration 10 --arm > "$work/sigterm.json" 2> "$work/sigterm.err" &
+emactl_pid=$!
+sleep 2.0
+t_before=$EPOCHREALTIME
+kill -TERM "$emactl_pid"
+t_after=$EPOCHREALTIME
+echo "$t_before $t_after" > "$work/sigterm.t"
+wait "$emactl_pid"; echo $? > "$work/sigterm.rc"
+finish
+
+# The bench as configured; emactl reads the same configuration with every coil limited to 0.3 A (and the
+# operator's speed limit lowered to what such coils can reach, which the configuration checks).
+low="$work/coil_limit.toml"
+printf 'include = "%s"\n[coils]\ncurrent_limit_a = [0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3]\n[limits]\nmax_speed_mps = 0.001\n' \
+	"$cfg" > "$low"
+start coil_limit correct
+timeout -s INT 150 "$emactl" --config "$low" --json coil-test 2 --current 0.5 --duration 0.5 --arm \
+	> "$work/coil_limit.json" 2> "$work/coil_limit.err"
+echo $? > "$work/coil_limit.rc"
 finish
 
 start no_arm correct; run no_arm coil-test 0 --current 0.2; finish
