@@ -20,12 +20,20 @@ from hilcheck.run import read_csv  # noqa: E402
 
 def main():
     work, scenario_path = sys.argv[1], sys.argv[2]
-    first = read_csv(os.path.join(work, "restart1.ctrl.csv"))
-    # SIGKILL can land inside a write: the killed run's last row may be torn, no other.
-    torn = [k for k, r in enumerate(first) if not r.get("state")]
-    (ok if torn in ([], [len(first) - 1]) else fail)(
-        f"restart1: every row whole but possibly the last, which the kill may cut ({len(torn)} torn)")
-    first = [r for r in first if r.get("state")]
+    path = os.path.join(work, "restart1.ctrl.csv")
+    first = read_csv(path)
+    # SIGKILL can land inside a write: the killed run's last row may be torn anywhere (a row is whole only
+    # with its newline, which the file then ends with), no other. A torn row lacks columns (None) or holds
+    # a cut value, so it is dropped, not read.
+    with open(path, "rb") as f:
+        cut = not f.read().endswith(b"\n")
+    if cut and first:
+        first = first[:-1]
+    torn = [k for k, r in enumerate(first) if None in r.values() or not r.get("state")]
+    (ok if not torn else fail)(
+        f"restart1: every row whole but the last when the kill cut it ({'cut' if cut else 'not cut'}; "
+        f"{len(torn)} other rows torn)")
+    first = [r for k, r in enumerate(first) if k not in torn]
     tracked = [r for r in first if int(r["state"]) == TRACKING and any(
         float(v) != 0.0 for k, v in r.items() if k.startswith("i") and k.endswith("_a"))]
     (ok if tracked else fail)(f"restart1: tracked with current before the kill ({len(tracked)} cycles)")
