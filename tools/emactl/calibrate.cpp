@@ -80,8 +80,12 @@ MotionFit fit_from_motion(const Context& ctx, const CalibrateOptions& o, std::st
   // of the cap (the true matrix differs from it; the share is the margin).
   double scale = std::numeric_limits<double>::infinity();
   for (int j = 0; j < coils; ++j) scale = std::min(scale, std::min(o.limits.limit_a, cfg.current_limit_a[j]));
+  // The product into a vector of its own: evaluated inside norm(), GCC 12's armhf Release build takes the
+  // temporary's fixed-capacity storage for uninitialized (-Wmaybe-uninitialized).
+  Eigen::VectorXd gradient_tpm = Eigen::VectorXd::Zero(axes);
   for (Eigen::Index k = 0; k < patterns.rows(); ++k) {
-    const double g = (cfg.actuation * patterns.row(k).transpose()).norm();
+    gradient_tpm.noalias() = cfg.actuation * patterns.row(k).transpose();
+    const double g = gradient_tpm.norm();
     if (g > 0) scale = std::min(scale, o.gradient_share * cfg.gradient_cap_tpm / g);
   }
   // A whole number of setpoint counts, so that the currents the fit uses are those the drivers apply.
