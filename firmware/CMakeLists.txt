@@ -24,7 +24,7 @@ if(EMA_HAVE_IGTL)
   # Everything above the configuration knows whether the OpenIGTLink source exists in this build.
   target_compile_definitions(ema_firmware PUBLIC EMA_HAVE_IGTL=1)
 endif()
-target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_input_decode ema_igtl_frame PkgConfig::TOMLPLUSPLUS
+target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_rt ema_input_decode ema_igtl_frame PkgConfig::TOMLPLUSPLUS
                       PRIVATE ema_warnings)
 
 add_subdirectory(rt)

@@ -4,6 +4,7 @@
 #include "control/model_observer.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace ema::firmware {
 
@@ -50,6 +51,18 @@ std::unique_ptr<control::StateEstimator> make_measurement_estimator(const Contro
   if (cfg.estimator == EstimatorKind::kKalman)
     return std::make_unique<control::estimation::EkfStateEstimator>(cfg.kalman);
   return std::make_unique<control::ModelObserver>(cfg.observer);
+}
+
+rt::RunnerConfig runner_config(const ControllerConfig& cfg) {
+  rt::RunnerConfig rc;
+  rc.period_ns = loop_period_ns(cfg);
+  rc.overrun_fault_count = cfg.supervisor.overrun_fault_count;
+  rc.rt.priority = cfg.runtime.priority;
+  rc.rt.lock_memory = cfg.runtime.lock_memory;
+  rc.rt.cpu = cfg.runtime.cpu;
+  rc.rt.hold_cpu_dma_latency = cfg.runtime.hold_cpu_dma_latency;
+  if (auto err = rc.validate()) throw std::runtime_error(cfg.file + ": [runtime] " + *err);
+  return rc;
 }
 
 }  // namespace ema::firmware

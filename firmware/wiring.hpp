@@ -6,6 +6,7 @@
 #include "control/state_estimator.hpp"
 #include "firmware/config/config.hpp"
 #include "firmware/controller_loop.hpp"
+#include "firmware/rt/fixed_rate_runner.hpp"
 
 #include <memory>
 
@@ -13,6 +14,10 @@ namespace ema::firmware {
 
 /// [ns] The loop period of cfg.
 std::int64_t loop_period_ns(const ControllerConfig& cfg);
+
+/// The fixed-rate runner's configuration of cfg ([runtime], the loop period, the overrun limit); throws
+/// naming the file and [runtime] when it is refused. Start-up only.
+rt::RunnerConfig runner_config(const ControllerConfig& cfg);
 
 /// The control stack (law, cap, allocation) of cfg.
 control::ControlStackConfig make_stack_config(const ControllerConfig& cfg);

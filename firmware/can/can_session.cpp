@@ -58,18 +58,6 @@ class SummaryAndLogWriter final : public rt::RecordWriter<hal::TelemetryRecord> 
 };
 
 
-rt::RunnerConfig runner_config(const ControllerConfig& cfg) {
-  rt::RunnerConfig rc;
-  rc.period_ns = loop_period_ns(cfg);
-  rc.overrun_fault_count = cfg.supervisor.overrun_fault_count;
-  rc.rt.priority = cfg.runtime.priority;
-  rc.rt.lock_memory = cfg.runtime.lock_memory;
-  rc.rt.cpu = cfg.runtime.cpu;
-  rc.rt.hold_cpu_dma_latency = cfg.runtime.hold_cpu_dma_latency;
-  if (auto err = rc.validate()) throw std::runtime_error(cfg.file + ": [runtime] " + *err);
-  return rc;
-}
-
 /// One run on the CAN HAL: set up in the constructor (what cannot be opened throws, naming it), run()
 /// paces the loop on the fixed-rate runner, finish() commands the safe state and reports.
 class Session final : public rt::CycleTask {

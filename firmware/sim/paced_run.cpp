@@ -61,18 +61,6 @@ class PacedTask final : public rt::CycleTask {
   bool interrupted_ = false;
 };
 
-rt::RunnerConfig runner_config(const Scenario& cfg) {
-  rt::RunnerConfig rc;
-  rc.period_ns = loop_period_ns(cfg);
-  rc.overrun_fault_count = cfg.supervisor.overrun_fault_count;
-  rc.rt.priority = cfg.runtime.priority;
-  rc.rt.lock_memory = cfg.runtime.lock_memory;
-  rc.rt.cpu = cfg.runtime.cpu;
-  rc.rt.hold_cpu_dma_latency = cfg.runtime.hold_cpu_dma_latency;
-  if (auto err = rc.validate()) throw std::runtime_error(cfg.file + ": [runtime] " + *err);
-  return rc;
-}
-
 }  // namespace
 
 PacedRunReport run_paced(const Scenario& cfg, CsvLog* log, const std::atomic<bool>& stop,
