@@ -33,56 +33,89 @@ def check_logs(r):
 # What the controller's heartbeat says of each supervisor state (docs/can-protocol.md, HEARTBEAT): CiA 301
 # pre-operational while starting, operational while its setpoints stand, stopped once latched or stopping.
 HEARTBEAT_STATE = {0: 0x7F, WAITING: 0x7F, IDLE: 0x05, TRACKING: 0x05, HOLD: 0x05, FAULT: 0x04, SHUTDOWN: 0x04}
+E2E_COUNTER_MODULO = 15  # drivers/can/e2e.hpp: the SYNC's counter runs 0..14
+
+
+def heartbeats_by_cycle(r, hb_id):
+    """Each controller heartbeat with the row of the cycle that sent it, from the capture's order.
+
+    A cycle polls first (the heartbeat, when due) and then writes its setpoints and its SYNC, every cycle
+    from the first (zero current until armed), all on one socket: so the capture holds one SYNC per logged
+    row, in order, and a heartbeat was sent by the cycle of the first SYNC after it. The capture's order is
+    the kernel's, exact; its time stamps are not (this host stalls either process between a cycle's clock
+    read and its send, by tens of ms under load). Returns [(capture time, state byte, row)], or None when
+    the capture cannot say (a SYNC lost or a cycle that sent none): then the run is not judged."""
+    seq = [(i, d) for _, i, d in r.cap if i in (hb_id, 0x080)]
+    syncs = [d[0] for i, d in seq if i == 0x080 and d]
+    # The shutdown row's cycle (finish) writes its zeros and SYNC like any other: one SYNC per row.
+    if len(syncs) != len(r.t):
+        inconclusive(f"{r.name}: {len(syncs)} SYNC frames captured for {len(r.t)} logged cycles: the capture "
+                     f"cannot name each heartbeat's cycle")
+        return None
+    gaps = [k for k in range(1, len(syncs)) if syncs[k] != (syncs[k - 1] + 1) % E2E_COUNTER_MODULO]
+    if gaps:
+        inconclusive(f"{r.name}: SYNC counter not consecutive at {len(gaps)} place(s), first after row {gaps[0]}")
+        return None
+    out, row = [], 0
+    times = iter(tt for tt, i, _ in r.cap if i == hb_id)
+    for i, d in seq:
+        if i == 0x080:
+            row += 1
+        elif d:
+            tt = next(times)
+            if row < len(r.t):  # a heartbeat after the last cycle (finish's own poll) has no row
+                out.append((tt, d[0], row))
+        else:
+            next(times)
+    return out
 
 
 def check_controller_heartbeat(r):
     """The controller's own heartbeat: a fixed schedule, and a state byte that is true of the cycle."""
     hb_id = 0x700 + r.sc["can"].get("controller_node_id", 0x7F)
     period = r.sc["can"]["controller_heartbeat_period_s"]
-    hbs = [(tt, d[0]) for tt, i, d in r.cap if i == hb_id and d and r.t[0] - SLACK <= tt <= r.t[-1]]
+    hbs = heartbeats_by_cycle(r, hb_id)
+    if hbs is None:
+        return
     if len(hbs) < 10:
         fail(f"{r.name}: {len(hbs)} controller heartbeats in the run")
         return
     # Schedule: every cycle's poll compares its clock read (the row's t) with the due time, so the heartbeat
-    # due at d is sent by the first cycle whose t >= d, after that t and before the next cycle's (the
-    # capture stamps the send; SLACK either way for the two clocks). The schedule starts at the first
-    # cycle's t (its poll sends the first heartbeat) and advances a period a heartbeat, whatever cycle sent
-    # it; re-anchoring on the sending cycle would add up to a cycle to every period instead, which grows
-    # without bound. A cycle a period or more past the due time (a stall) sends and starts a new schedule
-    # at its own t.
+    # due at d is sent by the first cycle whose t >= d. The schedule starts at the first cycle's t (its poll
+    # sends the first heartbeat) and advances a period a heartbeat, whatever cycle sent it; re-anchoring on
+    # the sending cycle would add up to a cycle to every period instead, which grows without bound. A cycle
+    # a period or more past the due time (a stall) sends and starts a new schedule at its own t.
     due, restarts, late_worst = r.t[0], 0, 0.0
-    for n, (tt, _) in enumerate(hbs):
-        j = bisect.bisect_left(r.t, due)
-        if j >= len(r.t):
-            fail(f"{r.name}: controller heartbeat at {tt:.4f} s after the last cycle")
+    for n, (tt, _, j) in enumerate(hbs):
+        first = bisect.bisect_left(r.t, due)
+        if first >= len(r.t):
+            fail(f"{r.name}: controller heartbeat {n} sent by the cycle at {r.t[j]:.4f} s, but the next was due "
+                 f"at {due:.4f} s, after the last cycle")
             return
-        if r.t[j] - due >= period:
+        if r.t[first] - due >= period:
             restarts += 1            # a stall: a new schedule from this cycle
-            due = r.t[j]
-        t_next = r.t[j + 1] if j + 1 < len(r.t) else math.inf
-        if not r.t[j] - SLACK <= tt <= t_next + SLACK:
-            fail(f"{r.name}: controller heartbeat {n} at {tt:.4f} s is off its schedule: due at {due:.4f} s, so "
-                 f"sent by the cycle at {r.t[j]:.4f} s, before the next at {t_next:.4f} s")
+            due = r.t[first]
+        if j != first:
+            fail(f"{r.name}: controller heartbeat {n} (captured at {tt:.4f} s) was sent by the cycle at "
+                 f"{r.t[j]:.4f} s (row {j}); due at {due:.4f} s, it belongs to the cycle at {r.t[first]:.4f} s "
+                 f"(row {first})")
             return
-        late_worst = max(late_worst, tt - due)
+        late_worst = max(late_worst, r.t[j] - due)
         due += period
-    intervals = [b[0] - a[0] for a, b in zip(hbs, hbs[1:]) if b[0] - a[0] < 1.5 * period]
+    intervals = [r.t[b[2]] - r.t[a[2]] for a, b in zip(hbs, hbs[1:]) if r.t[b[2]] - r.t[a[2]] < 1.5 * period]
     mean = sum(intervals) / len(intervals)
     ok(f"{r.name}: controller heartbeat on a fixed schedule: {len(hbs)} heartbeats, each sent by the first "
-       f"cycle at or after its due time, {restarts} restart(s) after a stall, mean interval {mean * 1e3:.3f} ms "
-       f"(period {period * 1e3:.0f} ms), the latest captured {late_worst * 1e3:.2f} ms after its due time")
-    # State byte: sent by a cycle's poll with what the cycle before reported, so it is the mapping of the
-    # state of the row before the last one logged before it (the capture's order against the rows is only
-    # known to SLACK: one row either side is allowed).
+       f"cycle at or after its due time (the sending cycle named by the capture's order), {restarts} restart(s) "
+       f"after a stall, mean interval between the sending cycles {mean * 1e3:.3f} ms (period "
+       f"{period * 1e3:.0f} ms), the latest cycle {late_worst * 1e3:.2f} ms after its due time")
+    # State byte: a cycle's poll sends what the cycle before reported (its row's state), or pre-operational
+    # from the first cycle, before any report.
     wrong = []
-    for tt, byte in hbs:
-        j = max((k for k in range(len(r.t)) if r.t[k] <= tt + SLACK), default=None)
-        # Before the first logged cycle reports, the controller is starting (the drivers' start-up).
-        allowed = {HEARTBEAT_STATE[r.state[k]] if k >= 0 else 0x7F
-                   for k in (j - 1, j, j + 1) if j is not None and k < len(r.t)}
-        if j is None or byte not in allowed:
-            wrong.append(f"{tt:.3f} s: 0x{byte:02x} (rows say {sorted(allowed)})")
-    states = sorted({b for _, b in hbs})
+    for tt, byte, j in hbs:
+        want = HEARTBEAT_STATE[r.state[j - 1]] if j > 0 else 0x7F
+        if byte != want:
+            wrong.append(f"row {j} at {r.t[j]:.3f} s: 0x{byte:02x} (the row before says 0x{want:02x})")
+    states = sorted({b for _, b, _ in hbs})
     (ok if not wrong else fail)(
         f"{r.name}: controller heartbeat state true of the cycle in {len(hbs) - len(wrong)} of {len(hbs)} "
         f"(bytes seen {['0x%02x' % b for b in states]})" + (f"; wrong: {wrong[:5]}" if wrong else ""))
