@@ -4,6 +4,7 @@
 # No OS headers: the controller, the driver emulator (sim_hal/), the tools and the fuzzers share it.
 add_library(ema_can_protocol STATIC
   can/bus_load.cpp
+  can/bus_load_monitor.cpp
   can/candump.cpp
   can/can_link_config.cpp
   can/driver_supervisor.cpp

@@ -25,6 +25,9 @@ std::uint32_t FaultDetector::driver_faults(const hal::DriverReport& drivers, Sup
   // In every state: setpoints or NMT from someone else reach the drivers whatever this controller does,
   // and the operator must know before arming (a second controller, a babbling node, a replay).
   if (drivers.foreign_sender > foreign_sender_seen_) bits |= kFaultForeignSender;
+  // In every state too: a flood starves the SYNC and the setpoints whatever the loop commands (the
+  // drivers' watchdogs then de-energize the coils), and arming on a flooded bus would steer nothing.
+  if (drivers.bus_overloaded) bits |= kFaultBusLoad;
   for (int i = 0; i < drivers.node_count; ++i) {
     const hal::DriverNodeStatus& n = drivers.nodes[static_cast<unsigned>(i)];
     if (n.emergency) bits |= kFaultDriverEmergency;

@@ -76,6 +76,12 @@ struct DriverReport {
   /// own heartbeat): another sender is on the bus (a second controller, a babbling node, a replay tool).
   std::uint64_t foreign_sender = 0;
   std::uint32_t foreign_sender_id = 0;  ///< identifier of the newest such frame
+  /// [fraction of bus time] load measured from every frame on the interface over the last window (a
+  /// lower bound: frames without stuff bits), its highest value, and whether it is at or above the
+  /// configured limit this cycle: the bus is flooded and the setpoints may not get through.
+  double bus_load = 0.0;
+  double bus_load_peak = 0.0;
+  bool bus_overloaded = false;
 
   /// True when every configured node is alive and operational, none reports an emergency and the bus is
   /// usable: what arming needs.

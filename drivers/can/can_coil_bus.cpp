@@ -1,5 +1,6 @@
 #include "drivers/can/can_coil_bus.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -40,15 +41,24 @@ CanCoilBus::CreateResult CanCoilBus::create(const CanLinkConfig& config) {
     r.error = opened.error;
     return r;
   }
-  r.bus.reset(new CanCoilBus(config, std::move(*opened.socket)));
+  o.filters.clear();  // the monitor: every identifier
+  auto monitor = CanSocket::open(o);
+  if (!monitor.socket) {
+    r.error = monitor.error;
+    return r;
+  }
+  r.bus.reset(new CanCoilBus(config, std::move(*opened.socket), std::move(*monitor.socket)));
   r.bus->start_nodes();
   return r;
 }
 
-CanCoilBus::CanCoilBus(const CanLinkConfig& config, CanSocket socket)
+CanCoilBus::CanCoilBus(const CanLinkConfig& config, CanSocket socket, CanSocket monitor_socket)
     : packer_(config),
       supervisor_(config),
       socket_(std::move(socket)),
+      monitor_socket_(std::move(monitor_socket)),
+      load_(config.nominal_bitrate_bps, config.data_bitrate_bps),
+      bus_load_limit_(config.bus_load_limit),
       controller_node_id_(config.controller_node_id),
       controller_heartbeat_period_ns_(std::llround(config.controller_heartbeat_period_s * 1e9)) {
   for (std::size_t i = 0; i < config.node_ids.size() && i < node_ids_.size(); ++i) node_ids_[i] = config.node_ids[i];
@@ -124,6 +134,27 @@ void CanCoilBus::request_reset() {
   send_nmt(NmtCommand::kResetNode, kNmtAllNodes);
 }
 
+void CanCoilBus::measure_bus_load() {
+  // Every frame on the interface, the controller's own among them (the monitor is another socket, so the
+  // kernel loops them back to it), on the kernel's receive stamps: a stall of this thread does not crowd
+  // the frames it missed into one window.
+  Received in;
+  for (int i = 0; i < kMaxFramesPerPoll; ++i) {
+    const RecvStatus s = monitor_socket_.receive(in);
+    if (s != RecvStatus::kFrame && s != RecvStatus::kForeignFrame) {
+      if (s == RecvStatus::kBusEvent) continue;
+      break;
+    }
+    newest_monitor_stamp_ns_ = std::max(newest_monitor_stamp_ns_, in.kernel_timestamp_ns);
+    load_.on_frame(in.frame, in.extended_id, in.kernel_timestamp_ns);
+  }
+  // The window ends at the newest frame seen; the controller's own SYNC moves it on every cycle.
+  hal::DriverReport& report = supervisor_.report();
+  report.bus_load = load_.load(newest_monitor_stamp_ns_);
+  report.bus_load_peak = load_.peak();
+  report.bus_overloaded = report.bus_load >= bus_load_limit_;
+}
+
 const hal::DriverReport& CanCoilBus::poll(std::int64_t now_ns) {
   Received in;
   for (int i = 0; i < kMaxFramesPerPoll; ++i) {
@@ -168,6 +199,7 @@ const hal::DriverReport& CanCoilBus::poll(std::int64_t now_ns) {
     if ((to_start & (1U << i)) != 0) send_nmt(NmtCommand::kStart, node_ids_[i]);
     if ((to_reset & (1U << i)) != 0) send_nmt(NmtCommand::kResetNode, node_ids_[i]);
   }
+  measure_bus_load();
   hal::DriverReport& report = supervisor_.report();
   report.interface_down = interface_down_;
   return supervisor_.update(now_ns);

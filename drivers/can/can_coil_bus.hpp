@@ -2,6 +2,7 @@
 // (heartbeats, status, emergencies, E2E rejections and bus state of every driver node).
 #pragma once
 
+#include "drivers/can/bus_load_monitor.hpp"
 #include "drivers/can/can_link_config.hpp"
 #include "drivers/can/driver_supervisor.hpp"
 #include "drivers/can/setpoint_packer.hpp"
@@ -31,8 +32,9 @@ class CanCoilBus final : public hal::CoilOutput, public hal::DriverMonitor {
     std::string error;  ///< empty on success; names the field or the interface otherwise
   };
 
-  /// Validates config, opens the socket with filters for the configured nodes' identifiers and sends
-  /// NMT start to every node. Start-up only (allocates).
+  /// Validates config, opens the socket with filters for the configured nodes' identifiers and the bus
+  /// monitor's socket without filters (every frame on the interface, the controller's own included, for
+  /// the bus load), and sends NMT start to every node. Start-up only (allocates).
   static CreateResult create(const CanLinkConfig& config);
 
   int coil_count() const override { return packer_.coil_count(); }
@@ -50,7 +52,8 @@ class CanCoilBus final : public hal::CoilOutput, public hal::DriverMonitor {
   /// operational 0x05, stopped 0x04). Does not block or allocate.
   void report_state(hal::ControllerState state) override;
 
-  /// Drains every received frame, sends the controller heartbeat when due (on a fixed schedule of its
+  /// Drains every received frame (at most 256 a call on each socket; the rest waits a cycle), measures the
+  /// bus load from the monitor's frames (DriverReport::bus_load), sends the controller heartbeat when due (on a fixed schedule of its
   /// period from the first poll; after a stall longer than a period, one heartbeat and a new schedule
   /// rather than a burst) and NMT start to nodes that
   /// booted after request_reset(), and re-evaluates heartbeat timeouts. Called every cycle from the
@@ -66,11 +69,15 @@ class CanCoilBus final : public hal::CoilOutput, public hal::DriverMonitor {
   const TxCounters& tx_counters() const { return tx_; }
   const DriverSupervisor& supervisor() const { return supervisor_; }
   const CanSocket& socket() const { return socket_; }
+  const CanSocket& monitor_socket() const { return monitor_socket_; }
+  const BusLoadMonitor& bus_load() const { return load_; }
+  double bus_load_limit() const { return bus_load_limit_; }
   /// [ns] kernel (CLOCK_REALTIME) receive time of the newest frame, for latency diagnostics.
   std::int64_t last_kernel_rx_ns() const { return last_kernel_rx_ns_; }
 
  private:
-  CanCoilBus(const CanLinkConfig& config, CanSocket socket);
+  CanCoilBus(const CanLinkConfig& config, CanSocket socket, CanSocket monitor_socket);
+  void measure_bus_load();
 
   hal::WriteResult send_cycle(const CycleFrames& frames);
   hal::WriteResult send_nmt(NmtCommand command, std::uint8_t node_id);
@@ -79,6 +86,10 @@ class CanCoilBus final : public hal::CoilOutput, public hal::DriverMonitor {
   SetpointPacker packer_;
   DriverSupervisor supervisor_;
   CanSocket socket_;
+  CanSocket monitor_socket_;
+  BusLoadMonitor load_;
+  double bus_load_limit_;
+  std::int64_t newest_monitor_stamp_ns_ = 0;
   CycleFrames cycle_{};
   std::array<std::uint8_t, hal::kMaxDriverNodes> node_ids_{};
   std::uint8_t controller_node_id_;

@@ -91,6 +91,7 @@ std::optional<std::string> CanLinkConfig::validate() const {
   if (auto e = range("watchdog_cycles", watchdog_cycles, 1, 100)) return e;
   if (auto e = range("e2e_max_delta_counter", e2e_max_delta_counter, 1, 14)) return e;
   if (auto e = range("rx_buffer_bytes", rx_buffer_bytes, 4096, 64 << 20, " bytes")) return e;
+  if (auto e = range("bus_load_limit", bus_load_limit, 0.75, 1.0)) return e;
   return check_bus_load(bus_load_input());
 }
 

@@ -37,6 +37,9 @@ struct CanLinkConfig {
   std::uint8_t e2e_max_delta_counter = 2;  ///< received counter jumps accepted (1 = no frame lost)
 
   int rx_buffer_bytes = 1 << 20;         ///< [bytes] SO_RCVBUF requested (the kernel may clamp it)
+  /// [fraction of bus time] measured load (every frame on the interface, over kBusLoadWindowNs) at which
+  /// the bus is flooded: 0.75..1, above the kMaxBusLoad a configuration's own worst case may plan for.
+  double bus_load_limit = 0.9;
 
   /// Traffic figures for the bus-load computation.
   BusLoadInput bus_load_input() const;

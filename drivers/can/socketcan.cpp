@@ -294,15 +294,19 @@ RecvStatus CanSocket::receive(Received& out) {
     return RecvStatus::kBusEvent;
   }
   ++counters_.rx_frames;
-  if ((in.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG)) != 0) return RecvStatus::kForeignFrame;
-  out.frame.id = in.can_id & CAN_SFF_MASK;
+  // A foreign frame keeps its identifier and length too (the bus load counts it); a remote frame carries
+  // no data on the bus.
+  out.extended_id = (in.can_id & CAN_EFF_FLAG) != 0;
+  const bool remote = (in.can_id & CAN_RTR_FLAG) != 0;
+  out.frame.id = in.can_id & (out.extended_id ? CAN_EFF_MASK : CAN_SFF_MASK);
   out.frame.fd = fd_frame;
-  out.frame.len = static_cast<std::uint8_t>(in.len > (fd_frame ? CANFD_MAX_DLEN : CAN_MAX_DLEN)
-                                                ? (fd_frame ? CANFD_MAX_DLEN : CAN_MAX_DLEN)
-                                                : in.len);
+  out.frame.len = remote ? 0
+                         : static_cast<std::uint8_t>(in.len > (fd_frame ? CANFD_MAX_DLEN : CAN_MAX_DLEN)
+                                                         ? (fd_frame ? CANFD_MAX_DLEN : CAN_MAX_DLEN)
+                                                         : in.len);
   out.frame.data = {};
   std::memcpy(out.frame.data.data(), in.data, out.frame.len);
-  return RecvStatus::kFrame;
+  return out.extended_id || remote ? RecvStatus::kForeignFrame : RecvStatus::kFrame;
 }
 
 }  // namespace ema::drivers::can

@@ -35,7 +35,7 @@ enum class SendStatus : std::uint8_t {
 enum class RecvStatus : std::uint8_t {
   kFrame,          ///< a data frame of the protocol's kind (standard identifier) is in Received::frame
   kBusEvent,       ///< an error frame, decoded into Received::bus_event
-  kForeignFrame,   ///< an extended or remote frame: not part of the protocol
+  kForeignFrame,   ///< an extended or remote frame: not part of the protocol (frame: its id and length)
   kEmpty,          ///< nothing to read
   kInterfaceDown,  ///< interface went down or was removed
   kError,
@@ -45,6 +45,7 @@ struct Received {
   Frame frame;
   BusEvent bus_event;
   std::int64_t kernel_timestamp_ns = 0;  ///< [ns] SO_TIMESTAMPNS receive time, CLOCK_REALTIME
+  bool extended_id = false;              ///< a foreign frame's 29-bit identifier (frame.id holds it)
 };
 
 struct SocketCounters {

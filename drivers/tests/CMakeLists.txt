@@ -1,6 +1,6 @@
 # drivers/ unit tests.
 ema_add_gtest(drivers_can_unit_test
-  SOURCES test_e2e.cpp test_protocol.cpp test_bus_load.cpp test_can_link_config.cpp
+  SOURCES test_e2e.cpp test_protocol.cpp test_bus_load.cpp test_bus_load_monitor.cpp test_can_link_config.cpp
           test_setpoint_packer.cpp test_driver_supervisor.cpp test_error_frame.cpp
   LIBS ema_can_socket)
 

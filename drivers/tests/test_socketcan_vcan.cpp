@@ -332,6 +332,40 @@ TEST(drivers_CanCoilBus, ASecondSenderOnTheSetpointIdentifiersIsCountedNotItsOwn
   EXPECT_EQ(r.foreign_sender_id, kIdSync);
 }
 
+TEST(drivers_CanCoilBus, AFloodOfAnotherSenderIsMeasuredAsBusLoadItsOwnTrafficIsNot) {
+  auto created = CanCoilBus::create(link_config());  // classic frames at 1 Mbit/s: 1 us a bit
+  ASSERT_TRUE(created.bus) << created.error;
+  CanCoilBus& bus = *created.bus;
+  // Its own frames come back to its monitor socket: NMT start (2 bytes, 63 bits), one setpoint frame for
+  // the four coils (8 bytes, 111 bits), the SYNC (1 byte, 55 bits) and the first poll's controller
+  // heartbeat, sent before it measures (5 bytes, 87 bits): bus_load_monitor.hpp's lengths, within one
+  // 20 ms window.
+  ASSERT_EQ(bus.write_currents(control::CoilVector::Zero(4)), hal::WriteResult::kOk);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const hal::DriverReport& quiet = bus.poll(0);
+  EXPECT_DOUBLE_EQ(quiet.bus_load, (63 + 111 + 55 + 87) * 1e-6 / 20e-3);
+  EXPECT_FALSE(quiet.bus_overloaded);
+  // A babbling node on the highest priority: 400 frames of 8 bytes as fast as its socket takes them,
+  // 44.4 ms of bus time, sent within a few ms: more than the 20 ms window can hold, so at least the
+  // 0.9 limit whatever this host's scheduling spreads them over up to 40 ms.
+  CanSocket flood = open_or_die(options());
+  Frame f{0x001, 8, false, {}};
+  for (int k = 0; k < 400; ++k) ASSERT_EQ(flood.send(f), SendStatus::kOk);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  bool overloaded = false;
+  for (int k = 0; k < 4 && !overloaded; ++k) overloaded = bus.poll(kMs * (k + 1)).bus_overloaded;  // 256 a poll
+  EXPECT_TRUE(overloaded);
+  EXPECT_GE(bus.poll(5 * kMs).bus_load_peak, 0.9);
+  // The flood over: 30 ms later the window holds only the controller's next cycle.
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  ASSERT_EQ(bus.write_currents(control::CoilVector::Zero(4)), hal::WriteResult::kOk);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const hal::DriverReport& after = bus.poll(40 * kMs);
+  EXPECT_FALSE(after.bus_overloaded);
+  EXPECT_DOUBLE_EQ(after.bus_load, (111 + 55) * 1e-6 / 20e-3);
+  EXPECT_EQ(bus.bus_load().frames(), 4U + 400U + 2U);
+}
+
 TEST(drivers_CanCoilBus, SafeStateSendsZeroSetpointsThenNmtStop) {
   auto created = CanCoilBus::create(link_config());
   ASSERT_TRUE(created.bus) << created.error;

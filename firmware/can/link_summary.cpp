@@ -27,6 +27,10 @@ void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverRe
               static_cast<unsigned long long>(rx.wrong_length), static_cast<unsigned long long>(rx.emergencies));
   std::printf("can foreign sender      %llu frames on the controller's identifiers (newest 0x%03x)\n",
               static_cast<unsigned long long>(r.foreign_sender), r.foreign_sender_id);
+  std::printf("can bus load            peak %.1f %% over %.0f ms windows (limit %.0f %%), %llu frames seen, "
+              "%u dropped by the kernel\n",
+              100.0 * r.bus_load_peak, bus.bus_load().window_ns() * 1e-6, 100.0 * bus.bus_load_limit(),
+              static_cast<unsigned long long>(bus.bus_load().frames()), bus.monitor_socket().counters().rx_kernel_dropped);
   std::printf("can tx                  %llu frames, %llu queue full, %llu errors\n",
               static_cast<unsigned long long>(sock.tx_frames), static_cast<unsigned long long>(sock.tx_queue_full),
               static_cast<unsigned long long>(sock.tx_errors));

@@ -74,6 +74,7 @@ void read_can(std::optional<Section> s, ControllerConfig& c) {
   l.watchdog_cycles = s->integer(can::watchdog_cycles);
   l.e2e_max_delta_counter = static_cast<std::uint8_t>(s->integer(can::e2e_max_delta_counter));
   l.rx_buffer_bytes = s->integer(can::rx_buffer_bytes);
+  l.bus_load_limit = s->number(can::bus_load_limit);
 
   k.position_bind = s->text(can::position_bind);
   k.position_port = static_cast<std::uint16_t>(s->integer(can::position_port));

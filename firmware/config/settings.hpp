@@ -264,6 +264,9 @@ inline constexpr Setting e2e_max_delta_counter{.table = "can", .key = "e2e_max_d
 inline constexpr Setting rx_buffer_bytes{.table = "can", .key = "rx_buffer_bytes", .kind = SettingKind::kInteger,
     .unit = "B", .range = Range::closed(4096, 1 << 26), .fallback = 1 << 20,
     .help = "receive buffer asked of the socket"};
+inline constexpr Setting bus_load_limit{.table = "can", .key = "bus_load_limit", .kind = SettingKind::kNumber,
+    .range = Range::closed(0.75, 1.0), .fallback = 0.9,
+    .help = "measured bus load (every frame, 20 ms window) that is a flood: fault bus-load"};
 inline constexpr Setting position_bind{.table = "can", .key = "position_bind", .kind = SettingKind::kText,
     .default_note = "\"127.0.0.1\"", .help = "IPv4 address the position datagrams are received on"};
 inline constexpr Setting position_port{.table = "can", .key = "position_port", .kind = SettingKind::kInteger,
@@ -436,6 +439,7 @@ inline constexpr const Setting* kBoardSettings[] = {
     &can::watchdog_cycles,
     &can::e2e_max_delta_counter,
     &can::rx_buffer_bytes,
+    &can::bus_load_limit,
     &can::position_bind,
     &can::position_port,
     &can::position_source,

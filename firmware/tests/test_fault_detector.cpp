@@ -143,5 +143,21 @@ TEST(firmware_FaultDetector, AnotherSenderOnTheControllersIdentifiersIsAFaultInE
   EXPECT_EQ(d.detect(3 * kMs, r, SupervisorState::kTracking, {}), static_cast<std::uint32_t>(kFaultForeignSender));
 }
 
+TEST(firmware_FaultDetector, AFloodedBusIsAFaultInEveryStateWhileTheLoadStaysAtTheLimit) {
+  FaultDetector d(config());
+  hal::DriverReport r = one_healthy_node();
+  r.bus_load = 0.5;
+  EXPECT_EQ(d.detect(0, r, SupervisorState::kWaitingForDrivers, {}), 0U);
+  // The bus measured at its limit (CanCoilBus sets bus_overloaded): the fault, whatever the state, and
+  // detected again every cycle the flood lasts (an operator reset during it latches it again).
+  r.bus_load = 0.95;
+  r.bus_overloaded = true;
+  for (const SupervisorState s : {SupervisorState::kWaitingForDrivers, SupervisorState::kIdle,
+                                  SupervisorState::kTracking, SupervisorState::kFault})
+    EXPECT_EQ(d.detect(kMs, r, s, {}), static_cast<std::uint32_t>(kFaultBusLoad));
+  r.bus_overloaded = false;
+  EXPECT_EQ(d.detect(2 * kMs, r, SupervisorState::kIdle, {}), 0U);
+}
+
 }  // namespace
 }  // namespace ema::firmware
