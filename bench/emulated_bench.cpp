@@ -8,6 +8,7 @@
 #include <poll.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -15,6 +16,11 @@ namespace ema::bench {
 namespace {
 
 using drivers::can::Frame;
+
+// --babble: the babbling node's identifier (the highest priority after NMT's 0x000) and the first bytes
+// of its payload, which tell its frames from anyone else's on 0x001.
+constexpr std::uint32_t kBabbleId = 0x001;
+constexpr std::array<std::uint8_t, 4> kBabbleMark{0xBA, 0xBB, 0x1E, 0x00};
 
 std::vector<DriverNode> make_nodes(const BenchScenario& cfg, const Options& o) {
   const drivers::can::CanLinkConfig& l = cfg.can.link;
@@ -157,6 +163,16 @@ EmulatedBench::EmulatedBench(const BenchScenario& cfg, const Options& o)
   auto sr = drivers::can::CanSocket::open(so);
   if (!sr.socket) throw std::runtime_error(sr.error);
   sock_.emplace(std::move(*sr.socket));
+  if (o.arbitration) arbiter_.emplace(cfg.can.link.nominal_bitrate_bps, cfg.can.link.data_bitrate_bps);
+  babble_from_ns_ = static_cast<std::int64_t>(std::min(o.babble_at_s, 1e6) * 1e9);
+  babble_to_ns_ = babble_from_ns_ + static_cast<std::int64_t>(o.babble_for_s * 1e9);
+  if (arbiter_ && babble_to_ns_ > babble_from_ns_) {
+    Frame f;
+    f.id = kBabbleId;
+    f.len = 8;
+    std::copy(kBabbleMark.begin(), kBabbleMark.end(), f.data.begin());
+    arbiter_->babble(f, babble_from_ns_, babble_to_ns_);
+  }
 #ifdef EMA_HAVE_IGTL
   if (o.igtl) {
     // server:PORT or client:HOST:PORT (checked by parse_options).
@@ -250,7 +266,19 @@ void EmulatedBench::receive(std::int64_t t) {
       ++bus_off_dropped_;
       continue;
     }
-    rx_faults_.pass(in.frame, t, incoming_);
+    if (arbiter_) arbiter_->pass(in.frame, t);
+    else rx_faults_.pass(in.frame, t, incoming_);
+  }
+  if (arbiter_) {
+    arbiter_->due(t, arrived_);
+    for (const Frame& f : arrived_) {
+      if (f.id == kBabbleId && std::equal(kBabbleMark.begin(), kBabbleMark.end(), f.data.begin())) {
+        sock_->send(f);  // the babbler's frame took the bus: everyone on it sees it
+      } else {
+        rx_faults_.pass(f, t, incoming_);
+      }
+    }
+    arrived_.clear();
   }
   rx_faults_.due(t, incoming_);
   for (const Frame& f : incoming_)
@@ -380,6 +408,17 @@ void EmulatedBench::report() const {
                 static_cast<unsigned long long>(conns), static_cast<unsigned long long>(igtl_restarts_));
   }
 #endif
+  if (babble_to_ns_ > babble_from_ns_)
+    std::printf("bench babble: %llu frames on 0x%03x from %.3f s for %.3f s\n",
+                static_cast<unsigned long long>(arbiter_->counters().babbled), kBabbleId, babble_from_ns_ * 1e-9,
+                (babble_to_ns_ - babble_from_ns_) * 1e-9);
+  if (arbiter_) {
+    const ArbiterCounters& a = arbiter_->counters();
+    std::printf("bench arbitration: %llu frames offered, %llu delivered, %llu refused by a full queue, %zu "
+                "waiting, longest wait %.3f ms\n",
+                static_cast<unsigned long long>(a.passed), static_cast<unsigned long long>(a.delivered),
+                static_cast<unsigned long long>(a.dropped), arbiter_->waiting(), a.longest_wait_ns * 1e-6);
+  }
   std::printf("bench stalls %llu, %.3f s in total (forgiven to the watchdogs)\n",
               static_cast<unsigned long long>(stalls_), static_cast<double>(stalled_ns_) * 1e-9);
 }

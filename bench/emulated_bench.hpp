@@ -7,6 +7,7 @@
 #pragma once
 
 #include "bench/bench_config.hpp"
+#include "bench/bus_arbiter.hpp"
 #include "bench/driver_node.hpp"
 #include "bench/frame_faults.hpp"
 #include "bench/options.hpp"
@@ -75,6 +76,9 @@ class EmulatedBench {
   std::FILE* truth_ = nullptr;
   sim::SimPlant plant_;
   sim::SimPositionSensor tracker_;
+  std::optional<BusArbiter> arbiter_;  ///< --arbitration: frames reach the nodes at the bus's pace
+  std::int64_t babble_from_ns_ = 0, babble_to_ns_ = 0;  ///< --babble: [from, to) bench time
+
   FrameFaultInjector rx_faults_, tx_faults_;
   TrackerFaultInjector tracker_faults_;
   std::vector<DriverNode> nodes_;
@@ -87,7 +91,7 @@ class EmulatedBench {
   std::int64_t next_tick_ = 0, next_frame_ = 0, last_tick_ = 0;
   std::uint64_t stalls_ = 0;
   std::int64_t stalled_ns_ = 0;
-  std::vector<drivers::can::Frame> incoming_, outgoing_;
+  std::vector<drivers::can::Frame> incoming_, outgoing_, arrived_;
 };
 
 }  // namespace ema::bench

@@ -25,6 +25,8 @@ void print_usage(std::FILE* out) {
       "                         duplicated nodes, true actuation matrix, bandwidths, heating, still phantom\n"
       "  --seed N               seed of the frame faults (the sensor noise uses [sim.sensor] seed)\n"
       "  --quiet                print only the counters at exit\n"
+      "  --arbitration          the nodes receive frames as a bus of [can] bitrate_bps would deliver them:\n"
+      "                         lowest identifier first, each after its bit time (vcan has neither)\n"
       "  --settings-table       print the [bench] settings table as Markdown and exit\n"
       "  --truth-settings-table print the bench truth file's [truth] settings table as Markdown and exit\n"
       "fault injection (shares are 0..1 of the end-to-end protected frames):\n"
@@ -39,6 +41,9 @@ void print_usage(std::FILE* out) {
       "                         its E2E CRC inverted\n"
       "  --bus-off T:D          from T for D seconds the bench neither sends nor receives (vcan cannot go\n"
       "                         bus-off; this is what the controller sees of a bench whose bus is off)\n"
+      "  --babble T:D           from T for D seconds a babbling node keeps the bus busy with 8-byte frames on\n"
+      "                         0x001, which win every arbitration: the nodes receive nothing else, the\n"
+      "                         frames go out on the interface at the bus's pace (implies --arbitration)\n"
       "  --position-freeze T    tracker repeats the last position (fresh timestamps) from T\n"
       "  --position-stop T      tracker stops sending from T (stale stream)\n"
       "  --position-offset T:DX from T every datagram's position on axis 0 is shifted by DX metres\n"
@@ -133,6 +138,7 @@ Options parse_options(int argc, char** argv) {
     else if (a == "--bench-truth") o.bench_truth = value();
     else if (a == "--seed") o.seed = static_cast<std::uint64_t>(parse_number(a, value(), 0, 1e15));
     else if (a == "--quiet") o.quiet = true;
+    else if (a == "--arbitration") o.arbitration = true;
     else if (a == "--rx-drop") o.rx.drop_share = share();
     else if (a == "--rx-repeat") o.rx.repeat_share = share();
     else if (a == "--rx-corrupt") o.rx.corrupt_share = share();
@@ -147,7 +153,10 @@ Options parse_options(int argc, char** argv) {
     else if (a == "--pre-operational") node_at(o.preop_node, o.preop_at_s);
     else if (a == "--bus-off")
       parse_pair(a, value(), "T:D (T seconds >= 0, D seconds > 0)", kTime, o.bus_off_at_s, kDuration, o.bus_off_for_s);
-    else if (a == "--tx-corrupt-burst")
+    else if (a == "--babble") {
+      parse_pair(a, value(), "T:D (T seconds >= 0, D seconds > 0)", kTime, o.babble_at_s, kDuration, o.babble_for_s);
+      o.arbitration = true;
+    } else if (a == "--tx-corrupt-burst")
       parse_pair(a, value(), "T:D (T seconds >= 0, D seconds > 0)", kTime, o.burst_at_s, kDuration, o.burst_for_s);
     else if (a == "--position-freeze") o.freeze_at_s = parse_time(a, value());
     else if (a == "--position-stop") o.stop_at_s = parse_time(a, value());

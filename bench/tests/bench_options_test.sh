@@ -31,4 +31,6 @@ expect --tx-corrupt-burst 2.0:0 "T:D"          # an empty burst injects nothing
 expect --tx-corrupt-burst 2.0:-0.5 "T:D"
 expect --heartbeat-stop 1.5:2 "NODE:T"         # a node ID is a whole number
 expect --bus-off x:0.5 "T:D"
+expect --babble 3.0 "T:D"
+expect --babble 3.0:0 "T:D"                  # an empty babble injects nothing
 exit $failed
