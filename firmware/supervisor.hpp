@@ -49,7 +49,7 @@ enum FaultBits : std::uint32_t {
   kFaultOverrun = 1u << 9,           ///< consecutive loop overruns
   kFaultDriverNotOperational = 1u << 10,  ///< a live driver left NMT operational (no EMCY: it applies nothing)
   kFaultForeignSender = 1u << 11,    ///< a frame on an identifier only this controller sends: another sender
-  kFaultBusLoad = 1u << 12,          ///< measured bus load at or above [can] bus_load_limit: a flooded bus
+  kFaultBusLoad = 1u << 12,          ///< "flood": measured bus load at or above [can] bus_load_limit
 };
 
 /// Names of the set fault bits, comma separated, into buf. Start-up and exit only.

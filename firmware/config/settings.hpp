@@ -266,7 +266,7 @@ inline constexpr Setting rx_buffer_bytes{.table = "can", .key = "rx_buffer_bytes
     .help = "receive buffer asked of the socket"};
 inline constexpr Setting bus_load_limit{.table = "can", .key = "bus_load_limit", .kind = SettingKind::kNumber,
     .range = Range::closed(0.75, 1.0), .fallback = 0.9,
-    .help = "measured bus load (every frame, 20 ms window) that is a flood: fault bus-load"};
+    .help = "measured bus load (every frame, 20 ms window) that is a flood: fault \"flood\""};
 inline constexpr Setting position_bind{.table = "can", .key = "position_bind", .kind = SettingKind::kText,
     .default_note = "\"127.0.0.1\"", .help = "IPv4 address the position datagrams are received on"};
 inline constexpr Setting position_port{.table = "can", .key = "position_port", .kind = SettingKind::kInteger,
