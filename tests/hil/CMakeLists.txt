@@ -24,7 +24,8 @@ set_tests_properties(hil.fault_bits PROPERTIES ENVIRONMENT "HIL_FAULT_BITS=${EMA
 # with hil_check.py (the judgements are in hilcheck/, one module per case). About 15-25 s each.
 # states: the operator on the evdev joystick (a FIFO of struct input_event), two runs judged by
 # hil_states_check.py, about 25-40 s.
-set(EMA_HIL_CASES tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input states foreign_sender)
+set(EMA_HIL_CASES tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input states foreign_sender
+    flood)
 if(EMA_HAVE_IGTL)
   list(APPEND EMA_HIL_CASES igtl)  # the tracker on OpenIGTLink (docs/openigtlink.md)
 endif()

@@ -6,6 +6,8 @@
                                                         SIGINT
   hil_states_check.py reset    WORK SCENARIO SILENT_S   the run "reset": the bench silent from bench time
                                                         SILENT_S (fault), refused and accepted reset, re-arm
+  hil_states_check.py flood    WORK SCENARIO AT FOR     the run "flood" (hil.flood): a babbling node from
+                                                        bench time AT for FOR seconds, the reset, re-arm
 
 The fault bits come from HIL_FAULT_BITS as for hil_check.py. Exit status: 0 passed, 1 failed, 77 not judged.
 """
@@ -13,7 +15,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from hilcheck import states  # noqa: E402
+from hilcheck import flood, states  # noqa: E402
 from hilcheck.operator_run import OperatorRun  # noqa: E402
 
 
@@ -25,6 +27,8 @@ def main():
         states.check_sequence(OperatorRun(work, "states", scenario_path, "8"))
     elif mode == "reset":
         states.check_reset(OperatorRun(work, "reset", scenario_path, "5"), float(extra[0]))
+    elif mode == "flood":
+        flood.check_flood(OperatorRun(work, "flood", scenario_path, "5"), float(extra[0]), float(extra[1]))
     else:
         sys.exit(f"unknown mode {mode}")
 

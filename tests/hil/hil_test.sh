@@ -3,7 +3,7 @@
 #
 #   bash tests/hil/hil_test.sh CASE BUILD_DIR
 #   CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | supervisor_faults | bad_input | states
-#         | restart | foreign_sender | igtl
+#         | restart | foreign_sender | igtl | flood
 #
 # Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
 # both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
@@ -271,6 +271,21 @@ states)
 	if [[ $status -eq 1 || $rc -eq 1 ]]; then return 1; fi
 	[[ $status -ne 0 ]] && return "$status"
 	return "$rc"
+	;;
+flood)
+	# A babbling node (ema-bench-sim --babble: 8-byte frames on 0x001 at the bus's pace, the bench's nodes
+	# receiving by arbitration at [can] bitrate_bps) from bench time 3.0 s for 1.0 s while the operator
+	# tracks: the controller latches "flood" from the load it measures, the coils go off (the drivers'
+	# watchdog, or the controller's NMT stop, whose 0x000 still wins); released, reset after the babble,
+	# armed again. The states case's operator variant: its 40-cycle watchdog keeps host stalls from
+	# tripping the drivers before the babble does.
+	mkfifo "$work/js.fifo"
+	ops=$(operator_variant flood)
+	babble_at=3.0 babble_for=1.0
+	operator_steps=(0=ABS:0:512,KEY:288:0 1.5=KEY:288:1 4.5=KEY:288:0 5.0=KEY:289:1 5.1=KEY:289:0
+		6.5=KEY:288:1 7.5=sigint:"$work/flood.ctrl.pid")
+	run_pair flood --scenario "$ops" --operator "$work/js.fifo" -- --babble "$babble_at:$babble_for"
+	"$py" "$here/hil_states_check.py" flood "$work" "$ops" "$babble_at" "$babble_for"
 	;;
 igtl)
 	# The tracker on OpenIGTLink (docs/openigtlink.md): the controller an OpenIGTLink server on 18944

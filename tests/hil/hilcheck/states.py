@@ -305,22 +305,31 @@ def check_reset(r, silent_s):
     refused = [r.state[k] for k in range(len(r.rows)) if t_reset_held - SLACK <= r.t[k] < t_release]
     (ok if refused and all(s == FAULT for s in refused) else fail)(
         f"reset with the deadman held: refused ({len(refused)} cycles, states {sorted(set(refused))})")
+    check_reset_restarts(r, t_reset, t_press2)
+    check_shutdown(r)
+    done()
+
+
+def check_reset_restarts(r, t_reset, t_press2):
+    """An accepted operator reset at t_reset: faults cleared, the drivers restarted (NMT reset, their
+    boot-up, NMT start before idle), and the deadman at t_press2 arms again, bumpless, with current."""
+    sc = r.sc
     # Released, the reset clears the fault and restarts the drivers: NMT reset, their boot-up, NMT start.
     # The button is an edge: a cycle must have read it down. The player writes the release 0.1 s after
     # the press; a stall over both makes one read see both frames, and no press at all.
     t_reset_up = min((x for x in r.step_times(RESET_UP) if x > t_reset), default=math.inf)
     if not any(t_reset + SLACK < x < t_reset_up - SLACK for x in r.t):
         inconclusive(f"reset: no cycle between the press ({t_reset:.3f} s) and the release ({t_reset_up:.3f} s)")
-        done()
+        return
     k_wait = r.transition("reset", t_reset, WAITING)
     if k_wait is None:
-        done()
+        return
     no_fault_since(r, k_wait, "faults cleared by the reset and none since")
     nmt = [(tt, d[0]) for tt, i, d in r.cap if i == 0x000 and len(d) >= 2 and tt >= t_reset - SLACK]
     t_nmt_reset = next((tt for tt, cmd in nmt if cmd == NMT_RESET), None)
     (ok if t_nmt_reset is not None else fail)("NMT reset sent after the operator's reset")
     if t_nmt_reset is None:
-        done()
+        return
     k_idle = r.first(lambda j: r.state[j] == IDLE, r.t[k_wait])
     for node in sc["can"]["node_ids"]:
         boot = next((tt for tt, i, d in r.cap if i == 0x700 + node and tt > t_nmt_reset and d and d[0] == 0x00), None)
@@ -330,9 +339,8 @@ def check_reset(r, silent_s):
             f"{((start or 0) - (boot or 0)) * 1e3:.0f} ms after that, before idle")
     k_track2 = r.transition("deadman pressed after the reset", t_press2, TRACKING)
     if k_track2 is None:
-        done()
+        return
     check_bumpless(r, k_track2)
     rearmed = [c for tt, c in r.sp if r.t[k_track2] < tt < r.sigint_before]
     (ok if any(not zero(c) for c in rearmed) else fail)(f"re-armed: current commanded again ({len(rearmed)} frames)")
-    check_shutdown(r)
-    done()
+
