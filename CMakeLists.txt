@@ -19,6 +19,9 @@ include(BoardBoundary)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
+# libsodium: the position datagram's MAC (drivers/udp/datagram_key.hpp); through the target's pkg-config
+# folder in a cross build.
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
 # OpenIGTLink (the position source of drivers/igtl/): Debian's libopenigtlink-dev is built for the host only

@@ -20,6 +20,9 @@ struct PositionSourceStats {
   std::uint64_t rejected_non_finite = 0;
   std::uint64_t rejected_duplicate = 0;  ///< sequence number already seen
   std::uint64_t rejected_reordered = 0;  ///< older sequence number than one already handed over
+  /// not from the configured sender: a wrong or missing authentication tag, or a sender not allowed
+  std::uint64_t rejected_unauthentic = 0;
+  std::uint64_t rejected_too_old = 0;  ///< stamped too long before the newest accepted one (a replay)
 };
 
 /// A source of timestamped position measurements.

@@ -14,6 +14,7 @@ target_packages=(
   libgtest-dev              # GoogleTest
   libsystemd-dev            # sd_notify (pkg-config libsystemd)
   libnl-route-3-dev         # the CAN link's settings over netlink (pkg-config libnl-route-3.0)
+  libsodium-dev             # the position datagram's MAC (pkg-config libsodium)
 )
 host_packages=(qemu-user-static)   # qemu-aarch64-static, qemu-arm-static: CMAKE_CROSSCOMPILING_EMULATOR
 

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libtomlplusplus-dev              # Eigen 3.4, toml++
   libgtest-dev libbenchmark-dev                  # GoogleTest, Google Benchmark
   libcli11-dev                                   # CLI11, the command lines
+  libsodium-dev                                  # libsodium: the position datagram's MAC (HMAC-SHA-512-256)
   libnl-route-3-dev                              # libnl-route-3: the CAN link's netlink (--check-system)
   python3 python3-matplotlib python3-numpy       # the plot script (/usr/bin/python3)
   python3-can python3-canmatrix                  # independent DBC readers for the CAN cross-check

@@ -31,11 +31,13 @@ foreach(name IN LISTS EMA_FUZZ_TARGETS)
   list(APPEND fuzz_target_files fuzz_can_${name})
   math(EXPR index "${index} + 1")
 endforeach()
-# The position datagram decoder (drivers/udp/); named fuzz_can_* so run_fuzzers.sh picks it up.
-add_executable(fuzz_can_position_datagram fuzz_position_datagram.cpp ../udp/position_datagram.cpp)
+# The position datagram decoder and its MAC (drivers/udp/), seeded from position_corpus/ by run_fuzzers.sh;
+# named fuzz_can_* so run_fuzzers.sh picks it up. libsodium itself is not instrumented.
+add_executable(fuzz_can_position_datagram fuzz_position_datagram.cpp ../udp/position_datagram.cpp
+               ../udp/datagram_key.cpp)
 target_include_directories(fuzz_can_position_datagram PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(fuzz_can_position_datagram PRIVATE ${EMA_FUZZ_FLAGS})
 target_link_options(fuzz_can_position_datagram PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(fuzz_can_position_datagram PRIVATE ema_warnings)
+target_link_libraries(fuzz_can_position_datagram PRIVATE PkgConfig::SODIUM ema_warnings)
 list(APPEND fuzz_target_files fuzz_can_position_datagram)
 add_custom_target(ema_can_fuzzers DEPENDS ${fuzz_target_files})

@@ -23,6 +23,8 @@ for exe in "$build"/drivers/fuzz/fuzz_can_*; do
   name="$(basename "$exe")"
   corpus="$build/corpus/$name"
   mkdir -p "$corpus"
+  # The position datagram's committed seeds (make_position_corpus.py): valid version-1 and -2 datagrams.
+  [ "$name" = fuzz_can_position_datagram ] && cp -n "$repo"/drivers/fuzz/position_corpus/* "$corpus"/
   echo "== $name (${seconds}s)"
   if ! "$exe" "$corpus" -max_total_time="$seconds" -max_len=128 -print_final_stats=1 \
       -artifact_prefix="$build/crashes/$name-" >"$build/$name.log" 2>&1; then
@@ -30,7 +32,8 @@ for exe in "$build"/drivers/fuzz/fuzz_can_*; do
     tail -30 "$build/$name.log"
     status=1
   else
-    grep -E "^stat::number_of_executed_units|^Done" "$build/$name.log" | tr '\n' ' '
+    { grep -E "^#[0-9]+.*(DONE|pulse)" "$build/$name.log" | tail -1 | grep -oE "cov: [0-9]+ ft: [0-9]+" | tr '\n' ' ' || true
+      grep -E "^stat::number_of_executed_units|^Done" "$build/$name.log" | tr '\n' ' '; }
     echo
   fi
 done

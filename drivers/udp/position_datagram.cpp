@@ -22,7 +22,7 @@ constexpr std::size_t kOffCrc = 52;
 static_assert(kOffCrc + 4 == kDatagramLen);
 
 template <class T>
-void put(std::span<std::uint8_t, kDatagramLen> out, std::size_t off, T v) {
+void put(std::span<std::uint8_t> out, std::size_t off, T v) {
   std::memcpy(out.data() + off, &v, sizeof v);
 }
 
@@ -42,6 +42,8 @@ const char* to_string(DatagramError e) {
     case DatagramError::kWrongMagic: return "wrong magic";
     case DatagramError::kWrongVersion: return "wrong version";
     case DatagramError::kWrongCrc: return "wrong CRC";
+    case DatagramError::kUnauthenticated: return "unauthenticated";
+    case DatagramError::kBadMac: return "bad MAC";
     case DatagramError::kBadValue: return "bad value";
     case DatagramError::kNonFinite: return "non-finite value";
   }
@@ -57,10 +59,13 @@ std::uint32_t crc32_ieee(std::span<const std::uint8_t> bytes) {
   return crc ^ 0xFFFFFFFFU;
 }
 
-void encode(const PositionDatagram& d, std::span<std::uint8_t, kDatagramLen> out) {
-  std::memset(out.data(), 0, out.size());
+namespace {
+
+// Version 1's 56 bytes with the given version and the CRC over them.
+void encode_layout(const PositionDatagram& d, std::uint8_t version, std::span<std::uint8_t> out) {
+  std::memset(out.data(), 0, kDatagramLen);
   put(out, kOffMagic, kDatagramMagic);
-  put(out, kOffVersion, kDatagramVersion);
+  put(out, kOffVersion, version);
   put(out, kOffAxes, d.axes);
   put(out, kOffFlags, d.flags);
   put(out, kOffSequence, d.sequence);
@@ -74,12 +79,32 @@ void encode(const PositionDatagram& d, std::span<std::uint8_t, kDatagramLen> out
   put(out, kOffCrc, crc32_ieee(std::span<const std::uint8_t>(out.data(), kOffCrc)));
 }
 
-DecodedDatagram decode(std::span<const std::uint8_t> in) {
+}  // namespace
+
+void encode(const PositionDatagram& d, std::span<std::uint8_t, kDatagramLen> out) {
+  encode_layout(d, kDatagramVersion, out);
+}
+
+void encode(const PositionDatagram& d, const DatagramKey& key, std::span<std::uint8_t, kDatagramMacLen> out) {
+  encode_layout(d, kDatagramVersionMac, out);
+  key.tag(out.first<kDatagramLen>(), out.last<kTagLen>());
+}
+
+DecodedDatagram decode(std::span<const std::uint8_t> in, const DatagramKey* key) {
   DecodedDatagram r;
-  if (in.size() != kDatagramLen) return {DatagramError::kWrongLength, {}};
+  if (in.size() != kDatagramLen && in.size() != kDatagramMacLen) return {DatagramError::kWrongLength, {}};
   if (get<std::uint32_t>(in, kOffMagic) != kDatagramMagic) return {DatagramError::kWrongMagic, {}};
-  if (get<std::uint8_t>(in, kOffVersion) != kDatagramVersion) return {DatagramError::kWrongVersion, {}};
+  const auto version = get<std::uint8_t>(in, kOffVersion);
+  if (version != kDatagramVersion && version != kDatagramVersionMac) return {DatagramError::kWrongVersion, {}};
+  if (in.size() != (version == kDatagramVersion ? kDatagramLen : kDatagramMacLen))
+    return {DatagramError::kWrongLength, {}};
   if (get<std::uint32_t>(in, kOffCrc) != crc32_ieee(in.first(kOffCrc))) return {DatagramError::kWrongCrc, {}};
+  // Without a key a tag cannot be checked, so version 2 is as unknown as version 9; with one, version 1
+  // is anybody's.
+  if (version == kDatagramVersionMac && key == nullptr) return {DatagramError::kWrongVersion, {}};
+  if (version == kDatagramVersion && key != nullptr) return {DatagramError::kUnauthenticated, {}};
+  if (key != nullptr && !key->verify(in.first<kDatagramLen>(), in.subspan<kDatagramLen, kTagLen>()))
+    return {DatagramError::kBadMac, {}};
   PositionDatagram& d = r.datagram;
   d.axes = get<std::uint8_t>(in, kOffAxes);
   d.flags = get<std::uint16_t>(in, kOffFlags);

@@ -9,7 +9,8 @@
 
 namespace ema::drivers::udp {
 
-UdpPositionSender::CreateResult UdpPositionSender::create(const std::string& host, std::uint16_t port) {
+UdpPositionSender::CreateResult UdpPositionSender::create(const std::string& host, std::uint16_t port,
+                                                          std::shared_ptr<const DatagramKey> key) {
   const std::string where = host + ":" + std::to_string(port);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -24,12 +25,17 @@ UdpPositionSender::CreateResult UdpPositionSender::create(const std::string& hos
     ::close(s);
     return {nullptr, "position sender " + where + ": connect: " + std::strerror(e)};
   }
-  return {std::unique_ptr<UdpPositionSender>(new UdpPositionSender(s)), {}};
+  return {std::unique_ptr<UdpPositionSender>(new UdpPositionSender(s, std::move(key))), {}};
 }
 
 UdpPositionSender::~UdpPositionSender() { ::close(sock_); }
 
 bool UdpPositionSender::send(const PositionDatagram& d) {
+  if (key_) {
+    std::array<std::uint8_t, kDatagramMacLen> signed_buf{};
+    encode(d, *key_, signed_buf);
+    return send_raw(signed_buf.data(), signed_buf.size());
+  }
   std::array<std::uint8_t, kDatagramLen> buf{};
   encode(d, buf);
   return send_raw(buf.data(), buf.size());

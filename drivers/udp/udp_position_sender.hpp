@@ -20,14 +20,17 @@ class UdpPositionSender final {
     std::unique_ptr<UdpPositionSender> sender;
     std::string error;
   };
-  /// Target host (IPv4 literal) and port. Start-up only (allocates).
-  static CreateResult create(const std::string& host, std::uint16_t port);
+  /// Target host (IPv4 literal) and port; with a key every datagram goes as version 2, signed (the
+  /// receiver's [can] position_key_file holds the same key). Start-up only (allocates).
+  static CreateResult create(const std::string& host, std::uint16_t port,
+                             std::shared_ptr<const DatagramKey> key = nullptr);
 
   ~UdpPositionSender();
   UdpPositionSender(const UdpPositionSender&) = delete;
   UdpPositionSender& operator=(const UdpPositionSender&) = delete;
 
-  /// Encodes and sends one datagram without blocking. Returns false when the kernel refused it.
+  /// Encodes (version 2 with the key, version 1 without) and sends one datagram without blocking.
+  /// Returns false when the kernel refused it.
   bool send(const PositionDatagram& d);
   /// Sends raw bytes (fault injection and tests: short, long or corrupted datagrams).
   bool send_raw(const std::uint8_t* bytes, std::size_t len);
@@ -35,8 +38,9 @@ class UdpPositionSender final {
   const UdpSenderCounters& counters() const { return counters_; }
 
  private:
-  explicit UdpPositionSender(int sock) : sock_(sock) {}
+  UdpPositionSender(int sock, std::shared_ptr<const DatagramKey> key) : sock_(sock), key_(std::move(key)) {}
   int sock_;
+  std::shared_ptr<const DatagramKey> key_;
   UdpSenderCounters counters_{};
 };
 

@@ -47,6 +47,19 @@ UdpPositionSource::CreateResult UdpPositionSource::create(const UdpSourceOptions
     return {nullptr, "position source: '" + o.bind_address + "' is not an IPv4 address"};
   if (o.axes < 1 || o.axes > kDatagramMaxAxes)
     return {nullptr, "position source: axes = " + std::to_string(o.axes) + " outside 1..3"};
+  if (o.allow.size() > kMaxAllowedSenders)
+    return {nullptr, "position source: " + std::to_string(o.allow.size()) + " allowed senders, at most " +
+                         std::to_string(kMaxAllowedSenders)};
+  std::array<std::uint32_t, kMaxAllowedSenders> allow{};
+  for (std::size_t i = 0; i < o.allow.size(); ++i) {
+    in_addr a{};
+    if (inet_pton(AF_INET, o.allow[i].c_str(), &a) != 1)
+      return {nullptr, "position source: allowed sender '" + o.allow[i] + "' is not an IPv4 address"};
+    allow[i] = a.s_addr;
+  }
+  if (o.max_datagrams_per_poll < 1)
+    return {nullptr, "position source: max_datagrams_per_poll = " + std::to_string(o.max_datagrams_per_poll) +
+                         ", at least 1"};
   const int s = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (s < 0) return {nullptr, "position source " + where + ": socket: " + std::strerror(errno)};
   if (::bind(s, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
@@ -56,12 +69,16 @@ UdpPositionSource::CreateResult UdpPositionSource::create(const UdpSourceOptions
   }
   socklen_t len = sizeof addr;
   ::getsockname(s, reinterpret_cast<sockaddr*>(&addr), &len);
-  return {std::unique_ptr<UdpPositionSource>(new UdpPositionSource(s, ntohs(addr.sin_port), o)), {}};
+  std::unique_ptr<UdpPositionSource> source(new UdpPositionSource(s, ntohs(addr.sin_port), o));
+  source->allow_ = allow;
+  source->allow_count_ = o.allow.size();
+  return {std::move(source), {}};
 }
 
 UdpPositionSource::UdpPositionSource(int sock, std::uint16_t port, const UdpSourceOptions& o)
     : sock_(sock), port_(port), axes_(o.axes), offset_ns_(o.tracker_to_loop_offset_ns),
-      mapper_(o.clock, o.tracker_to_loop_offset_ns, o.realtime_minus_monotonic_ns) {}
+      mapper_(o.clock, o.tracker_to_loop_offset_ns, o.realtime_minus_monotonic_ns), key_(o.key),
+      max_age_ns_(o.max_age_ns), max_per_poll_(o.max_datagrams_per_poll) {}
 
 UdpPositionSource::~UdpPositionSource() { ::close(sock_); }
 
@@ -71,6 +88,11 @@ bool UdpPositionSource::readable() const {
 }
 
 void UdpPositionSource::reject(DatagramError e) {
+  if (e == DatagramError::kBadMac || e == DatagramError::kUnauthenticated) {
+    ++stats_.rejected_unauthentic;
+    ++(e == DatagramError::kBadMac ? counters_.bad_mac : counters_.unauthenticated);
+    return;
+  }
   ++stats_.rejected_malformed;
   switch (e) {
     case DatagramError::kWrongLength: ++counters_.wrong_length; break;
@@ -109,24 +131,55 @@ bool UdpPositionSource::accept(const DecodedDatagram& d) {
     reject(DatagramError::kBadValue);
     return false;
   }
-  return newer(d.datagram.sequence);
+  // Older than the window before the newest accepted stamp: a recorded datagram replayed once the
+  // sequence has come round to it again (docs/position-datagram.md, Replay). Judged before the sequence,
+  // so that an old datagram is counted as too old, not as reordered.
+  // (The difference in unsigned arithmetic is exact for stamp < newest, whatever the two are.)
+  const std::int64_t stamp = d.datagram.timestamp_ns;
+  const bool first = !has_last_;
+  if (!first && stamp < newest_stamp_ns_ &&
+      static_cast<std::uint64_t>(newest_stamp_ns_) - static_cast<std::uint64_t>(stamp) >
+          static_cast<std::uint64_t>(max_age_ns_)) {
+    ++counters_.too_old;
+    ++stats_.rejected_too_old;
+    return false;
+  }
+  if (!newer(d.datagram.sequence)) return false;
+  if (first || stamp > newest_stamp_ns_) newest_stamp_ns_ = stamp;
+  return true;
+}
+
+bool UdpPositionSource::allowed(std::uint32_t address) const {
+  if (allow_count_ == 0) return true;
+  for (std::size_t i = 0; i < allow_count_; ++i)
+    if (allow_[i] == address) return true;
+  return false;
 }
 
 std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
   std::optional<control::PositionMeasurement> newest;
   bool newest_non_finite = false;
   // One byte more than a datagram, and MSG_TRUNC reporting the true size, so long datagrams are seen.
-  std::array<std::uint8_t, kDatagramLen + 1> buf{};
-  for (int i = 0; i < 64; ++i) {  // bounded: a flood waits for the next cycle
-    const ssize_t n = ::recv(sock_, buf.data(), buf.size(), MSG_TRUNC | MSG_DONTWAIT);
+  std::array<std::uint8_t, kDatagramMacLen + 1> buf{};
+  int taken = 0;
+  for (; taken < max_per_poll_; ++taken) {  // bounded: a flood waits for the next cycle
+    sockaddr_in from{};
+    socklen_t from_len = sizeof from;
+    const ssize_t n = ::recvfrom(sock_, buf.data(), buf.size(), MSG_TRUNC | MSG_DONTWAIT,
+                                 reinterpret_cast<sockaddr*>(&from), &from_len);
     if (n < 0) {
       if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) ++counters_.socket_errors;
       break;
     }
     ++counters_.datagrams;
+    if (!allowed(from.sin_addr.s_addr)) {
+      ++counters_.not_allowed;
+      ++stats_.rejected_unauthentic;
+      continue;
+    }
     const auto size = static_cast<std::size_t>(n);
     const DecodedDatagram d =
-        decode(std::span<const std::uint8_t>(buf.data(), size > buf.size() ? buf.size() : size));
+        decode(std::span<const std::uint8_t>(buf.data(), size > buf.size() ? buf.size() : size), key_.get());
     if (!accept(d)) continue;
     const bool non_finite = d.error == DatagramError::kNonFinite;
     if (non_finite) ++stats_.rejected_non_finite;
@@ -140,6 +193,7 @@ std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
     newest = to_measurement(d.datagram, axes_, mapper_, offset_ns_, non_finite);
     newest_non_finite = non_finite;
   }
+  if (taken == max_per_poll_) ++counters_.capped_polls;
   if (newest && !newest_non_finite) ++stats_.received;
   return newest;
 }

@@ -9,9 +9,11 @@
 #include "drivers/udp/position_datagram.hpp"
 #include "hal/position_source.hpp"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace ema::drivers::udp {
 
@@ -28,7 +30,21 @@ struct UdpSourceOptions {
   /// (stamp, arrival) pairs.
   clock_sync::ClockMode clock = clock_sync::ClockMode::kSame;
   std::int64_t realtime_minus_monotonic_ns = 0;  ///< [ns] CLOCK_REALTIME - CLOCK_MONOTONIC at start
+  /// The stream's key ([can] position_key_file): given, only version-2 datagrams carrying its tag are
+  /// accepted; absent, only version 1 (the configuration then binds loopback only).
+  std::shared_ptr<const DatagramKey> key;
+  /// IPv4 addresses datagrams are accepted from ([can] position_allow); empty accepts any sender.
+  std::vector<std::string> allow;
+  /// [ns] a datagram stamped more than this before the newest accepted one is too old ([can]
+  /// position_max_age_s): with the sequence rule, what keeps a recorded datagram from being replayed.
+  std::int64_t max_age_ns = 1'000'000'000;
+  /// Datagrams read per poll() at most: what a flood costs the loop per cycle (the rest waits in the
+  /// socket for the next cycle, counted in UdpSourceCounters::capped_polls).
+  int max_datagrams_per_poll = 64;
 };
+
+/// Most entries of UdpSourceOptions::allow.
+inline constexpr std::size_t kMaxAllowedSenders = 16;
 
 /// Counters by reason, beyond hal::PositionSourceStats (whose rejected_malformed is their sum).
 struct UdpSourceCounters {
@@ -40,6 +56,13 @@ struct UdpSourceCounters {
   std::uint64_t bad_value = 0;     ///< field out of range or axis count mismatch
   std::uint64_t superseded = 0;    ///< accepted, not handed over: a newer or non-finite one came in that poll
   std::uint64_t socket_errors = 0;
+  // Authentication and replay, outside rejected_malformed (hal::PositionSourceStats::rejected_unauthentic
+  // is the sum of the first three, rejected_too_old the fourth):
+  std::uint64_t bad_mac = 0;          ///< version 2 whose tag is not the key's (forged, another key)
+  std::uint64_t unauthenticated = 0;  ///< version 1 while a key is configured
+  std::uint64_t not_allowed = 0;      ///< from a sender outside the allow-list, not decoded
+  std::uint64_t too_old = 0;          ///< stamped more than max_age before the newest accepted one
+  std::uint64_t capped_polls = 0;     ///< polls that stopped at max_datagrams_per_poll, the rest left queued
 };
 
 class UdpPositionSource final : public hal::PositionSource {
@@ -48,15 +71,19 @@ class UdpPositionSource final : public hal::PositionSource {
     std::unique_ptr<UdpPositionSource> source;
     std::string error;  ///< names the address, the port and the failing step
   };
-  /// Opens and binds the socket (non-blocking). Start-up only (allocates).
+  /// Opens and binds the socket (non-blocking). Start-up only (allocates). Refuses an allow-list entry
+  /// that is not an IPv4 address, more than kMaxAllowedSenders of them, and a per-poll cap below 1.
   static CreateResult create(const UdpSourceOptions& options);
 
   ~UdpPositionSource() override;
   UdpPositionSource(const UdpPositionSource&) = delete;
   UdpPositionSource& operator=(const UdpPositionSource&) = delete;
 
-  /// Drains the socket and returns the newest accepted measurement. A datagram whose sequence number is
-  /// not newer than the last accepted one is a duplicate (equal) or reordered (older, modulo 2^32).
+  /// Reads at most max_datagrams_per_poll datagrams and returns the newest accepted measurement. In
+  /// order: a sender outside the allow-list is not_allowed; then the decoder's checks (with the key: a
+  /// version-1 datagram is unauthenticated, a wrong tag a bad MAC); a stamp more than max_age before the
+  /// newest accepted one is too old; a sequence number not newer than the last accepted one is a
+  /// duplicate (equal) or reordered (older, modulo 2^32).
   ///
   /// Non-finite datagrams (CRC, version, layout and axis count right, sequence newer, but a position or
   /// the quality NaN or infinite) count in stats().rejected_non_finite, not in received, and are returned:
@@ -70,6 +97,7 @@ class UdpPositionSource final : public hal::PositionSource {
 
   hal::PositionSourceStats stats() const override { return stats_; }
   const UdpSourceCounters& counters() const { return counters_; }
+  bool authenticated() const { return key_ != nullptr; }  ///< a key is configured: version 2 only
   std::uint16_t port() const { return port_; }  ///< the bound port (the kernel's pick when 0 was asked)
   int native_handle() const { return sock_; }
   /// True when a datagram is waiting (does not consume it). Does not block.
@@ -84,14 +112,22 @@ class UdpPositionSource final : public hal::PositionSource {
   /// True when d is to be handed on: well-formed (or merely non-finite), with this source's axis count
   /// and a newer sequence number. Counts the reason of a refusal.
   bool accept(const DecodedDatagram& d);
+  /// True when the sender's IPv4 address (network byte order) may send.
+  bool allowed(std::uint32_t address) const;
 
   int sock_;
   std::uint16_t port_;
   int axes_;
   std::int64_t offset_ns_;
   clock_sync::TimestampMapper mapper_;
+  std::shared_ptr<const DatagramKey> key_;
+  std::array<std::uint32_t, kMaxAllowedSenders> allow_{};  ///< network byte order
+  std::size_t allow_count_ = 0;
+  std::int64_t max_age_ns_;
+  int max_per_poll_;
   bool has_last_ = false;
   std::uint32_t last_sequence_ = 0;
+  std::int64_t newest_stamp_ns_ = 0;  ///< [ns] tracker clock: the newest accepted datagram's stamp
   hal::PositionSourceStats stats_{};
   UdpSourceCounters counters_{};
 };

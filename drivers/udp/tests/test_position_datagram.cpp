@@ -78,7 +78,7 @@ TEST(drivers_udp_Datagram, WrongMagicAndVersionAreRejectedBeforeTheCrc) {
   b[0] = 'X';
   EXPECT_EQ(decode(b).error, DatagramError::kWrongMagic);
   b = bytes_of(sample());
-  b[4] = 2;  // a future version: not understood, whatever its CRC
+  b[4] = 3;  // a future version (2 is the authenticated one): not understood, whatever its CRC
   EXPECT_EQ(decode(b).error, DatagramError::kWrongVersion);
 }
 

@@ -28,11 +28,12 @@ class drivers_udp_Loopback : public ::testing::Test {
     sender_ = std::move(s.sender);
   }
 
-  void send(std::uint32_t seq, double x = 1e-3) {
+  // Stamped 5000 ns + seq unless a stamp is given.
+  void send(std::uint32_t seq, double x = 1e-3, std::int64_t stamp_ns = -1) {
     PositionDatagram d;
     d.axes = 1;
     d.sequence = seq;
-    d.timestamp_ns = 5'000 + seq;
+    d.timestamp_ns = stamp_ns >= 0 ? stamp_ns : 5'000 + seq;
     d.position_m[0] = x;
     ASSERT_TRUE(sender_->send(d));
   }
@@ -78,9 +79,9 @@ TEST_F(drivers_udp_Loopback, DuplicatesAndReorderedDatagramsAreRejectedAndCounte
 }
 
 TEST_F(drivers_udp_Loopback, SequenceWrapIsNewerNotReordered) {
-  send(0xFFFFFFFFU);
+  send(0xFFFFFFFFU, 1e-3, 10'000);
   ASSERT_TRUE(poll_after_send());
-  send(0);  // 0 - 0xFFFFFFFF = +1 modulo 2^32
+  send(0, 1e-3, 20'000);  // 0 - 0xFFFFFFFF = +1 modulo 2^32; the stamp goes on, 10 us later
   EXPECT_TRUE(poll_after_send());
   EXPECT_EQ(source_->stats().rejected_reordered, 0U);
 }
