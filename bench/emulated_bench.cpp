@@ -1,6 +1,7 @@
 #include "bench/emulated_bench.hpp"
 
 #include "bench/bench_truth.hpp"
+#include "drivers/udp/position_key_file.hpp"
 
 #include "firmware/rt/monotonic_clock.hpp"
 #include "firmware/sim/sim_session.hpp"
@@ -173,8 +174,14 @@ EmulatedBench::EmulatedBench(const BenchScenario& cfg, const Options& o)
     igtl_options_ = po;
   }
 #endif
+  std::shared_ptr<const drivers::udp::DatagramKey> key;
+  if (o.position_key_file) {
+    auto kr = drivers::udp::load_key_file(*o.position_key_file);
+    if (!kr.key) throw std::runtime_error(kr.error);
+    key = std::move(kr.key);
+  }
   auto ur = drivers::udp::UdpPositionSender::create(
-      o.udp_host, static_cast<std::uint16_t>(o.udp_port > 0 ? o.udp_port : cfg.can.position_port));
+      o.udp_host, static_cast<std::uint16_t>(o.udp_port > 0 ? o.udp_port : cfg.can.position_port), std::move(key));
   if (!ur.sender) throw std::runtime_error(ur.error);
   udp_ = std::move(ur.sender);
   if (o.truth) {

@@ -16,6 +16,8 @@ void print_usage(std::FILE* out) {
       "  --scenario FILE        scenario TOML ([sim] plant/flow/sensor, [coils] actuation, [can] nodes)\n"
       "  --interface NAME       CAN interface (default [can] interface)\n"
       "  --udp HOST:PORT        where position datagrams go (default 127.0.0.1:[can] position_port)\n"
+      "  --position-key-file FILE  sign the datagrams (version 2) with the 32-byte key in FILE, as the\n"
+      "                         controller's [can] position_key_file (mode 0600 or 0400)\n"
       "  --igtl server:PORT | client:HOST:PORT\n"
       "                         publish the tracker as OpenIGTLink TRANSFORM (device \"Tracker\", mm, header\n"
       "                         timestamp on CLOCK_MONOTONIC) instead of datagrams, listening or connecting\n"
@@ -128,7 +130,8 @@ Options parse_options(int argc, char** argv) {
       if (colon == std::string::npos) usage_error("--udp " + v + ": expected HOST:PORT");
       o.udp_host = v.substr(0, colon);
       o.udp_port = static_cast<int>(parse_number(a, v.substr(colon + 1), 1, 65535));
-    } else if (a == "--duration") o.duration_s = parse_number(a, value(), 0, 1e6);
+    } else if (a == "--position-key-file") o.position_key_file = value();
+    else if (a == "--duration") o.duration_s = parse_number(a, value(), 0, 1e6);
     else if (a == "--truth") o.truth = value();
     else if (a == "--bench-truth") o.bench_truth = value();
     else if (a == "--seed") o.seed = static_cast<std::uint64_t>(parse_number(a, value(), 0, 1e15));

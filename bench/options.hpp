@@ -20,6 +20,9 @@ struct Options {
   std::optional<std::string> bench_truth;  ///< --bench-truth FILE: how the bench differs (bench/bench_truth.hpp)
   std::string udp_host = "127.0.0.1";
   int udp_port = -1;
+  /// --position-key-file FILE: sign every datagram (version 2) with the key in FILE, the controller's
+  /// [can] position_key_file (same checks: 32 bytes, mode 0600 or 0400).
+  std::optional<std::string> position_key_file;
   std::optional<double> duration_s;
   FrameFaultConfig rx, tx;
   double delay_ms = 2.0;

@@ -6,6 +6,7 @@ add_library(ema_firmware STATIC
   config/config.cpp
   config/can_config.cpp
   config/igtl_config.cpp
+  config/ipv4_list.cpp
   config/config_reader.cpp
   config/joystick_setup.cpp
   config/law_config.cpp

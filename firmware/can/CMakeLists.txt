@@ -1,7 +1,8 @@
 # firmware/can/: the controller wired to the CAN link, the UDP position source and the evdev joystick.
 
-# [can] parsing (firmware/config/can_config.cpp) validates the link with the protocol library.
-target_link_libraries(ema_firmware PUBLIC ema_can_protocol)
+# [can] parsing (firmware/config/can_config.cpp) validates the link with the protocol library and reads
+# the position stream's key file with the UDP driver's reader.
+target_link_libraries(ema_firmware PUBLIC ema_can_protocol ema_udp)
 
 # ema-controller dispatches to it for hal.kind = "can".
 add_library(ema_firmware_can STATIC can_session.cpp link_summary.cpp operator_joystick.cpp position_wiring.cpp

@@ -45,6 +45,13 @@ void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverRe
                 static_cast<unsigned long long>(ps.rejected_non_finite),
                 static_cast<unsigned long long>(ps.rejected_duplicate),
                 static_cast<unsigned long long>(ps.rejected_reordered), static_cast<unsigned long long>(pc.superseded));
+    // The stream's authentication and replay rejections, each by name (docs/position-datagram.md).
+    std::printf("position auth           %s, %llu bad MAC, %llu unauthenticated, %llu not allowed, %llu too old, "
+                "%llu capped polls\n",
+                pos->authenticated() ? "keyed" : "no key",
+                static_cast<unsigned long long>(pc.bad_mac), static_cast<unsigned long long>(pc.unauthenticated),
+                static_cast<unsigned long long>(pc.not_allowed), static_cast<unsigned long long>(pc.too_old),
+                static_cast<unsigned long long>(pc.capped_polls));
   }
   if (const drivers::input::EvdevJoystick* evdev = view.device()) {
     // Counters of the device in use at exit (after a reopen, of the newest one).

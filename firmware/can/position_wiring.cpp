@@ -1,5 +1,6 @@
 #include "firmware/can/position_wiring.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <stdexcept>
@@ -66,6 +67,9 @@ PositionWiring open_position_source(const ControllerConfig& cfg, std::int64_t ep
   uo.tracker_to_loop_offset_ns = epoch_ns;  // the loop's clock is CLOCK_MONOTONIC from the epoch
   uo.clock = *drivers::clock_sync::parse_clock_mode(cfg.can.position_clock);
   uo.realtime_minus_monotonic_ns = realtime_minus_monotonic_ns();
+  uo.key = cfg.can.position_key;
+  uo.allow = cfg.can.position_allow;
+  uo.max_age_ns = static_cast<std::int64_t>(std::llround(cfg.can.position_max_age_s * 1e9));
   auto r = drivers::udp::UdpPositionSource::create(uo);
   if (!r.source) throw std::runtime_error(r.error);
   w.udp = std::move(r.source);

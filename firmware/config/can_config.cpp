@@ -1,8 +1,12 @@
 #include "firmware/config/can_config.hpp"
 
+#include "drivers/udp/position_key_file.hpp"
+#include "drivers/udp/udp_position_source.hpp"
 #include "firmware/config/config.hpp"
+#include "firmware/config/ipv4_list.hpp"
 #include "firmware/config/settings.hpp"
 
+#include <arpa/inet.h>
 #include <cmath>
 
 namespace ema::firmware {
@@ -24,6 +28,38 @@ std::vector<std::uint8_t> node_list(Section& s, const Setting& key, std::size_t 
     out.push_back(static_cast<std::uint8_t>(x));
   }
   return out;
+}
+
+// The position stream's key, allow-list and replay window, and the rule that an unauthenticated stream
+// is received on loopback only.
+void read_position_security(Section& s, CanConfig& k) {
+  const std::string key_file = s.text(can::position_key_file);
+  if (!key_file.empty()) {
+    k.position_key_file = key_file;
+    // Relative to the file that names it, as an include is.
+    const std::string from = s.source_path(can::position_key_file.key);
+    if (key_file.front() != '/' && from.find('/') != std::string::npos)
+      k.position_key_file = from.substr(0, from.rfind('/') + 1) + key_file;
+    auto r = drivers::udp::load_key_file(k.position_key_file);
+    if (!r.key) s.fail(can::position_key_file, "= \"" + key_file + "\": " + r.error);
+    k.position_key = std::move(r.key);
+  }
+  const std::string allow = s.text(can::position_allow);
+  k.position_allow = split_ipv4_list(allow);
+  for (const std::string& a : k.position_allow)
+    if (!is_ipv4(a)) s.fail(can::position_allow, "= \"" + allow + "\": '" + a + "' is not an IPv4 address");
+  if (k.position_allow.size() > drivers::udp::kMaxAllowedSenders)
+    s.fail(can::position_allow, "= \"" + allow + "\": " + std::to_string(k.position_allow.size()) +
+                                    " addresses, at most " + std::to_string(drivers::udp::kMaxAllowedSenders));
+  k.position_max_age_s = s.number(can::position_max_age_s);
+  if (k.position_igtl) return;  // the datagram's socket is not opened
+  in_addr a{};
+  if (::inet_pton(AF_INET, k.position_bind.c_str(), &a) != 1)
+    s.fail(can::position_bind, "= \"" + k.position_bind + "\": not an IPv4 address (e.g. 127.0.0.1, 192.168.1.20)");
+  if (!k.position_key && (ntohl(a.s_addr) >> 24) != 127)
+    s.fail(can::position_bind, "= \"" + k.position_bind + "\": not a loopback address, and no can.position_key_file: " +
+                                   "an unauthenticated position stream is received on 127.0.0.0/8 only (give " +
+                                   "can.position_key_file, docs/position-datagram.md)");
 }
 
 }  // namespace
@@ -79,6 +115,7 @@ void read_can(std::optional<Section> s, ControllerConfig& c) {
   k.position_port = static_cast<std::uint16_t>(s->integer(can::position_port));
   k.position_igtl = s->choice(can::position_source) == "openigtlink";
   k.position_clock = s->choice(can::position_clock);
+  read_position_security(*s, k);
   k.run_duration_s = s->number(can::run_duration_s);
   k.driver_wait_s = s->number(can::driver_wait_s);
 

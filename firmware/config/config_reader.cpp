@@ -238,6 +238,12 @@ std::string Section::file_of(const std::string& key) const {
   return file_;
 }
 
+std::string Section::source_path(const std::string& key) const {
+  const toml::node* n = table_->get(key);
+  const auto& src = n ? n->source() : table_->source();
+  return src.path && !src.path->empty() ? *src.path : file_;
+}
+
 void Section::fail(const std::string& key, const std::string& what) const {
   throw ConfigError(file_of(key) + ": " + key_path(key) + " " + what);
 }

@@ -90,6 +90,8 @@ class Section {
 
   std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   std::string file_of(const std::string& key) const;
+  /// The path of the file that gives key (an included file's for a key it gives), without the line.
+  std::string source_path(const std::string& key) const;
   /// "file: path.key", where a message about key starts.
   std::string where(const std::string& key) const { return file_of(key) + ": " + key_path(key); }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;

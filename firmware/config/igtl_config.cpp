@@ -1,33 +1,13 @@
 #include "firmware/config/igtl_config.hpp"
 
 #include "firmware/config/config.hpp"
+#include "firmware/config/ipv4_list.hpp"
 #include "firmware/config/settings.hpp"
-
-#include <arpa/inet.h>
 
 namespace ema::firmware {
 namespace {
 
 namespace igtl = settings::igtl;
-
-bool is_ipv4(const std::string& text) {
-  in_addr a{};
-  return ::inet_pton(AF_INET, text.c_str(), &a) == 1;
-}
-
-std::vector<std::string> split_peers(const std::string& text) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (const char ch : text + ",") {
-    if (ch == ',') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else if (ch != ' ') {
-      cur += ch;
-    }
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -44,7 +24,7 @@ void read_igtl(std::optional<Section> s, ControllerConfig& c) {
   k.host = s->text(igtl::host);
   if (!is_ipv4(k.host)) s->fail(igtl::host, "= \"" + k.host + "\": not an IPv4 address");
   const std::string peers = s->text(igtl::allowed_peers);
-  k.allowed_peers = split_peers(peers);
+  k.allowed_peers = split_ipv4_list(peers);
   if (k.allowed_peers.empty()) s->fail(igtl::allowed_peers, "= \"" + peers + "\": at least one IPv4 address");
   for (const std::string& p : k.allowed_peers)
     if (!is_ipv4(p)) s->fail(igtl::allowed_peers, "= \"" + peers + "\": '" + p + "' is not an IPv4 address");

@@ -274,6 +274,16 @@ inline constexpr Setting position_source{.table = "can", .key = "position_source
 inline constexpr Setting position_clock{.table = "can", .key = "position_clock", .kind = SettingKind::kChoice,
     .default_note = "\"same\"", .choices = "same|realtime|estimated",
     .help = "UDP datagram stamps: this host's CLOCK_MONOTONIC, its CLOCK_REALTIME, or another clock estimated online"};
+inline constexpr Setting position_key_file{.table = "can", .key = "position_key_file", .kind = SettingKind::kText,
+    .default_note = "\"\"",
+    .help = "file of the 32-byte key that authenticates the datagrams (mode 0600 or 0400, relative to this file); "
+            "\"\" = none: version 1, loopback only"};
+inline constexpr Setting position_allow{.table = "can", .key = "position_allow", .kind = SettingKind::kText,
+    .range_note = "up to 16 comma-separated IPv4 addresses", .default_note = "\"\"",
+    .help = "senders whose datagrams are read, others counted and dropped; \"\" = any"};
+inline constexpr Setting position_max_age_s{.table = "can", .key = "position_max_age_s",
+    .kind = SettingKind::kNumber, .unit = "s", .range = Range::closed(0.001, 60.0), .fallback = 1.0,
+    .help = "a datagram stamped more than this before the newest accepted one is too old (a replay)"};
 inline constexpr Setting run_duration_s{.table = "can", .key = "run_duration_s", .kind = SettingKind::kNumber,
     .unit = "s", .range = Range::closed(0.0, 1e6), .fallback = 0.0,
     .help = "run time of the controller; 0 = until SIGINT/SIGTERM"};
@@ -440,6 +450,9 @@ inline constexpr const Setting* kBoardSettings[] = {
     &can::position_port,
     &can::position_source,
     &can::position_clock,
+    &can::position_key_file,
+    &can::position_allow,
+    &can::position_max_age_s,
     &can::run_duration_s,
     &can::driver_wait_s,
     &igtl::role,
