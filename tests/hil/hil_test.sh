@@ -156,11 +156,16 @@ case $case_name in
 tracking)
 	# 10 s of closed loop (the joystick script's upstream run, its hold and the start of its downstream
 	# run), so that the cycles a stalled host leaves undisturbed are enough to judge (hilcheck/tracking.py);
-	# the same scenario in process (simulated HAL, virtual time) for the reference accuracy.
-	long=$(variant long "$patient"$'\nrun_duration_s = 10')
+	# the same scenario in process (simulated HAL, virtual time) for the reference accuracy. The position
+	# stream is authenticated (docs/position-datagram.md, version 2): a fresh key, mode 0600, named by the
+	# controller's [can] position_key_file and the bench's --position-key-file.
+	head -c 32 /dev/urandom >"$work/position.key"
+	chmod 600 "$work/position.key"
+	long=$(variant long "$patient"$'\nrun_duration_s = 10\nposition_key_file = "'"$work/position.key"'"')
 	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 10')
 	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; return 1; }
-	run_pair bus --scenario "$long" --
+	run_pair bus --scenario "$long" -- --position-key-file "$work/position.key"
+	rm -f "$work/position.key"  # not copied out with the outputs
 	"${check[@]}" tracking "$work" bus "$work/sim.csv"
 	;;
 dbc)

@@ -5,6 +5,7 @@ scenario, over the cycles that a stalled host left undisturbed; no fault.
 """
 import bisect
 import math
+import os
 import re
 import sys
 
@@ -130,7 +131,27 @@ def check_tracking(work, name, sim_csv):
 
 
 
+def check_authenticated_stream(work, name):
+    """The run's position stream was keyed (hil_test.sh gives both ends the key): the controller's summary
+    line 'position auth keyed, N bad MAC, N unauthenticated, N not allowed, N too old, ...' shows no datagram
+    refused for its authentication or age, and its 'position' line that datagrams were received. The bench
+    is the only sender on the port, so every rejection would be a fault of the signing or the checking."""
+    out = os.path.join(work, f"{name}.ctrl.out")
+    auth = summary_value(out, "position auth") or ""
+    m = re.match(r"(keyed|no key), (\d+) bad MAC, (\d+) unauthenticated, (\d+) not allowed, (\d+) too old", auth)
+    pos = re.match(r"(\d+) received, \d+ malformed", summary_value(out, "position  ") or "")
+    if not m or not pos:
+        fail(f"the controller's summary has no 'position auth' or 'position' line: {auth!r}")
+        return
+    keyed, bad_mac, unauth, not_allowed, too_old = m.group(1), *map(int, m.groups()[1:])
+    received = int(pos.group(1))
+    (ok if keyed == "keyed" and bad_mac == unauth == not_allowed == too_old == 0 and received > 0 else fail)(
+        f"authenticated stream: {keyed}, {received} received, {bad_mac} bad MAC, {unauth} unauthenticated, "
+        f"{not_allowed} not allowed, {too_old} too old")
+
+
 def case_tracking(work, name, sim_csv):
+    check_authenticated_stream(work, name)
     check_tracking(work, name, sim_csv)
     check_no_fault(work, name, "tracking only")
     done()
