@@ -205,10 +205,11 @@ void EmulatedBench::run(const std::atomic<bool>& stop) {
   epoch_ns_ = firmware::rt::monotonic_now_ns();
   if (!o_.quiet) {
     // The same instant on CLOCK_REALTIME, so a candump capture joins the bench's time (its truth, its stalls).
-    std::printf("ema-bench-sim: %zu nodes, %d coils on %s, datagrams to %s:%d, epoch %lld ns CLOCK_MONOTONIC, "
+    std::printf("ema-bench-sim: %zu nodes, %d coils on %s, datagrams to %s:%d%s, epoch %lld ns CLOCK_MONOTONIC, "
                 "%lld ns CLOCK_REALTIME\n",
                 nodes_.size(), coils_, sock_->interface_name().c_str(), o_.udp_host.c_str(),
-                o_.udp_port > 0 ? o_.udp_port : cfg_.can.position_port, static_cast<long long>(epoch_ns_),
+                o_.udp_port > 0 ? o_.udp_port : cfg_.can.position_port,
+                udp_->signs() ? " (signed: version 2)" : " (version 1)", static_cast<long long>(epoch_ns_),
                 static_cast<long long>(firmware::rt::realtime_at_ns(epoch_ns_)));
   }
   if (!o_.quiet && cfg_.truth.actuation_tpm_per_a) print_true_actuation(*cfg_.truth.actuation_tpm_per_a);

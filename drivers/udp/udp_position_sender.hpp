@@ -36,6 +36,7 @@ class UdpPositionSender final {
   bool send_raw(const std::uint8_t* bytes, std::size_t len);
 
   const UdpSenderCounters& counters() const { return counters_; }
+  bool signs() const { return key_ != nullptr; }  ///< datagrams go as version 2, with the key's tag
 
  private:
   UdpPositionSender(int sock, std::shared_ptr<const DatagramKey> key) : sock_(sock), key_(std::move(key)) {}
