@@ -1,6 +1,7 @@
 #include "bench/emulated_bench.hpp"
 
 #include "bench/bench_truth.hpp"
+#include "drivers/udp/position_key_file.hpp"
 
 #include "firmware/rt/monotonic_clock.hpp"
 #include "firmware/sim/sim_session.hpp"
@@ -189,8 +190,14 @@ EmulatedBench::EmulatedBench(const BenchScenario& cfg, const Options& o)
     igtl_options_ = po;
   }
 #endif
+  std::shared_ptr<const drivers::udp::DatagramKey> key;
+  if (o.position_key_file) {
+    auto kr = drivers::udp::load_key_file(*o.position_key_file);
+    if (!kr.key) throw std::runtime_error(kr.error);
+    key = std::move(kr.key);
+  }
   auto ur = drivers::udp::UdpPositionSender::create(
-      o.udp_host, static_cast<std::uint16_t>(o.udp_port > 0 ? o.udp_port : cfg.can.position_port));
+      o.udp_host, static_cast<std::uint16_t>(o.udp_port > 0 ? o.udp_port : cfg.can.position_port), std::move(key));
   if (!ur.sender) throw std::runtime_error(ur.error);
   udp_ = std::move(ur.sender);
   if (o.truth) {
@@ -214,10 +221,11 @@ void EmulatedBench::run(const std::atomic<bool>& stop) {
   epoch_ns_ = firmware::rt::monotonic_now_ns();
   if (!o_.quiet) {
     // The same instant on CLOCK_REALTIME, so a candump capture joins the bench's time (its truth, its stalls).
-    std::printf("ema-bench-sim: %zu nodes, %d coils on %s, datagrams to %s:%d, epoch %lld ns CLOCK_MONOTONIC, "
+    std::printf("ema-bench-sim: %zu nodes, %d coils on %s, datagrams to %s:%d%s, epoch %lld ns CLOCK_MONOTONIC, "
                 "%lld ns CLOCK_REALTIME\n",
                 nodes_.size(), coils_, sock_->interface_name().c_str(), o_.udp_host.c_str(),
-                o_.udp_port > 0 ? o_.udp_port : cfg_.can.position_port, static_cast<long long>(epoch_ns_),
+                o_.udp_port > 0 ? o_.udp_port : cfg_.can.position_port,
+                udp_->signs() ? " (signed: version 2)" : " (version 1)", static_cast<long long>(epoch_ns_),
                 static_cast<long long>(firmware::rt::realtime_at_ns(epoch_ns_)));
   }
   if (!o_.quiet && cfg_.truth.actuation_tpm_per_a) print_true_actuation(*cfg_.truth.actuation_tpm_per_a);
