@@ -6,10 +6,11 @@ endif()
 
 set(EMA_TELEMETRY_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g -O1)
 add_executable(fuzz_telemetry_datagram fuzz_telemetry_datagram.cpp ../telemetry_datagram.cpp
-               ../../udp/position_datagram.cpp ../../../tools/monitor/datagram_json.cpp
+               ../../udp/position_datagram.cpp ../../udp/datagram_key.cpp ../../../tools/monitor/datagram_json.cpp
                ../../../firmware/supervisor.cpp)
 target_include_directories(fuzz_telemetry_datagram PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(fuzz_telemetry_datagram PRIVATE ${EMA_TELEMETRY_FUZZ_FLAGS})
 target_link_options(fuzz_telemetry_datagram PRIVATE -fsanitize=fuzzer,address,undefined)
-# firmware/supervisor.cpp: describe_faults, the fault names in the JSON (it depends on nothing else).
-target_link_libraries(fuzz_telemetry_datagram PRIVATE ema_warnings)
+# firmware/supervisor.cpp: describe_faults, the fault names in the JSON (it depends on nothing else);
+# udp/datagram_key.cpp: the position codec's MAC (libsodium, not instrumented).
+target_link_libraries(fuzz_telemetry_datagram PRIVATE PkgConfig::SODIUM ema_warnings)
