@@ -56,6 +56,7 @@ void CsvLog::write(const LogRow& row) {
                static_cast<unsigned>(r.fault_flags));
   for (int j = 0; j < coils_; ++j) std::fprintf(f_, ",%.6g", r.current_a[j]);
   std::fputc('\n', f_);
+  ++rows_;
 }
 
 void CsvLog::close() {

@@ -3,6 +3,7 @@
 
 #include "firmware/log_row.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -18,6 +19,8 @@ class CsvLog {
 
   /// One row. The columns of the plant's truth (y, e, v, vf) are empty when row.truth is.
   void write(const LogRow& row);
+  /// Rows written so far (the header not counted).
+  std::uint64_t rows() const { return rows_; }
   /// Flushes and closes; throws std::runtime_error if the data could not be written completely.
   void close();
 
@@ -29,6 +32,7 @@ class CsvLog {
   std::string path_;
   int axes_;
   int coils_;
+  std::uint64_t rows_ = 0;
 };
 
 }  // namespace ema::firmware

@@ -185,9 +185,11 @@ int run_simulated(const ema::firmware::Scenario& cfg, const Request& r) {
   ema::firmware::SimCycleObserver observer;
   if (log) observer = [&log](const ema::firmware::LogRow& row) { log->write(row); };
   ema::firmware::RunSummary summary;
+  std::uint64_t rows_dropped = 0;  // virtual time: the CSV is written in the loop's own thread, nothing dropped
   if (r.realtime) {
     const ema::firmware::PacedRunReport report = ema::firmware::run_paced(cfg, log ? &*log : nullptr, stop);
     summary = report.summary;
+    rows_dropped = report.rows_dropped;
     if (log) log->close();
     std::printf("%s%s%s", ema::firmware::format_summary(summary).c_str(), report.timing.c_str(),
                 report.telemetry.c_str());
@@ -196,7 +198,9 @@ int run_simulated(const ema::firmware::Scenario& cfg, const Request& r) {
     if (log) log->close();
     std::printf("%s", ema::firmware::format_summary(summary).c_str());
   }
-  if (r.log_path) std::printf("log                     %s\n", r.log_path->c_str());
+  if (log)
+    std::printf("log                     %s: %llu rows written, %llu dropped (ring full)\n", r.log_path->c_str(),
+                static_cast<unsigned long long>(log->rows()), static_cast<unsigned long long>(rows_dropped));
   if (r.summary_json && !ema::firmware::write_summary_json(*r.summary_json, summary)) {
     std::fprintf(stderr, "ema-controller: cannot write %s\n", r.summary_json->c_str());
     return kExitRuntime;

@@ -10,6 +10,7 @@ controller's estimate, and say so.
 """
 import argparse
 import csv
+import io
 import math
 import sys
 
@@ -20,8 +21,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def read(path):
+    # A run killed inside a write leaves its last row cut (no newline after it): only whole rows are drawn.
     with open(path, newline="") as f:
-        rows = list(csv.reader(f))
+        text = f.read()
+    rows = list(csv.reader(io.StringIO(text[:text.rfind("\n") + 1], newline="")))
     if len(rows) < 2:
         sys.exit(f"plot_run: {path}: no data rows")
     header, data = rows[0], rows[1:]

@@ -206,7 +206,9 @@ int Session::finish() {
   position_.print_summary();
   std::printf("%s", rt::format_summary(final_timing, ring_->dropped()).c_str());
   if (publisher_) std::printf("%s", publisher_->summary_line().c_str());
-  if (options_.log_path) std::printf("log                     %s\n", options_.log_path->c_str());
+  if (log_)
+    std::printf("log                     %s: %llu rows written, %llu dropped (ring full)\n", options_.log_path->c_str(),
+                static_cast<unsigned long long>(log_->rows()), static_cast<unsigned long long>(ring_->dropped()));
   if (timing_) std::printf("timing log              %s\n", timing_->path().c_str());
   std::fflush(stdout);
   if (options_.summary_json_path && !write_summary_json(*options_.summary_json_path, summary))

@@ -92,6 +92,7 @@ PacedRunReport run_paced(const Scenario& cfg, CsvLog* log, const std::atomic<boo
   PacedRunReport report;
   report.summary = session.summary();
   report.timing = rt::format_summary(rt::snapshot(runner->stats()), ring->dropped());
+  report.rows_dropped = ring->dropped();
   if (publisher) report.telemetry = publisher->summary_line();
   return report;
 }

@@ -9,6 +9,7 @@
 #include "firmware/sim/sim_session.hpp"
 
 #include <atomic>
+#include <cstdint>
 #include <string>
 
 namespace ema::firmware {
@@ -18,6 +19,7 @@ struct PacedRunReport {
   RunSummary summary;
   std::string timing;     ///< rt::format_summary: cycles, overruns, wake-up and compute percentiles
   std::string telemetry;  ///< TelemetryPublisher::summary_line, empty when [telemetry] enabled = false
+  std::uint64_t rows_dropped = 0;  ///< cycles the full ring kept from the logger thread (CSV and stream)
 };
 
 /// Runs cfg for sim.duration_s of wall time on the fixed-rate runner ([runtime] applies: priority, memory

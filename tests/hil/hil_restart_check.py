@@ -15,20 +15,17 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from hilcheck.operator_run import DEADMAN_DOWN, HOLD, TRACKING, OperatorRun, zero  # noqa: E402
 from hilcheck.report import done, fail, ok  # noqa: E402
-from hilcheck.run import read_csv  # noqa: E402
+from hilcheck.run import read_csv, whole_lines  # noqa: E402
 
 
 def main():
     work, scenario_path = sys.argv[1], sys.argv[2]
     path = os.path.join(work, "restart1.ctrl.csv")
-    first = read_csv(path)
     # SIGKILL can land inside a write: the killed run's last row may be torn anywhere (a row is whole only
-    # with its newline, which the file then ends with), no other. A torn row lacks columns (None) or holds
-    # a cut value, so it is dropped, not read.
-    with open(path, "rb") as f:
-        cut = not f.read().endswith(b"\n")
-    if cut and first:
-        first = first[:-1]
+    # with its newline, which the file then ends with), no other. read_csv leaves a torn last row out; a
+    # torn row before it would lack columns (None) or its state.
+    first = read_csv(path)
+    _, cut = whole_lines(path)
     torn = [k for k, r in enumerate(first) if None in r.values() or not r.get("state")]
     (ok if not torn else fail)(
         f"restart1: every row whole but the last when the kill cut it ({'cut' if cut else 'not cut'}; "

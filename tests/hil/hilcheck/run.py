@@ -11,6 +11,7 @@ CLOCK_MONOTONIC. The controller's summary prints its epoch on both clocks and th
 which puts all three on one axis (class Run).
 """
 import csv
+import io
 import os
 import re
 import tomllib
@@ -39,9 +40,20 @@ def read_dump(path):
     return frames
 
 
+def whole_lines(path):
+    """The file's text up to its last newline, and whether anything followed it. A process killed inside a
+    write leaves a last row cut anywhere (a row is whole only with its newline); the rows before it are
+    whole, since a log is only ever appended to."""
+    with open(path, newline="") as f:
+        text = f.read()
+    end = text.rfind("\n") + 1
+    return text[:end], end < len(text)
+
+
 def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
+    """The whole rows of a CSV log; a torn last row (no newline after it) is left out."""
+    text, _ = whole_lines(path)
+    return list(csv.DictReader(io.StringIO(text, newline="")))
 
 
 def summary_value(path, prefix):
