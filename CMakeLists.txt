@@ -19,6 +19,9 @@ include(BoardBoundary)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
+# The event log (firmware/event_log/): SQLite's C API, and libsodium's SHA-256 of the configuration.
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
 # OpenIGTLink (the position source of drivers/igtl/): Debian's libopenigtlink-dev is built for the host only

@@ -7,7 +7,7 @@
 
 set(EMA_BOARD_LIBRARIES ema_control ema_hal ema_can_protocol ema_can_socket ema_udp_datagram ema_udp
     ema_clock_sync ema_igtl_frame ema_igtl_decode ema_igtl
-    ema_input_decode ema_input ema_rt ema_firmware ema_firmware_can ema_system_check)
+    ema_input_decode ema_input ema_rt ema_firmware ema_firmware_can ema_event_log ema_system_check)
 set(EMA_NOT_ON_BOARD ema_sim_hal ema_firmware_sim ema_bench ema_bench_sim ema_compare)
 
 function(_ema_link_closure target out)

@@ -16,6 +16,7 @@ add_library(ema_firmware STATIC
   controller_loop.cpp
   csv_log.cpp
   fault_detector.cpp
+  loop_events.cpp
   run_summary.cpp
   supervisor.cpp
   wiring.cpp
@@ -30,12 +31,13 @@ target_link_libraries(ema_firmware PUBLIC ema_control ema_hal ema_rt ema_input_d
 add_subdirectory(rt)
 add_subdirectory(service)
 add_subdirectory(telemetry)
+add_subdirectory(event_log)
 add_subdirectory(can)
 add_subdirectory(sim)
 add_subdirectory(system_check)
 
 add_executable(ema-controller main.cpp)
-target_link_libraries(ema-controller PRIVATE ema_firmware_can ema_firmware_sim ema_system_check CLI11::CLI11
+target_link_libraries(ema-controller PRIVATE ema_firmware_can ema_firmware_sim ema_system_check ema_event_log CLI11::CLI11
                       ema_warnings)
 install(TARGETS ema-controller RUNTIME DESTINATION bin COMPONENT controller)
 

@@ -1,5 +1,6 @@
 #include "firmware/controller_loop.hpp"
 
+#include "firmware/loop_events.hpp"
 #include "firmware/run_summary.hpp"
 
 #include <algorithm>
@@ -88,8 +89,11 @@ const SupervisorDecision& ControllerLoop::supervise(const Inputs& in) {
   record_.arm_blockers = static_cast<std::uint8_t>((s.drivers_ready ? 0 : kArmDrivers) |
                                                    (s.position_valid ? 0 : kArmPosition) |
                                                    (s.estimator_ready ? 0 : kArmEstimator) | (s.deadman ? 0 : kArmDeadman));
+  const std::uint32_t latched_before = supervisor_.latched_faults();
   const SupervisorDecision& d = supervisor_.step(s);
   if (d.reset_drivers) ports_.drivers.request_reset();
+  if (events_)
+    report_cycle_events(*events_, SupervisedCycle{in.now_ns, before, latched_before, &s, &d, in.drivers, &detector_, &record_});
   return d;
 }
 

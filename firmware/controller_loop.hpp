@@ -12,6 +12,7 @@
 #include "firmware/supervisor.hpp"
 #include "hal/clock.hpp"
 #include "hal/coil_bus.hpp"
+#include "hal/event_sink.hpp"
 #include "hal/joystick.hpp"
 #include "hal/position_source.hpp"
 #include "hal/telemetry.hpp"
@@ -65,6 +66,10 @@ class ControllerLoop {
   /// One cycle: read the inputs, estimate, supervise, act (the law's currents or zero), record.
   void cycle();
 
+  /// Sends the loop's events (state changes, latched faults, operator resets) to sink from the next cycle
+  /// on; nullptr sends none (the default). Start-up only, before the loop runs.
+  void set_event_sink(hal::EventSink* sink) { events_ = sink; }
+
   /// Asks the next cycle to shut down (safe state). Async-signal-safe: only stores an atomic flag.
   void request_shutdown() { shutdown_.store(true, std::memory_order_relaxed); }
   /// Reports that the runner saw its configured number of consecutive overruns. Thread-safe flag.
@@ -101,6 +106,7 @@ class ControllerLoop {
 
   LoopConfig cfg_;
   LoopPorts ports_;
+  hal::EventSink* events_ = nullptr;
   control::StateEstimator& estimator_;
   control::ControlStack& stack_;
   control::ReferenceShaper& shaper_;

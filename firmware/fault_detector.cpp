@@ -7,6 +7,7 @@ namespace ema::firmware {
 
 void FaultDetector::on_measurement(std::int64_t now_ns, const control::PositionMeasurement& m) {
   last_arrival_ns_ = now_ns;
+  last_position_m_ = m.position_m;
   last_finite_ = m.position_m.allFinite();
   last_inside_ = true;
   for (int k = 0; k < cfg_.axes; ++k) {

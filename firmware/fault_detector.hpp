@@ -47,6 +47,13 @@ class FaultDetector {
     return now_ns - last_arrival_ns_ <= cfg_.position_timeout_ns && position_acceptable();
   }
 
+  /// The figures behind the bits, for the event log: the newest measurement's arrival and position, and the
+  /// E2E bucket's level after the last detect().
+  std::int64_t last_arrival_ns() const { return last_arrival_ns_; }
+  const control::AxisVector& last_position_m() const { return last_position_m_; }
+  double e2e_level() const { return e2e_bucket_; }
+  const FaultDetectorConfig& config() const { return cfg_; }
+
   /// This cycle's fault bits, given the drivers' report, the supervisor's state before this cycle and the
   /// loop's events. Feeds the E2E leaky bucket, so call it exactly once per cycle.
   std::uint32_t detect(std::int64_t now_ns, const hal::DriverReport& drivers, SupervisorState state,
@@ -58,6 +65,7 @@ class FaultDetector {
 
   FaultDetectorConfig cfg_;
   std::int64_t last_arrival_ns_ = 0;
+  control::AxisVector last_position_m_ = control::AxisVector::Zero();
   bool last_finite_ = true;
   bool last_inside_ = true;
   std::uint64_t last_e2e_rejected_ = 0;

@@ -7,6 +7,9 @@
 #include "firmware/config/settings.hpp"
 #include "firmware/config/settings_text.hpp"
 #include "firmware/csv_log.hpp"
+#include "firmware/event_log/event_log.hpp"
+#include "firmware/event_log/event_recorder.hpp"
+#include "firmware/event_log/event_table.hpp"
 #include "firmware/sim/paced_run.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "firmware/sim/sim_session.hpp"
@@ -19,6 +22,7 @@
 #include <CLI/CLI.hpp>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -40,7 +44,8 @@ constexpr int kExitConfig = 3;
 constexpr const char* kExitStatuses =
     "exit status:\n"
     "  0  tracked: every closed-loop cycle within the error the summary states\n"
-    "  1  run-time failure: the run could not start (a socket, a device, a log file, drivers that never answered)\n"
+    "  1  run-time failure: the run could not start (a socket, a device, a log file, drivers that never answered),\n"
+    "     the event log could not be written, or --events: the file is missing, not an event log or of another version\n"
     "  2  usage error\n"
     "  3  configuration refused (the message names the file, the line, the key, the value and what is allowed)\n"
     "  4  authority lost: the gradient sat at a limit (the cap or a coil's current limit); the summary says which\n"
@@ -57,6 +62,8 @@ constexpr const char* kExitStatuses =
 /// What the command line asks for.
 struct Request {
   std::optional<std::string> scenario, log_path, summary_json, check, check_system, settings_table;
+  std::optional<std::string> event_log;  ///< --event-log: append the run's events to this SQLite file
+  std::optional<std::string> events;     ///< --events: print this event log
   ema::firmware::ConfigOverrides overrides;
   bool quiet = false;
   bool realtime = false;  ///< pace the simulated HAL in real time (a live view can watch it)
@@ -85,6 +92,13 @@ Request parse_command_line(int argc, char** argv) {
   app.add_option("--log", r.log_path, "write one CSV row per cycle (columns: README.md, section Run log)")
       ->type_name("FILE.csv")
       ->needs(scenario);
+  app.add_option("--event-log", r.event_log,
+                 "append the run's events (state changes, faults, resets, configuration, start and stop) to "
+                 "the SQLite event log FILE, created when absent (docs/event-log.md)")
+      ->type_name("FILE.db")
+      ->needs(scenario);
+  auto* events = app.add_option("--events", r.events, "print the event log FILE as a table, one line per event")
+                     ->type_name("FILE.db");
   app.add_option("--summary-json", r.summary_json, "write the run's summary and verdict as JSON")
       ->type_name("FILE")
       ->needs(scenario);
@@ -96,9 +110,10 @@ Request parse_command_line(int argc, char** argv) {
                "simulated HAL: run in real time on the board's fixed-rate runner and publish the telemetry "
                "stream ([telemetry], docs/telemetry.md) for ema-monitor")
       ->needs(scenario);
-  scenario->excludes(check)->excludes(system)->excludes(table);
-  check->excludes(system)->excludes(table);
-  system->excludes(table);
+  scenario->excludes(check)->excludes(system)->excludes(table)->excludes(events);
+  check->excludes(system)->excludes(table)->excludes(events);
+  system->excludes(table)->excludes(events);
+  table->excludes(events);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -108,9 +123,9 @@ Request parse_command_line(int argc, char** argv) {
     std::fprintf(stderr, "ema-controller: %s\nrun ema-controller --help for the options\n", e.what());
     std::exit(kExitUsage);
   }
-  if (!r.scenario && !r.check && !r.check_system && !r.settings_table) {
-    std::fprintf(stderr, "ema-controller: give --scenario FILE, --check-config FILE, --check-system FILE or "
-                         "--settings-table board|sim\n"
+  if (!r.scenario && !r.check && !r.check_system && !r.settings_table && !r.events) {
+    std::fprintf(stderr, "ema-controller: give --scenario FILE, --check-config FILE, --check-system FILE, "
+                         "--events FILE or --settings-table board|sim\n"
                          "run ema-controller --help for the options\n");
     std::exit(kExitUsage);
   }
@@ -175,9 +190,63 @@ void print_derived(const ema::firmware::Scenario& c) {
   }
 }
 
-/// Writes the summary as JSON to path; false (with a message) when it cannot be written.
+/// The run's event log (--event-log, docs/event-log.md): empty without it.
+struct RunEvents {
+  std::optional<ema::firmware::EventLog> log;
+  std::optional<ema::firmware::EventRecorder> recorder;  ///< writes into log; declared after it
+  ema::hal::EventSink* sink() { return recorder ? &recorder->sink() : nullptr; }
+  void start() {
+    if (recorder) recorder->start();
+  }
+};
+
+/// Opens path for this run and appends its first rows (the configuration, the settings as read, the start).
+/// Throws EventLogError naming the file and what is wrong.
+void open_events(RunEvents& ev, const std::string& path, const ema::firmware::Scenario& cfg, const Request& r) {
+  namespace fw = ema::firmware;
+  ev.log.emplace(fw::EventLog::open_for_append(path));
+  ev.recorder.emplace(*ev.log);
+  ev.recorder->append_now(fw::config_row(cfg.file));
+  ev.recorder->append_now(fw::settings_row(fw::values_text(cfg.values), cfg.values.size()));
+  const char* hal = cfg.hal == fw::HalKind::kCan ? "can" : r.realtime ? "sim, real time" : "sim, virtual time";
+  ev.recorder->append_now(fw::start_row(hal, cfg.name));
+}
+
+/// After the run: the writer drained and stopped, the stop row (the verdict and the exit status, or "not
+/// started"), the summary line. Returns status, or 1 when the event log could not be written completely.
+int finish_events(RunEvents& ev, const ema::firmware::RunSummary* summary, int status) {
+  if (!ev.recorder) return status;
+  ev.recorder->stop();
+  const std::int64_t t_ns = summary ? std::llround(summary->run_s * 1e9) : 0;
+  bool ok = ev.recorder->error().empty();
+  try {
+    ev.recorder->append_now(summary ? ema::firmware::stop_row(t_ns, status, to_string(summary->verdict), summary->reason)
+                                    : ema::firmware::stop_row(t_ns, status, "not started",
+                                                              "the run could not start (the error before this)"));
+  } catch (const ema::firmware::EventLogError& e) {
+    std::fprintf(stderr, "ema-controller: %s\n", e.what());
+    ok = false;
+  }
+  std::printf("%s", ev.recorder->summary_line().c_str());
+  std::fflush(stdout);
+  if (!ev.recorder->error().empty()) std::fprintf(stderr, "ema-controller: %s\n", ev.recorder->error().c_str());
+  return ok ? status : kExitRuntime;
+}
+
+/// --events FILE: the table, exit 0; a missing, unreadable or foreign file: its error, exit 1.
+int print_events(const std::string& path) {
+  try {
+    const ema::firmware::EventLog log = ema::firmware::EventLog::open_for_reading(path);
+    std::fputs(ema::firmware::format_event_table(log.read_all()).c_str(), stdout);
+    return kExitOk;
+  } catch (const ema::firmware::EventLogError& e) {
+    std::fprintf(stderr, "ema-controller: %s\n", e.what());
+    return kExitRuntime;
+  }
+}
+
 /// The scenario on the simulated HAL, in virtual time; SIGINT/SIGTERM end it at a cycle boundary.
-int run_simulated(const ema::firmware::Scenario& cfg, const Request& r) {
+int run_simulated(const ema::firmware::Scenario& cfg, const Request& r, RunEvents& ev) {
   std::atomic<bool> stop{false};
   ema::firmware::rt::StopSignals signals(stop);
   std::optional<ema::firmware::CsvLog> log;
@@ -186,29 +255,31 @@ int run_simulated(const ema::firmware::Scenario& cfg, const Request& r) {
   if (log) observer = [&log](const ema::firmware::LogRow& row) { log->write(row); };
   ema::firmware::RunSummary summary;
   std::uint64_t rows_dropped = 0;  // virtual time: the CSV is written in the loop's own thread, nothing dropped
+  ev.start();
   if (r.realtime) {
-    const ema::firmware::PacedRunReport report = ema::firmware::run_paced(cfg, log ? &*log : nullptr, stop);
+    const ema::firmware::PacedRunReport report = ema::firmware::run_paced(cfg, log ? &*log : nullptr, stop, {}, ev.sink());
     summary = report.summary;
     rows_dropped = report.rows_dropped;
     if (log) log->close();
     std::printf("%s%s%s", ema::firmware::format_summary(summary).c_str(), report.timing.c_str(),
                 report.telemetry.c_str());
   } else {
-    summary = ema::firmware::run_simulation(cfg, observer, &stop);
+    summary = ema::firmware::run_simulation(cfg, observer, &stop, {}, ev.sink());
     if (log) log->close();
     std::printf("%s", ema::firmware::format_summary(summary).c_str());
   }
   if (log)
     std::printf("log                     %s: %llu rows written, %llu dropped (ring full)\n", r.log_path->c_str(),
                 static_cast<unsigned long long>(log->rows()), static_cast<unsigned long long>(rows_dropped));
+  int status = exit_status(summary.verdict);
   if (r.summary_json && !ema::firmware::write_summary_json(*r.summary_json, summary)) {
     std::fprintf(stderr, "ema-controller: cannot write %s\n", r.summary_json->c_str());
-    return kExitRuntime;
+    status = kExitRuntime;
   }
-  return exit_status(summary.verdict);
+  return finish_events(ev, &summary, status);
 }
 
-int run_on_can(const ema::firmware::Scenario& cfg, const Request& r) {
+int run_on_can(const ema::firmware::Scenario& cfg, const Request& r, RunEvents& ev) {
   ema::firmware::can::CanRunOptions options;
   options.log_path = r.log_path;
   options.summary_json_path = r.summary_json;
@@ -216,7 +287,12 @@ int run_on_can(const ema::firmware::Scenario& cfg, const Request& r) {
     return std::make_unique<ema::sim::ScriptedJoystick>(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(),
                                                         cfg.sim.joystick_disconnect_after_s);
   };
-  return ema::firmware::can::run_on_can(cfg, options);
+  std::optional<ema::firmware::RunSummary> summary;  // stays empty when the run could not start
+  options.events = ev.sink();
+  options.summary_out = &summary;
+  ev.start();
+  const int status = ema::firmware::can::run_on_can(cfg, options);
+  return finish_events(ev, summary ? &*summary : nullptr, status);
 }
 
 int print_settings_table(const std::string& which) {
@@ -247,6 +323,7 @@ int check_system(const ema::firmware::Scenario& cfg) {
 int main(int argc, char** argv) {
   const Request r = parse_command_line(argc, argv);
   if (r.settings_table) return print_settings_table(*r.settings_table);
+  if (r.events) return print_events(*r.events);
   ema::firmware::Scenario cfg;
   try {
     cfg = ema::firmware::load_scenario(r.check ? *r.check : r.check_system ? *r.check_system : *r.scenario,
@@ -270,16 +347,26 @@ int main(int argc, char** argv) {
   }
   for (const auto& w : warnings) std::fprintf(stderr, "ema-controller: warning: %s\n", w.c_str());
   if (!r.quiet) print_derived(cfg);
-  try {
-    // The board's drivers (firmware/can/can_session.hpp), or the simulated HAL.
-    if (r.realtime && cfg.hal == ema::firmware::HalKind::kCan) {
-      std::fprintf(stderr, "ema-controller: --realtime paces the simulated HAL; %s runs the CAN HAL (hal.kind = "
-                           "\"can\"), which always runs in real time\n", cfg.file.c_str());
-      return kExitUsage;
+  // The board's drivers (firmware/can/can_session.hpp), or the simulated HAL.
+  if (r.realtime && cfg.hal == ema::firmware::HalKind::kCan) {
+    std::fprintf(stderr, "ema-controller: --realtime paces the simulated HAL; %s runs the CAN HAL (hal.kind = "
+                         "\"can\"), which always runs in real time\n", cfg.file.c_str());
+    return kExitUsage;
+  }
+  RunEvents ev;
+  if (r.event_log) {
+    try {
+      open_events(ev, *r.event_log, cfg, r);
+    } catch (const ema::firmware::EventLogError& e) {
+      std::fprintf(stderr, "ema-controller: %s\n", e.what());
+      return kExitRuntime;
     }
-    return cfg.hal == ema::firmware::HalKind::kCan ? run_on_can(cfg, r) : run_simulated(cfg, r);
+  }
+  try {
+    return cfg.hal == ema::firmware::HalKind::kCan ? run_on_can(cfg, r, ev) : run_simulated(cfg, r, ev);
   } catch (const std::exception& e) {
+    // What could not be set up (a log file, the real-time runner): the event log still gets its stop row.
     std::fprintf(stderr, "ema-controller: %s\n", e.what());
-    return kExitRuntime;
+    return finish_events(ev, nullptr, kExitRuntime);
   }
 }

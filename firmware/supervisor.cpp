@@ -53,6 +53,7 @@ const SupervisorDecision& Supervisor::step(const SupervisorInputs& in) {
   // A reset is an edge of the button, so a held button cannot clear a fault that comes back.
   const bool reset_edge = in.reset_request && !reset_was_down_;
   reset_was_down_ = in.reset_request;
+  d.reset_pressed = reset_edge;
 
   if (in.shutdown_request) {
     d.state = SupervisorState::kShutdown;

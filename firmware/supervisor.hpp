@@ -73,6 +73,7 @@ struct SupervisorDecision {
   bool operator_moves = false;     ///< tracking: the joystick moves the reference (false in hold)
   bool safe_state = false;         ///< command the safe state (fault, shutdown) instead of zero setpoints
   bool reset_drivers = false;      ///< ask the drivers to clear their latched faults (operator reset)
+  bool reset_pressed = false;      ///< an edge of the reset button this cycle, whether it reset or not
   std::uint32_t latched_faults = 0;  ///< faults latched since the last reset
 };
 

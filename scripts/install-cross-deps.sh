@@ -14,6 +14,8 @@ target_packages=(
   libgtest-dev              # GoogleTest
   libsystemd-dev            # sd_notify (pkg-config libsystemd)
   libnl-route-3-dev         # the CAN link's settings over netlink (pkg-config libnl-route-3.0)
+  libsqlite3-dev            # the event log (pkg-config sqlite3)
+  libsodium-dev             # the configuration's SHA-256 in the event log (pkg-config libsodium)
 )
 host_packages=(qemu-user-static)   # qemu-aarch64-static, qemu-arm-static: CMAKE_CROSSCOMPILING_EMULATOR
 

@@ -15,6 +15,8 @@ packages=(
   rt-tests                                       # cyclictest, the reference of scripts/loop-timing.sh
   lintian dpkg-dev                               # the packages: lintian, dpkg-shlibdeps, dpkg-architecture
   libsystemd-dev                                 # sd_notify, the service manager's protocol
+  libsqlite3-dev sqlite3                         # the event log (docs/event-log.md); sqlite3 to query it
+  libsodium-dev                                  # libsodium: the SHA-256 of the configuration in the event log
   systemd                                        # systemd-analyze: the units verified and scored
   libcivetweb-dev                                # civetweb: ema-monitor's HTTP and WebSocket server
   chromium chromium-driver python3-selenium      # the live view's test in a real headless browser

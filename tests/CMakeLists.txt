@@ -8,7 +8,7 @@ ema_add_gtest(ema_closed_loop_tests
   SOURCES closed_loop/test_exact_linearization.cpp closed_loop/test_tracking.cpp
           closed_loop/test_scenarios.cpp closed_loop/test_tuning_refusal.cpp closed_loop/test_anti_windup.cpp
           closed_loop/test_faults.cpp closed_loop/test_loop_no_alloc.cpp closed_loop/test_overrun.cpp
-          closed_loop/test_fault_keys.cpp
+          closed_loop/test_fault_keys.cpp closed_loop/test_loop_events.cpp
   LIBS ema_firmware_sim ema_rt)
 target_compile_definitions(ema_closed_loop_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_include_directories(ema_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -47,6 +47,20 @@ endif()
 
 add_subdirectory(hil)
 add_subdirectory(packaging)
+
+# ema-controller --events: the table, and a missing, foreign, corrupt or other-version file refused by name.
+add_test(NAME event_log.cli
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/event_log/events_cli_test.py
+                 $<TARGET_FILE:ema-controller> ${PROJECT_SOURCE_DIR}/config)
+
+# The event log and the CSV run log after SIGKILL at seeded random instants of a virtual-time run: whole,
+# consistent, a prefix of an un-killed run's (tests/event_log/crash_test.py; --repeats 100 is the long form).
+add_test(NAME event_log.crash
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/event_log/crash_test.py $<TARGET_FILE:ema-controller>
+                 ${PROJECT_SOURCE_DIR}/config --repeats 20)
+# The CSV reader it checks is the HIL checkers', which load the build's fault bits (tests/hil/CMakeLists.txt).
+set_tests_properties(event_log.crash PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "HIL_FAULT_BITS=${CMAKE_CURRENT_BINARY_DIR}/hil/fault_bits.json")
 
 # Every frame and datagram decoder under libFuzzer, briefly (clang, its own build directory).
 add_test(NAME fuzz.decoders COMMAND bash ${PROJECT_SOURCE_DIR}/drivers/fuzz/run_fuzzers.sh 5)

@@ -141,6 +141,7 @@ Session::Session(const ControllerConfig& cfg, const CanRunOptions& options) : cf
   logger_.emplace(*ring_, *writer_);
   loop_.emplace(make_loop_config(cfg), LoopPorts{clock_, position_.source(), *joystick_, *bus_, *bus_, telemetry_, watchdog_},
                 *estimator_, *stack_, *shaper_);
+  loop_->set_event_sink(options.events);
   if (cfg.can.run_duration_s > 0) end_ns_ = clock_.now_ns() + static_cast<std::int64_t>(cfg.can.run_duration_s * 1e9);
   runner_.emplace(runner_config(cfg), *this);
 }
@@ -200,6 +201,7 @@ int Session::finish() {
   const rt::TimingSnapshot final_timing = rt::snapshot(runner_->stats());
   if (timing_) timing_->write(final_timing, ring_->dropped());
   const RunSummary summary = summary_->finish();
+  if (options_.summary_out) *options_.summary_out = summary;
   std::printf("%s", format_summary(summary).c_str());
   print_link_summary(*bus_, final_report, position_.udp.get(), runner_->stats(), epoch_ns_, epoch_realtime_ns_, evdev_,
                      logger_->written(), loop_->fault_flags(), loop_->state());

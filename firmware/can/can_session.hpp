@@ -4,7 +4,9 @@
 #pragma once
 
 #include "firmware/config/config.hpp"
+#include "firmware/run_summary.hpp"
 #include "hal/clock.hpp"
+#include "hal/event_sink.hpp"
 #include "hal/joystick.hpp"
 
 #include <functional>
@@ -22,6 +24,8 @@ struct CanRunOptions {
   std::optional<std::string> log_path;  ///< CSV, one row per cycle (no plant truth: those columns are empty)
   std::optional<std::string> summary_json_path;  ///< the summary and its verdict as JSON
   ScriptedOperator scripted_operator;   ///< required when joystick.source = "scripted"
+  hal::EventSink* events = nullptr;     ///< the loop's events (docs/event-log.md); none when null
+  std::optional<RunSummary>* summary_out = nullptr;  ///< when given, receives the summary of a run that started
 };
 
 /// Runs cfg (hal.kind = "can") until SIGINT/SIGTERM or [can] run_duration_s; the loop's supervisor waits

@@ -64,13 +64,14 @@ class PacedTask final : public rt::CycleTask {
 }  // namespace
 
 PacedRunReport run_paced(const Scenario& cfg, CsvLog* log, const std::atomic<bool>& stop,
-                         const SimCycleObserver& on_loop_cycle) {
+                         const SimCycleObserver& on_loop_cycle, hal::EventSink* events) {
   auto ring = std::make_unique<RowRing>();
   // The loop thread only pushes: a full ring drops the row and counts it, the loop never waits.
   SimSession session(cfg, [r = ring.get(), &on_loop_cycle](const LogRow& row) {
     (void)r->try_push(row);
     if (on_loop_cycle) on_loop_cycle(row);
   });
+  session.loop().set_event_sink(events);
   std::optional<rt::FixedRateRunner> runner;
   std::unique_ptr<TelemetryPublisher> publisher;
   if (cfg.telemetry.enabled) {

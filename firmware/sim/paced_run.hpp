@@ -7,6 +7,7 @@
 #include "firmware/run_summary.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "firmware/sim/sim_session.hpp"
+#include "hal/event_sink.hpp"
 
 #include <atomic>
 #include <cstdint>
@@ -25,9 +26,10 @@ struct PacedRunReport {
 /// Runs cfg for sim.duration_s of wall time on the fixed-rate runner ([runtime] applies: priority, memory
 /// lock, CPU), log (optional) written by the logger thread. SIGINT/SIGTERM (stop) end it at a cycle
 /// boundary with the safe state. on_loop_cycle, when given, sees every cycle on the loop thread after its
-/// record was handed to the logger (for tests: it must not block or allocate). Throws std::runtime_error
-/// naming what could not be set up.
+/// record was handed to the logger (for tests: it must not block or allocate). events, when given, receives
+/// the loop's events on the loop thread (docs/event-log.md). Throws std::runtime_error naming what could
+/// not be set up.
 PacedRunReport run_paced(const Scenario& cfg, CsvLog* log, const std::atomic<bool>& stop,
-                         const SimCycleObserver& on_loop_cycle = {});
+                         const SimCycleObserver& on_loop_cycle = {}, hal::EventSink* events = nullptr);
 
 }  // namespace ema::firmware

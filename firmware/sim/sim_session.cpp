@@ -134,8 +134,9 @@ void SimSession::interrupt() {
 }
 
 RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle, const std::atomic<bool>* stop,
-                          const PositionRelay& relay) {
+                          const PositionRelay& relay, hal::EventSink* events) {
   SimSession session(cfg, on_cycle, relay);
+  session.loop().set_event_sink(events);
   const auto cycles = static_cast<std::int64_t>(std::llround(cfg.sim.duration_s * cfg.rate_hz));
   for (std::int64_t k = 0; k <= cycles; ++k) {
     if (stop && stop->load(std::memory_order_relaxed)) {

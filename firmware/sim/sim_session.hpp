@@ -5,6 +5,7 @@
 #include "firmware/log_row.hpp"
 #include "firmware/run_summary.hpp"
 #include "firmware/sim/scenario.hpp"
+#include "hal/event_sink.hpp"
 #include "sim_hal/sim_plant.hpp"
 
 #include <atomic>
@@ -58,8 +59,10 @@ class SimSession {
 };
 
 /// Runs the configured scenario for sim.duration_s and returns its summary; on_cycle sees every cycle. When
-/// stop is given and becomes true, the run ends at the next cycle boundary (SimSession::interrupt()).
+/// stop is given and becomes true, the run ends at the next cycle boundary (SimSession::interrupt()). events,
+/// when given, receives the loop's events (docs/event-log.md).
 RunSummary run_simulation(const Scenario& cfg, const SimCycleObserver& on_cycle = {},
-                          const std::atomic<bool>* stop = nullptr, const PositionRelay& relay = {});
+                          const std::atomic<bool>* stop = nullptr, const PositionRelay& relay = {},
+                          hal::EventSink* events = nullptr);
 
 }  // namespace ema::firmware

@@ -3,15 +3,19 @@
 // every cycle's telemetry record, so the difference between two records is everything one cycle did;
 // Eigen's heap is forbidden from the second cycle on (EIGEN_RUNTIME_NO_MALLOC aborts on any use).
 #include "closed_loop/sim_fixture.hpp"
+#include "firmware/rt/ring_event_sink.hpp"
 #include "firmware/sim/paced_run.hpp"
 #include "tests/support/counting_new.hpp"
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 namespace ema::testing {
 namespace {
 
-long allocations_during_cycles(const firmware::Scenario& cfg, std::uint64_t* cycles) {
+long allocations_during_cycles(const firmware::Scenario& cfg, std::uint64_t* cycles,
+                               hal::EventSink* events = nullptr) {
   long worst = 0;
   long last = -1;
   std::uint64_t n = 0;
@@ -20,7 +24,7 @@ long allocations_during_cycles(const firmware::Scenario& cfg, std::uint64_t* cyc
     if (last >= 0) worst = std::max(worst, now - last);
     last = allocations();  // after the reads above, which allocate nothing either
     if (++n == 1) Eigen::internal::set_is_malloc_allowed(false);
-  });
+  }, nullptr, {}, events);
   Eigen::internal::set_is_malloc_allowed(true);
   *cycles = n;
   return worst;
@@ -41,6 +45,25 @@ TEST(LoopNoAlloc, TheFaultPathAllocatesNothing) {
   std::uint64_t cycles = 0;
   EXPECT_EQ(allocations_during_cycles(cfg, &cycles), 0);
   EXPECT_GT(cycles, 2000u);
+}
+
+TEST(LoopNoAlloc, PushingTheEventsOfStateChangesAndFaultsAllocatesNothing) {
+  // The event log's producer side (docs/event-log.md): the state changes up to tracking, the heartbeat
+  // fault with its figures and its state change, each pushed into the ring the writer thread drains. No
+  // writer runs here, so every event stays in the ring and is counted.
+  firmware::Scenario cfg = shipped("feasible_eq29_1d.toml");
+  cfg.sim.duration_s = 3.0;
+  cfg.sim.faults.heartbeat_stop_after_s = 1.5;
+  auto ring = std::make_unique<firmware::rt::EventRing>();
+  firmware::rt::RingEventSink sink(*ring);
+  std::uint64_t cycles = 0;
+  EXPECT_EQ(allocations_during_cycles(cfg, &cycles, &sink), 0);
+  EXPECT_GT(cycles, 2000u);
+  // The simulated drivers are up at once, so the first cycle goes from boot to idle (one state change: the
+  // supervisor passes through waiting for drivers within the cycle); idle -> tracking once armed; the
+  // heartbeat fault; tracking -> fault in the same cycle: 4 events.
+  EXPECT_EQ(ring->pushed(), 4u);
+  EXPECT_EQ(ring->dropped(), 0u);
 }
 
 TEST(LoopNoAlloc, TheInjectedFaultPathsAllocateNothing) {
@@ -67,17 +90,20 @@ TEST(LoopNoAlloc, APacedRunPublishingTelemetryAllocatesNothingOnTheLoopThread) {
   long worst = 0, last = -1;
   std::uint64_t n = 0;
   const std::atomic<bool> stop{false};
+  auto events = std::make_unique<firmware::rt::EventRing>();  // the event log's ring, with no writer here
+  firmware::rt::RingEventSink event_sink(*events);
   const firmware::PacedRunReport report = firmware::run_paced(cfg, nullptr, stop, [&](const firmware::LogRow&) {
     const long now = thread_allocations();
     if (last >= 0) worst = std::max(worst, now - last);
     last = thread_allocations();
     ++n;
-  });
+  }, &event_sink);
   EXPECT_EQ(worst, 0);
   // 0.5 s at 1 kHz: 501 cycles, fewer where a loaded machine (or qemu) makes the runner skip due instants;
   // each one is a full cycle of the loop thread.
   EXPECT_GT(n, 100u);
   EXPECT_NE(report.telemetry.find("samples"), std::string::npos) << report.telemetry;
+  EXPECT_GE(events->pushed(), 2u);  // boot -> waiting for drivers -> idle at least, pushed from the loop thread
 }
 
 TEST(LoopNoAlloc, TheCounterSeesAnAllocationInACycle) {

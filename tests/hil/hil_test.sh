@@ -82,7 +82,8 @@ run_pair() {
 	local b=$!
 	pids+=("$b")
 	sleep 0.3
-	"$controller" --scenario "$run_scenario" --log "$work/$name.ctrl.csv" >"$work/$name.ctrl.out" 2>&1 &
+	"$controller" --scenario "$run_scenario" --log "$work/$name.ctrl.csv" --event-log "$work/$name.ctrl.db" \
+		>"$work/$name.ctrl.out" 2>&1 &
 	local c=$!
 	pids+=("$c")
 	[[ -n $player ]] && echo "$c" >"$work/$name.ctrl.pid.tmp" && mv "$work/$name.ctrl.pid.tmp" "$work/$name.ctrl.pid"

@@ -7,6 +7,7 @@
 // any made inside libc, and names the offending one; it needs no extra package, no ptrace (which changes
 // the timing it observes) and no parsing of trace output to find which thread is the loop.
 #include "firmware/rt/fixed_rate_runner.hpp"
+#include "firmware/rt/ring_event_sink.hpp"
 #include "firmware/rt/ring_telemetry_sink.hpp"
 #include "firmware/rt/stop_signal.hpp"
 #include "firmware/rt/telemetry_logger.hpp"
@@ -64,6 +65,7 @@ constexpr int kExitNoSeccomp = 20;
 struct Shared {
   std::atomic<int> syscall_nr{-1};
   std::atomic<std::uint64_t> cycles{0};
+  std::atomic<std::uint64_t> events{0};  ///< events the loop pushed into the event ring
 };
 Shared* g_shared = nullptr;
 
@@ -108,19 +110,30 @@ bool restrict_this_thread_to_the_loops_syscalls() {
   return ::prctl(PR_SET_SECCOMP, SECCOMP_MODE_FILTER, &prog, 0, 0) == 0;
 }
 
-/// A loop body shaped like the controller's: fill a record, hand it to the telemetry ring.
+/// A loop body shaped like the controller's: fill a record, hand it to the telemetry ring, and an event to
+/// the event log's ring (stamped with CLOCK_REALTIME there), every cycle.
 class TelemetryTask final : public CycleTask {
  public:
-  explicit TelemetryTask(hal::TelemetrySink& sink) : sink_(sink) {}
+  TelemetryTask(hal::TelemetrySink& sink, hal::EventSink& events) : sink_(sink), events_(events) {}
   void cycle(const CycleInfo& info) override {
     record_.t_ns = info.now_ns;
     record_.u_tpm[0] = 1e-9 * static_cast<double>(info.wake_latency_ns);
     sink_.record(record_);
+    event_.t_ns = info.now_ns;
+    events_.record(event_);
   }
 
  private:
   hal::TelemetrySink& sink_;
+  hal::EventSink& events_;
   hal::TelemetryRecord record_;
+  hal::EventRecord event_;
+};
+
+class CountingEventWriter final : public RecordWriter<hal::EventRecord> {
+ public:
+  void write(const hal::EventRecord&) override { ++n; }
+  std::uint64_t n = 0;
 };
 
 class CountingWriter final : public RecordWriter<hal::TelemetryRecord> {
@@ -178,9 +191,14 @@ TEST(rt_LoopSyscalls, TheRunningLoopOnlySleepsAndReadsTheClock) {
     CountingWriter writer;
     TelemetryLogger<hal::TelemetryRecord, kTelemetryRingCapacity> logger(ring, writer);
     logger.start();
+    static EventRing event_ring;
+    RingEventSink event_sink(event_ring);
+    CountingEventWriter event_writer;
+    TelemetryLogger<hal::EventRecord, kEventRingCapacity> event_logger(event_ring, event_writer);
+    event_logger.start();
     static std::atomic<bool> stop{false};
     StopSignals signals(stop);
-    TelemetryTask task(sink);
+    TelemetryTask task(sink, event_sink);
     RunnerConfig c;
     c.rt.priority = 50;
     c.rt.hold_cpu_dma_latency = false;
@@ -196,6 +214,7 @@ TEST(rt_LoopSyscalls, TheRunningLoopOnlySleepsAndReadsTheClock) {
     if (!restrict_this_thread_to_the_loops_syscalls()) return kExitNoSeccomp;
     runner->loop(stop);
     g_shared->cycles.store(runner->stats().cycles.load());
+    g_shared->events.store(event_ring.pushed());
     // Straight to exit_group: destructors (join, sigaction, free) would make system calls of their own.
     exit_now(kExitOk);
   });
@@ -204,6 +223,7 @@ TEST(rt_LoopSyscalls, TheRunningLoopOnlySleepsAndReadsTheClock) {
   EXPECT_EQ(WEXITSTATUS(status), kExitOk) << "the loop thread made system call " << g_shared->syscall_nr.load()
                                           << " (see /usr/include/asm/unistd_64.h)";
   EXPECT_GT(g_shared->cycles.load(), 10u);
+  EXPECT_GT(g_shared->events.load(), 10u);
 }
 
 }  // namespace

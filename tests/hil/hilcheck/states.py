@@ -5,6 +5,7 @@ import bisect
 import math
 import os
 import re
+import sqlite3
 
 from . import fault_bits
 from .operator_run import (DEADMAN_DOWN, DEADMAN_UP, DEFLECTION, FAULT, HOLD, IDLE, NMT_RESET, NMT_START, NMT_STOP,
@@ -215,6 +216,37 @@ def check_sequence(r):
     done()
 
 
+def check_event_log(r, name, k_fault, t_reset_held, t_release):
+    """The run's event log (--event-log, docs/event-log.md), read with Python's sqlite3: the fault with the
+    node that fell silent at the CSV's loop time of the fault, the reset with the deadman held refused
+    (code 2) and the one after the release accepted (code 0), the state changes the CSV shows, the stop with
+    the run's exit status."""
+    db = sqlite3.connect(os.path.join(r.work, name + ".ctrl.db"))
+    rows = db.execute("SELECT seq, t_ns, kind, subject, node, code FROM events ORDER BY seq").fetchall()
+    ok_ = db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+    db.close()
+    (ok if ok_ and [x[0] for x in rows] == list(range(1, len(rows) + 1)) else fail)(
+        f"event log: integrity ok, seq 1..{len(rows)} without gaps")
+    faults = [x for x in rows if x[2] == "fault"]
+    # The CSV's t_s is the same loop time, printed to the microsecond.
+    hb = [x for x in faults if x[3] == "driver-heartbeat" and x[4] in r.sc["can"]["node_ids"]]
+    (ok if hb and abs(hb[0][1] * 1e-9 - r.t[k_fault]) < 1e-6 else fail)(
+        f"event log: driver-heartbeat fault of node {hb[0][4] if hb else None} at "
+        f"{hb[0][1] * 1e-9 if hb else math.nan:.6f} s, the CSV's fault at {r.t[k_fault]:.6f} s")
+    resets = [x for x in rows if x[2] == "reset"]
+    codes = [x[5] for x in resets]
+    (ok if codes == [2, 0] and t_reset_held - SLACK <= resets[0][1] * 1e-9 < t_release else fail)(
+        f"event log: resets {[(x[3], x[5], round(x[1] * 1e-9, 3)) for x in resets]}: the one with the deadman held "
+        f"refused (2), the one after the release accepted (0)")
+    states = [x[3] for x in rows if x[2] == "state"]
+    expected = ["idle", "tracking", "fault", "waiting-for-drivers", "idle", "tracking", "shutdown"]
+    (ok if states[-len(expected):] == expected and states[:-len(expected)] in ([], ["waiting-for-drivers"]) else fail)(
+        f"event log: states {states}")
+    last = rows[-1] if rows else None
+    (ok if last and last[2] == "stop" and last[3] == "faulted" and last[5] == 5 else fail)(
+        f"event log: the stop row {last}")
+
+
 def check_reset(r, silent_s):
     check_logs(r)
     check_controller_heartbeat(r)
@@ -258,6 +290,7 @@ def check_reset(r, silent_s):
         f"{stamp_delay * 1e3:.1f} ms, + the largest cycle gap before the fault); bench silent from "
         f"{t_silent:.3f} s, fault at {r.t[k_fault]:.3f} s")
     (ok if r.t[k_fault] < t_reset_held - SLACK else fail)("the fault was latched before the first reset")
+    check_event_log(r, "reset", k_fault, t_reset_held, t_release)
     # Zero current from the fault on: in the log at once, on the bus within 2 cycles, until re-armed.
     k_rearm = r.first(lambda j: r.state[j] == TRACKING, t_press2)
     end = r.t[k_rearm] if k_rearm is not None else r.t[-1]
