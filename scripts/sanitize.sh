@@ -3,7 +3,8 @@
 # (the asan preset: every test but those inside User-Mode Linux, where ASan cannot map its shadow memory,
 # and the LD_PRELOAD pad, which cannot carry the ASan runtime), then the threaded parts under
 # ThreadSanitizer (the tsan preset: the lock-free ring, the fixed-rate runner, the logger thread and the
-# CSV it writes, the reopening joystick, the service notifier). Installs what is missing first.
+# CSV it writes, the event log's writer thread, the reopening joystick, the service notifier). Installs
+# what is missing first.
 #
 #   bash scripts/sanitize.sh [asan|tsan]...      default: both
 set -euo pipefail
