@@ -19,8 +19,10 @@ include(BoardBoundary)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
-# libsodium: the position datagram's MAC (drivers/udp/datagram_key.hpp); through the target's pkg-config
-# folder in a cross build.
+# The event log (firmware/event_log/): SQLite's C API.
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+# libsodium: the position datagram's MAC (drivers/udp/datagram_key.hpp) and the event log's SHA-256 of the
+# configuration; through the target's pkg-config folder in a cross build.
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)

@@ -14,7 +14,8 @@ target_packages=(
   libgtest-dev              # GoogleTest
   libsystemd-dev            # sd_notify (pkg-config libsystemd)
   libnl-route-3-dev         # the CAN link's settings over netlink (pkg-config libnl-route-3.0)
-  libsodium-dev             # the position datagram's MAC (pkg-config libsodium)
+  libsqlite3-dev            # the event log (pkg-config sqlite3)
+  libsodium-dev             # the position datagram's MAC and the event log's SHA-256 (pkg-config libsodium)
 )
 host_packages=(qemu-user-static)   # qemu-aarch64-static, qemu-arm-static: CMAKE_CROSSCOMPILING_EMULATOR
 

@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libtomlplusplus-dev              # Eigen 3.4, toml++
   libgtest-dev libbenchmark-dev                  # GoogleTest, Google Benchmark
   libcli11-dev                                   # CLI11, the command lines
-  libsodium-dev                                  # libsodium: the position datagram's MAC (HMAC-SHA-512-256)
+  libsodium-dev                                  # libsodium: the position datagram's MAC, the event log's SHA-256
   libnl-route-3-dev                              # libnl-route-3: the CAN link's netlink (--check-system)
   python3 python3-matplotlib python3-numpy       # the plot script (/usr/bin/python3)
   python3-can python3-canmatrix                  # independent DBC readers for the CAN cross-check
@@ -16,6 +16,7 @@ packages=(
   rt-tests                                       # cyclictest, the reference of scripts/loop-timing.sh
   lintian dpkg-dev                               # the packages: lintian, dpkg-shlibdeps, dpkg-architecture
   libsystemd-dev                                 # sd_notify, the service manager's protocol
+  libsqlite3-dev sqlite3                         # the event log (docs/event-log.md); sqlite3 to query it
   systemd                                        # systemd-analyze: the units verified and scored
   libcivetweb-dev                                # civetweb: ema-monitor's HTTP and WebSocket server
   chromium chromium-driver python3-selenium      # the live view's test in a real headless browser

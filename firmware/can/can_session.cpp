@@ -141,6 +141,7 @@ Session::Session(const ControllerConfig& cfg, const CanRunOptions& options) : cf
   logger_.emplace(*ring_, *writer_);
   loop_.emplace(make_loop_config(cfg), LoopPorts{clock_, position_.source(), *joystick_, *bus_, *bus_, telemetry_, watchdog_},
                 *estimator_, *stack_, *shaper_);
+  loop_->set_event_sink(options.events);
   if (cfg.can.run_duration_s > 0) end_ns_ = clock_.now_ns() + static_cast<std::int64_t>(cfg.can.run_duration_s * 1e9);
   runner_.emplace(runner_config(cfg), *this);
 }
@@ -200,13 +201,16 @@ int Session::finish() {
   const rt::TimingSnapshot final_timing = rt::snapshot(runner_->stats());
   if (timing_) timing_->write(final_timing, ring_->dropped());
   const RunSummary summary = summary_->finish();
+  if (options_.summary_out) *options_.summary_out = summary;
   std::printf("%s", format_summary(summary).c_str());
   print_link_summary(*bus_, final_report, position_.udp.get(), runner_->stats(), epoch_ns_, epoch_realtime_ns_, evdev_,
                      logger_->written(), loop_->fault_flags(), loop_->state());
   position_.print_summary();
   std::printf("%s", rt::format_summary(final_timing, ring_->dropped()).c_str());
   if (publisher_) std::printf("%s", publisher_->summary_line().c_str());
-  if (options_.log_path) std::printf("log                     %s\n", options_.log_path->c_str());
+  if (log_)
+    std::printf("log                     %s: %llu rows written, %llu dropped (ring full)\n", options_.log_path->c_str(),
+                static_cast<unsigned long long>(log_->rows()), static_cast<unsigned long long>(ring_->dropped()));
   if (timing_) std::printf("timing log              %s\n", timing_->path().c_str());
   std::fflush(stdout);
   if (options_.summary_json_path && !write_summary_json(*options_.summary_json_path, summary))
