@@ -43,7 +43,7 @@ struct Options {
   std::optional<std::string> igtl;
   double igtl_restart_at_s = kNever, igtl_restart_for_s = 0.0;  ///< --igtl-restart T:D
   bool quiet = false;
-  bool arbitration = false;  ///< --arbitration: the nodes receive at the bus's bit rates, by priority
+  bool arbitration = false;  ///< --arbitration: the nodes receive at the bus's bit rates (bus_arbiter.hpp)
   double babble_at_s = kNever, babble_for_s = 0.0;  ///< --babble T:D (implies arbitration)
 };
 

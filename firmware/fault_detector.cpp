@@ -31,7 +31,9 @@ std::uint32_t FaultDetector::driver_faults(const hal::DriverReport& drivers, Sup
   if (drivers.bus_overloaded) bits |= kFaultBusLoad;
   for (int i = 0; i < drivers.node_count; ++i) {
     const hal::DriverNodeStatus& n = drivers.nodes[static_cast<unsigned>(i)];
-    if (n.emergency) bits |= kFaultDriverEmergency;
+    // A node the controller has reset keeps its latched emergency until its boot-up clears it: the reset
+    // is what clears it, not a new fault.
+    if (n.emergency && !n.restarting) bits |= kFaultDriverEmergency;
     if (drivers_expected && !n.heartbeat_ok) bits |= kFaultDriverHeartbeat;
     // Alive but no longer operational (reset or stopped by something other than this controller, or its
     // own error behaviour): it applies no setpoints, so whatever the loop commands the robot is not

@@ -84,8 +84,11 @@ const SupervisorDecision& Supervisor::step(const SupervisorInputs& in) {
         if (in.deadman) d.state = SupervisorState::kTracking;
         break;
       case SupervisorState::kFault:
-        // Cleared only by the operator, with the deadman released and no fault present this cycle.
-        if (reset_edge && !in.deadman && in.faults == 0) {
+        // Cleared only by the operator, with the deadman released and no fault present this cycle but
+        // those the reset itself clears by restarting the drivers (a latched emergency, a stopped node):
+        // they would otherwise hold the fault for ever. The drivers must then come back healthy before
+        // idle (waiting for drivers).
+        if (reset_edge && !in.deadman && (in.faults & ~kFaultsClearedByDriverRestart) == 0) {
           d.latched_faults = 0;
           d.reset_drivers = true;
           d.state = SupervisorState::kWaitingForDrivers;

@@ -52,6 +52,10 @@ enum FaultBits : std::uint32_t {
   kFaultBusLoad = 1u << 12,          ///< "flood": measured bus load at or above [can] bus_load_limit
 };
 
+/// Faults that persist until the drivers are restarted, which the operator's reset does (NMT reset node):
+/// present, they do not refuse the reset.
+inline constexpr std::uint32_t kFaultsClearedByDriverRestart = kFaultDriverEmergency | kFaultDriverNotOperational;
+
 /// Names of the set fault bits, comma separated, into buf. Start-up and exit only.
 const char* describe_faults(std::uint32_t bits, char* buf, unsigned size);
 

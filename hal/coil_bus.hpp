@@ -56,6 +56,9 @@ struct DriverNodeStatus {
   bool operational = true;
   std::uint16_t error_flags = 0;   ///< error flags the driver reports (protocol-defined)
   std::uint16_t emergency_code = 0;  ///< error code of the last emergency message
+  /// The controller reset the node and awaits its boot-up: what it reported before is its old state (an
+  /// emergency latched until that reset, for one).
+  bool restarting = false;
   std::int64_t last_heartbeat_ns = 0;  ///< [ns] arrival time of the newest heartbeat
   /// [degC] hottest output stage of the node's channels in their newest status frames; NaN: none yet (or a
   /// driver that reports no temperature)

@@ -91,10 +91,12 @@ void DriverSupervisor::on_heartbeat(const Decoded<Heartbeat>& d, std::int64_t rx
   const auto i = static_cast<std::size_t>(node_index(d.message.node_id));
   NodeRx& n = nodes_[i];
   if (d.message.state == NodeState::kBootUp) {
-    // A rebooted node restarts its counters: its first heartbeat is accepted whatever the counter.
+    // A rebooted node restarts its counters: its first heartbeat is accepted whatever the counter. It
+    // starts without an emergency (CiA 301: its error state is reset); one still present it sends again.
     n.heartbeat.reset();
     n.status.reset();
     n.emcy.reset();
+    report_.nodes[i].emergency = false;
     if (n.restart_expected) {
       n.restart_expected = false;
       nodes_to_start_ |= 1U << i;
@@ -167,6 +169,7 @@ const hal::DriverReport& DriverSupervisor::update(std::int64_t now_ns) {
     // from before an NMT reset still says operational).
     s.operational = s.heartbeat_ok && !nodes_[u].start_pending &&
                     s.state == static_cast<std::uint8_t>(NodeState::kOperational);
+    s.restarting = nodes_[u].restart_expected;
   }
   return report_;
 }

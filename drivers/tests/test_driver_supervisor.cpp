@@ -133,6 +133,27 @@ TEST(drivers_DriverSupervisor, EmergencyIsLatchedUntilAnErrorReset) {
   EXPECT_FALSE(sup.update(2).nodes[1].emergency);
 }
 
+TEST(drivers_DriverSupervisor, ANodeResetByTheControllerIsRestartingUntilItsBootUpWhichClearsItsEmergency) {
+  // A node latched by its setpoint watchdog (EMCY 0xFF02) stays in emergency until an NMT reset; the
+  // controller's reset marks it restarting, and its boot-up (CiA 301: the error state reset) clears both.
+  DriverSupervisor sup(two_nodes());
+  sup.on_frame(heartbeat(3, 0), 0);
+  sup.on_frame(heartbeat(4, 0), 0);
+  sup.on_frame(encode(Emcy{4, emcy_code::kWatchdogExpired, error_register::kCommunication, kEmcyWholeNode, 0, 0}), 0);
+  EXPECT_TRUE(sup.update(1).nodes[1].emergency);
+  EXPECT_FALSE(sup.update(1).nodes[1].restarting);
+  sup.expect_restart();
+  EXPECT_TRUE(sup.update(2).nodes[1].restarting);
+  EXPECT_TRUE(sup.update(2).nodes[1].emergency);
+  sup.on_frame(heartbeat(4, 0, NodeState::kBootUp), 3);
+  const auto& r = sup.update(4);
+  EXPECT_FALSE(r.nodes[1].restarting);
+  EXPECT_FALSE(r.nodes[1].emergency);
+  // One still present after the boot-up is sent again, and counts.
+  sup.on_frame(encode(Emcy{4, emcy_code::kOverTemperature, error_register::kTemperature, 0, 95, 0}), 5);
+  EXPECT_TRUE(sup.update(6).nodes[1].emergency);
+}
+
 TEST(drivers_DriverSupervisor, BusOffUntilRestarted) {
   DriverSupervisor sup(two_nodes());
   BusEvent off;

@@ -143,6 +143,16 @@ TEST(firmware_FaultDetector, AnotherSenderOnTheControllersIdentifiersIsAFaultInE
   EXPECT_EQ(d.detect(3 * kMs, r, SupervisorState::kTracking, {}), static_cast<std::uint32_t>(kFaultForeignSender));
 }
 
+TEST(firmware_FaultDetector, ALatchedEmergencyOfANodeBeingResetIsNoNewFault) {
+  FaultDetector d(config());
+  hal::DriverReport r = one_healthy_node();
+  r.nodes[0].emergency = true;
+  EXPECT_EQ(d.detect(0, r, SupervisorState::kFault, {}), static_cast<std::uint32_t>(kFaultDriverEmergency));
+  // The operator's reset sent NMT reset: until its boot-up the node's emergency is the one being cleared.
+  r.nodes[0].restarting = true;
+  EXPECT_EQ(d.detect(kMs, r, SupervisorState::kWaitingForDrivers, {}), 0U);
+}
+
 TEST(firmware_FaultDetector, AFloodedBusIsAFaultInEveryStateWhileTheLoadStaysAtTheLimit) {
   FaultDetector d(config());
   hal::DriverReport r = one_healthy_node();

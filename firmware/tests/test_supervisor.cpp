@@ -92,6 +92,28 @@ TEST(Supervisor, ResetClearsOnlyWithDeadmanReleasedAndNoFaultPresent) {
   EXPECT_EQ(d.latched_faults, 0u);
 }
 
+TEST(Supervisor, AResetIsAcceptedWhileOnlyWhatTheDriversRestartClearsIsPresent) {
+  // A driver latched by its watchdog keeps its emergency until the NMT reset that only an accepted reset
+  // sends: present alone, it must not refuse the reset; with any other fault present it still does.
+  for (const std::uint32_t clearable : {static_cast<std::uint32_t>(kFaultDriverEmergency),
+                                        static_cast<std::uint32_t>(kFaultDriverNotOperational)}) {
+    Supervisor s;
+    s.step(healthy(false));
+    SupervisorInputs in = healthy(false);
+    in.faults = clearable | kFaultBus;
+    s.step(in);
+    in.reset_request = true;
+    EXPECT_EQ(s.step(in).state, SupervisorState::kFault);
+    in.reset_request = false;
+    s.step(in);
+    in.faults = clearable;
+    in.reset_request = true;
+    const SupervisorDecision& d = s.step(in);
+    EXPECT_EQ(d.state, SupervisorState::kWaitingForDrivers);
+    EXPECT_TRUE(d.reset_drivers);
+  }
+}
+
 TEST(Supervisor, ShutdownWinsOverEverything) {
   Supervisor s;
   s.step(healthy(true));

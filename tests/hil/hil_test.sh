@@ -281,8 +281,8 @@ states)
 flood)
 	# A babbling node (ema-bench-sim --babble: 8-byte frames on 0x001 at the bus's pace, the bench's nodes
 	# receiving by arbitration at [can] bitrate_bps) from bench time 3.0 s for 1.0 s while the operator
-	# tracks: the controller latches "flood" from the load it measures, the coils go off (the drivers'
-	# watchdog, or the controller's NMT stop, whose 0x000 still wins); released, reset after the babble,
+	# tracks: the controller latches "flood" from the load it measures, the coils go off by the drivers'
+	# watchdog (the controller's frames wait in its queue behind the babbler); released, reset after the babble,
 	# armed again. The states case's operator variant: its 40-cycle watchdog keeps host stalls from
 	# tripping the drivers before the babble does.
 	mkfifo "$work/js.fifo"

@@ -1,6 +1,6 @@
 """hil.flood: a babbling node holds the bus (ema-bench-sim --babble: 8-byte frames on 0x001 at the bus's
-pace, with the bench's nodes receiving as a bus of the configured bit rate would deliver, lowest identifier
-first) while the operator tracks; then the operator resets and arms again (hil_states_check.py flood).
+pace, with the bench's nodes receiving as a bus of the configured bit rate would deliver: the controller's
+frames in its order, behind the babbler) while the operator tracks; then the operator resets and arms again (hil_states_check.py flood).
 
 The load is computed here again from the capture, with this file's own frame lengths (ISO 11898-1 classic
 frame with a standard identifier, no stuff bits: 19 header + 8 per data byte + 16 CRC and delimiter + 12 ACK,
@@ -13,6 +13,7 @@ import re
 from . import fault_bits
 from .operator_run import DEADMAN_DOWN, DEADMAN_UP, FAULT, IDLE, RESET_DOWN, SHUTDOWN, SLACK, TRACKING, WAITING
 from .report import done, fail, inconclusive, ok
+from .run import BENCH_STALL_S, BENCH_TICK_S
 from .states import check_controller_heartbeat, check_logs, check_reset_restarts, check_shutdown
 
 WINDOW_S = 0.020              # the controller's window (drivers/can/bus_load_monitor.hpp kBusLoadWindowNs)
@@ -107,8 +108,10 @@ def check_flood(r, babble_at_s, babble_for_s):
 
     # The coils: energized before the babble, de-energized within the drivers' watchdog after it started
     # (the last SYNC the nodes received came before it): watchdog_cycles loop periods, one bench tick to
-    # act, 5 L/R for the current to fall below 1 % of its value, plus the bench's own largest tick gap.
-    # The controller's NMT stop (identifier 0x000, above the babbler's) may get there first.
+    # act, 5 L/R for the current to fall below 1 % of its value, plus the bench's own stalls, which it
+    # forgives its watchdogs (every tick more than kStallNs late shifts them by its lateness:
+    # bench/emulated_bench.cpp forgive_own_stall), and its largest tick gap.
+    # The controller's zero setpoints and NMT stop wait in its queue behind a setpoint the babbler beats.
     truth = [(tb, row) for tb, row in zip(r.bench_ticks, r.truth)]
     coils = [k for k in r.truth[0] if re.fullmatch(r"i\d+_a", k)] if r.truth else []
     before = [max(abs(float(row[c])) for c in coils) for tb, row in truth if t_b0 - 0.5 <= tb < t_b0]
@@ -118,14 +121,18 @@ def check_flood(r, babble_at_s, babble_for_s):
         i0 = max(before)
         tau = max(L / R for L, R in zip(sc["bench"]["coil_inductance_h"], sc["bench"]["coil_resistance_ohm"]))
         wd = sc["can"]["watchdog_cycles"] * r.period
-        _, bench_gap = r.largest_gap(t_b0, t_b0 + wd + 0.1)
-        bound = wd + 0.001 + 5 * tau + bench_gap
         off = next((tb for tb, row in truth if tb >= t_b0 and all(abs(float(row[c])) <= 0.01 * i0 for c in coils)),
                    None)
+        t_end = off if off is not None else t_b1
+        _, bench_gap = r.largest_gap(t_b0, t_end)
+        tb = r.bench_ticks
+        forgiven = sum(b - a - BENCH_TICK_S for a, b in zip(tb, tb[1:])
+                       if t_b0 <= b <= t_end and b - a - BENCH_TICK_S > BENCH_STALL_S)
+        bound = wd + BENCH_TICK_S + 5 * tau + forgiven + bench_gap
         (ok if off is not None and off - t_b0 <= bound else fail)(
             f"coils below 1 % of {i0:.2f} A {((off or math.inf) - t_b0) * 1e3:.1f} ms after the babble started "
-            f"(bound {bound * 1e3:.1f} ms: watchdog {wd * 1e3:.0f} ms + a tick + 5 L/R + the bench's largest gap "
-            f"{bench_gap * 1e3:.1f} ms)")
+            f"(bound {bound * 1e3:.1f} ms: watchdog {wd * 1e3:.0f} ms + a tick + 5 L/R + the bench's forgiven "
+            f"stalls {forgiven * 1e3:.1f} ms + its largest gap {bench_gap * 1e3:.1f} ms)")
     m = re.search(r"^can bus load\s+peak ([\d.]+) %", r.out, re.M)
     (ok if m and float(m.group(1)) >= 100 * limit else fail)(
         f"summary: bus load peak {m.group(1) if m else '?'} % (limit {100 * limit:.0f} %)")
