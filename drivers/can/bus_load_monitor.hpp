@@ -1,5 +1,5 @@
-// The bus load the controller measures from every frame on its interface (docs/can-protocol.md, Bus load
-// supervision): a flood or a babbling node takes the bus from the SYNC and the setpoints.
+// The bus load the controller measures from every frame on its interface (docs/can-protocol.md, Measured
+// load): a flood or a babbling node takes the bus from the SYNC and the setpoints.
 //
 // Each frame counts for its shortest possible time on the bus (the frame lengths of bus_load.hpp without
 // stuff bits) at its kernel receive time stamp, so the figure is a lower bound of the load the bus really
