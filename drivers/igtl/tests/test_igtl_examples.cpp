@@ -160,9 +160,9 @@ TEST(IgtlExamples, TheClientReceivesTheExampleServersTrackingData) {
   }
   // The server streams at the resolution our STT_TDATA asked for, and says so.
   EXPECT_NE(server.err().find("Interval = 40 (ms)"), std::string::npos) << server.err();
-  // It sends no timestamp (0): each measurement is timed by its arrival, and counted so.
-  EXPECT_EQ(r.source->counters().untimed.load(), r.source->counters().accepted.load());
-  EXPECT_EQ(got.back().timestamp_ns, got.back().arrival_ns);
+  // Nothing is asserted of its timestamps: the example never sets the header's, which the library leaves
+  // uninitialised (usually 0, OpenIGTLink's "none"; whatever its memory held otherwise). The untimed path
+  // is tested against the project's own publisher (test_igtl_loopback.cpp).
   double sum_ns = 0.0;
   for (std::size_t k = 1; k < got.size(); ++k) sum_ns += static_cast<double>(got[k].arrival_ns - got[k - 1].arrival_ns);
   std::printf("example tracking-data server: %zu messages, mean arrival period %.2f ms (asked 40 ms)\n", got.size(),

@@ -61,6 +61,26 @@ TEST(IgtlSource, ATransformArrivesInTheCoilFrameWithItsTimestamp) {
   EXPECT_EQ(r.source->stats().received, 1U);
 }
 
+TEST(IgtlSource, AMessageWithoutATimestampIsTimedByItsArrivalAndCounted) {
+  IgtlSourceOptions o = loopback_server(3);
+  o.loop_epoch_ns = monotonic_ns();
+  auto r = IgtlPositionSource::create(o);
+  ASSERT_TRUE(r.source) << r.error;
+  auto pub = client_to(r.source->port());
+  ASSERT_TRUE(connect(*pub));
+  // Timestamp 0 is OpenIGTLink's "none" (the publisher writes it explicitly). One message a poll: a poll
+  // hands over the newest only.
+  Measurements got;
+  ASSERT_TRUE(pub->send(Eigen::Vector3d(1, 2, 3), 0));
+  ASSERT_TRUE(poll_until(*r.source, got, [](const Measurements& m) { return m.size() >= 1; }));
+  ASSERT_TRUE(pub->send(Eigen::Vector3d(1, 2, 3), monotonic_ns()));
+  ASSERT_TRUE(poll_until(*r.source, got, [](const Measurements& m) { return m.size() >= 2; }));
+  EXPECT_EQ(got[0].timestamp_ns, got[0].arrival_ns);
+  EXPECT_LT(got[1].timestamp_ns, got[1].arrival_ns);  // stamped before it was sent
+  EXPECT_EQ(r.source->counters().untimed.load(), 1U);
+  EXPECT_EQ(r.source->counters().accepted.load(), 2U);
+}
+
 TEST(IgtlSource, EachBadMessageIsCountedAndNoneIsHandedOver) {
   IgtlSourceOptions o = loopback_server(1);
   o.decoder.device = "Tracker";
