@@ -2,9 +2,13 @@
 """Writes ema_coils.dbc, the DBC description of the coil-driver protocol (docs/can-protocol.md).
 
 Usage: gen_dbc.py [--nodes N | --node-ids ID,ID,...] [--controller-id ID] [--scale A_PER_COUNT] > FILE.dbc
+       gen_dbc.py --config BENCH.toml [--controller PATH] > FILE.dbc
 The committed ema_coils.dbc is the output for the defaults (nodes 1..16, controller 0x7F, 0.01 A/count);
 a test checks that it is up to date. A bench whose node IDs are others (any of 1..127) gets its own file
-with --node-ids, the `[can] node_ids` of its configuration.
+with --node-ids, or straight from its configuration with --config: the controller (`ema-controller` on
+PATH, or --controller) validates the file with --check-config, includes resolved, and its `[can]
+node_ids`, `controller_node_id` and `current_scale_a_per_count` as it read them make the DBC. A
+configuration the controller refuses is refused here with the controller's message.
 
 The frame format follows Vector's attribute definitions, which CANdb++, CANoe, canmatrix and cantools
 read: the message attribute VFrameFormat (0 StandardCAN, 1 ExtendedCAN, 14 StandardCAN_FD, 15
@@ -12,6 +16,9 @@ ExtendedCAN_FD; the values between are reserved), CANFD_BRS (bit-rate switch, 1 
 the controller sends with BRS) and the network attribute BusType "CAN FD" (the bus carries both formats).
 """
 import argparse
+import re
+import subprocess
+import sys
 
 HEADER = """VERSION "ema_coils 1"
 
@@ -97,13 +104,48 @@ def node_ids(text):
     return sorted(ids)
 
 
+def from_config(path, controller):
+    """(node IDs, controller ID, A per count) of a configuration, as the controller reads it."""
+    try:
+        r = subprocess.run([controller, "--check-config", path], capture_output=True, text=True)
+    except OSError as e:
+        sys.exit(f"gen_dbc.py: cannot run the controller {controller!r} to read {path}: {e.strerror}")
+    if r.returncode != 0:
+        sys.exit(f"gen_dbc.py: {path} refused by the controller (exit {r.returncode}): "
+                 f"{(r.stderr or r.stdout).strip()}")
+    # --check-config prints every setting as read, e.g. "  can.node_ids = [1, 2] " and
+    # "  can.current_scale_a_per_count = 0.01 A (default)".
+    values = dict(re.findall(r"^\s*can\.(node_ids|controller_node_id|current_scale_a_per_count) = (.+?)\s*$",
+                             r.stdout, re.M))
+    if "node_ids" not in values:
+        sys.exit(f"gen_dbc.py: {path} has no [can] section: no node IDs to describe")
+    try:
+        ids = node_ids(values["node_ids"].split("(")[0].strip().strip("[]"))
+        controller_id = int(values["controller_node_id"].split()[0], 0)
+        scale = float(values["current_scale_a_per_count"].split()[0])
+    except (KeyError, ValueError, argparse.ArgumentTypeError) as e:
+        sys.exit(f"gen_dbc.py: {path}: cannot read the controller's [can] settings from --check-config: {e}")
+    return ids, controller_id, scale
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--nodes", type=int, default=16, help="nodes 1..N")
     ap.add_argument("--node-ids", type=node_ids, help="the configured node IDs, comma separated (1..127)")
     ap.add_argument("--controller-id", type=lambda s: int(s, 0), default=0x7F)
     ap.add_argument("--scale", type=float, default=0.01)
+    ap.add_argument("--config", help="a bench configuration (TOML): its [can] node_ids, controller_node_id "
+                                     "and current_scale_a_per_count, as the controller reads them")
+    ap.add_argument("--controller", default="ema-controller",
+                    help="the ema-controller that reads --config (default: on PATH)")
     a = ap.parse_args()
+    if a.config:
+        given = [f for f, v in (("--nodes", a.nodes != 16), ("--node-ids", a.node_ids),
+                                ("--controller-id", a.controller_id != 0x7F), ("--scale", a.scale != 0.01)) if v]
+        if given:
+            ap.error(f"--config gives the nodes, the controller's ID and the scale; {', '.join(given)} is not "
+                     "taken with it")
+        a.node_ids, a.controller_id, a.scale = from_config(a.config, a.controller)
     nodes = a.node_ids if a.node_ids else list(range(1, a.nodes + 1))
     if a.controller_id in nodes or not 1 <= a.controller_id <= 127:
         ap.error(f"--controller-id {a.controller_id}: must be in 1..127 and not a driver's ID")

@@ -17,7 +17,8 @@ add_test(NAME drivers.dbc_crosscheck
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck.py $<TARGET_FILE:ema-canframe>
           ${PROJECT_SOURCE_DIR}/drivers/can/ema_coils.dbc ${CMAKE_CURRENT_BINARY_DIR}/dbc_crosscheck $<TARGET_FILE:emactl>)
 add_test(NAME drivers.dbc_up_to_date COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_dbc_current.sh)
-add_test(NAME drivers.dbc_for_nodes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_for_nodes_test.py)
+add_test(NAME drivers.dbc_for_nodes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_for_nodes_test.py
+                                        $<TARGET_FILE:ema-controller>)
 
 # The socket and CanCoilBus on a real vcan0, through scripts/vcan-run (native vcan or User-Mode Linux).
 add_executable(drivers_socketcan_vcan_test test_socketcan_vcan.cpp)

@@ -2,7 +2,9 @@
 """drivers.dbc_for_nodes: gen_dbc.py --node-ids writes a DBC for a bench whose node IDs are not 1..16
 (here 3, 100 and 127 with the controller at 0x7E): canmatrix finds each node's heartbeat, status and EMCY at
 0x700/0x280/0x080 + its ID (docs/can-protocol.md, identifiers), no other node's, the controller's heartbeat,
-and refuses IDs outside 1..127, repeated, or shared with the controller, naming them."""
+and refuses IDs outside 1..127, repeated, or shared with the controller, naming them. With --config (argument 1:
+the ema-controller that reads it) the DBC is the one of the configuration's [can] settings, and a configuration
+the controller refuses is refused with its message."""
 import os
 import subprocess
 import sys
@@ -10,7 +12,9 @@ import tempfile
 
 import canmatrix.formats
 
-GEN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "can", "gen_dbc.py")
+HERE = os.path.dirname(os.path.abspath(__file__))
+GEN = os.path.join(HERE, "..", "can", "gen_dbc.py")
+HIL_SCENARIO = os.path.join(HERE, "..", "..", "config", "hil_feasible_eq29_1d.toml")
 failures = []
 
 
@@ -47,7 +51,28 @@ def main():
         check(r.returncode != 0 and bad in r.stderr, f"--node-ids {bad} ({why}) refused: {r.stderr.strip()[-90:]}")
     r = gen("--node-ids", "5,126", "--controller-id", "126")
     check(r.returncode != 0 and "126" in r.stderr, f"a driver at the controller's ID refused: {r.stderr.strip()[-80:]}")
+    if len(sys.argv) > 1:
+        check_config(sys.argv[1])
     return 1 if failures else 0
+
+
+def check_config(controller):
+    # A bench of the HIL scenario with its drivers at 3 and 100, the controller at 0x7E and 0.02 A/count: the
+    # DBC must be the one those three settings give when passed by hand.
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "bench.toml")
+        with open(path, "w") as f:
+            f.write(f'include = "{HIL_SCENARIO}"\n[can]\nnode_ids = [100, 3]\ncoil_nodes = [3, 100]\n'
+                    'controller_node_id = 126\ncurrent_scale_a_per_count = 0.02\n')
+        r = gen("--config", path, "--controller", controller)
+        by_hand = gen("--node-ids", "3,100", "--controller-id", "126", "--scale", "0.02")
+        check(r.returncode == 0 and by_hand.returncode == 0 and r.stdout == by_hand.stdout,
+              f"--config gives the DBC of its [can] node_ids, controller_node_id and scale ({r.stderr.strip()})")
+        with open(path, "a") as f:
+            f.write("heartbeat_period_s = -1\n")
+        r = gen("--config", path, "--controller", controller)
+        check(r.returncode != 0 and "heartbeat_period_s" in r.stderr and not r.stdout,
+              f"a configuration the controller refuses is refused, naming the key: {r.stderr.strip()[-120:]}")
 
 
 if __name__ == "__main__":
