@@ -229,14 +229,18 @@ void DriverNode::tick(std::int64_t t_ns) {
     }
     t_ns_ = t_ns;
   }
-  const double t_s = static_cast<double>(t_ns) * 1e-9;
-  if (!over_temperature_ && t_s >= faults_.over_temperature_at_s) {
+  const bool hot = window_at(faults_.over_temperature, t_ns) != nullptr;
+  if (hot && !over_temperature_) {
     over_temperature_ = true;
     de_energize(error_flag::kOverTemperature, emcy_code::kOverTemperature, error_register::kTemperature,
                 static_cast<std::uint16_t>(kOverTemperatureC));
   }
-  if (!left_operational_ && state_ == NodeState::kOperational && t_s >= faults_.pre_operational_at_s) {
-    left_operational_ = true;
+  over_temperature_ = hot;  // cooled down: the flag and the latch stay until a reset
+  const FaultWindows& preop = faults_.pre_operational;
+  while (preop_spans_done_ < preop.size() && t_ns >= preop[preop_spans_done_].to_ns) ++preop_spans_done_;
+  if (preop_spans_done_ < preop.size() && preop[preop_spans_done_].contains(t_ns) &&
+      state_ == NodeState::kOperational) {
+    ++preop_spans_done_;
     enter_pre_operational();  // as NMT "enter pre-operational" would: outputs off, no EMCY
   }
   if (state_ == NodeState::kOperational) {
@@ -252,7 +256,7 @@ void DriverNode::tick(std::int64_t t_ns) {
   if (t_ns >= next_heartbeat_ns_) {
     next_heartbeat_ns_ += c_.heartbeat_period_ns;
     if (next_heartbeat_ns_ <= t_ns) next_heartbeat_ns_ = t_ns + c_.heartbeat_period_ns;  // after a stall
-    if (t_s < faults_.heartbeat_stop_at_s) send_heartbeat(state_);
+    if (!window_at(faults_.heartbeat_stop, t_ns)) send_heartbeat(state_);
   }
   for (std::size_t k = 0; k < c_.channels.size(); ++k) {
     if (t_ns < next_status_ns_[k]) continue;

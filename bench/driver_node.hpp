@@ -6,6 +6,8 @@
 // (the bench simulator is a test tool): the outbox is a std::vector.
 #pragma once
 
+#include "bench/fault_window.hpp"
+
 #include "drivers/can/e2e.hpp"
 #include "drivers/can/protocol.hpp"
 
@@ -46,13 +48,15 @@ struct NodeConfig {
   double supply_v = 48.0;       ///< [V]
 };
 
-/// Faults this node injects on itself.
+/// Faults this node injects on itself, each in its spans of bench time (bench/fault_window.hpp).
 struct NodeFaults {
-  double heartbeat_stop_at_s = std::numeric_limits<double>::infinity();   ///< stops sending heartbeats
-  double over_temperature_at_s = std::numeric_limits<double>::infinity(); ///< reports 95 degC + EMCY
-  /// From then, once operational, drops to pre-operational unasked (a node's own error behaviour, or
-  /// another master's NMT): outputs to zero, heartbeats say 0x7F, no EMCY
-  double pre_operational_at_s = std::numeric_limits<double>::infinity();
+  FaultWindows heartbeat_stop;    ///< sends no heartbeat
+  /// reports 95 degC, de-energizes and sends EMCY 0x4210 as a span begins; the temperature is normal
+  /// again after it, and the latch stays until an NMT reset
+  FaultWindows over_temperature;
+  /// Once operational within a span, drops to pre-operational unasked, once a span (a node's own error
+  /// behaviour, or another master's NMT): outputs to zero, heartbeats say 0x7F, no EMCY
+  FaultWindows pre_operational;
 };
 
 struct NodeCounters {
@@ -136,7 +140,7 @@ class DriverNode {
   bool powered_ = false;
   bool latched_ = false;
   bool over_temperature_ = false;
-  bool left_operational_ = false;  ///< the injected drop to pre-operational has happened
+  std::size_t preop_spans_done_ = 0;  ///< spans of pre_operational whose drop has happened or passed
   std::uint16_t flags_ = 0;
   std::array<GroupRx, drivers::can::kSetpointGroups + 1> groups_{};  // index 0: the FD frame
   std::vector<double> target_a_;

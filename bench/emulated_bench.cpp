@@ -47,9 +47,10 @@ std::vector<DriverNode> make_nodes(const BenchScenario& cfg, const Options& o) {
     }
     apply_truth(cfg.truth, nc);
     NodeFaults nf;
-    if (o.hb_stop_node == id) nf.heartbeat_stop_at_s = o.hb_stop_at_s;
-    if (o.overtemp_node == id) nf.over_temperature_at_s = o.overtemp_at_s;
-    if (o.preop_node == id) nf.pre_operational_at_s = o.preop_at_s;
+    if (o.hb_stop_node == id) nf.heartbeat_stop = {{bench_ns(o.hb_stop_at_s), kNeverNs}};
+    if (o.overtemp_node == id) nf.over_temperature = {{bench_ns(o.overtemp_at_s), kNeverNs}};
+    if (o.preop_node == id) nf.pre_operational = {{bench_ns(o.preop_at_s), kNeverNs}};
+    if (const auto s = o.schedule.nodes.find(id); s != o.schedule.nodes.end()) merge_into(nf, s->second);
     nodes.emplace_back(nc, nf);
     if (duplicated(cfg.truth, id)) nodes.emplace_back(nc, nf);  // a second node set to the same ID
   }
@@ -85,12 +86,15 @@ void print_counters(const std::vector<DriverNode>& nodes, const FrameFaultInject
   faults("tx", tx.counters());
   std::printf("bench tx corrupt burst: %llu frames\n",
               static_cast<unsigned long long>(tx.counters().burst_corrupted));
+  std::printf("bench rx corrupt burst: %llu frames\n",
+              static_cast<unsigned long long>(rx.counters().burst_corrupted));
   std::printf("bench bus-off frames dropped %llu\n", static_cast<unsigned long long>(bus_off_dropped));
   std::printf("bench tracker: sent %llu errors %llu\n", static_cast<unsigned long long>(udp.counters().sent),
               static_cast<unsigned long long>(udp.counters().errors));
-  std::printf("bench tracker faults: offset %llu nan %llu\n",
+  std::printf("bench tracker faults: offset %llu nan %llu stopped %llu\n",
               static_cast<unsigned long long>(tracker.counters().offset),
-              static_cast<unsigned long long>(tracker.counters().nan));
+              static_cast<unsigned long long>(tracker.counters().nan),
+              static_cast<unsigned long long>(tracker.counters().stopped));
   std::printf("bench e2e_rejected %llu\n", static_cast<unsigned long long>(rejected));
 }
 
@@ -120,28 +124,23 @@ sim::SimSensorConfig bench_tracker(const BenchScenario& cfg, const Options& o) {
   return sc;
 }
 
-FrameFaultConfig frame_faults(FrameFaultConfig c, const Options& o, std::uint64_t seed) {
+FrameFaultConfig frame_faults(FrameFaultConfig c, const Options& o, std::uint64_t seed, const FaultWindows& bursts) {
   c.delay_ns = static_cast<std::int64_t>(o.delay_ms * 1e6);
   c.seed = seed;
+  c.bursts = bursts;
   return c;
 }
 
 FrameFaultConfig tx_frame_faults(const Options& o) {
-  FrameFaultConfig c = frame_faults(o.tx, o, o.seed + 1);
-  if (o.burst_at_s < kNever) {
-    c.burst_from_ns = static_cast<std::int64_t>(o.burst_at_s * 1e9);
-    c.burst_to_ns = c.burst_from_ns + static_cast<std::int64_t>(o.burst_for_s * 1e9);
-  }
+  FrameFaultConfig c = frame_faults(o.tx, o, o.seed + 1, o.schedule.tx_corrupt);
+  if (o.burst_at_s < kNever) c.bursts.push_back({bench_ns(o.burst_at_s), bench_ns(o.burst_at_s) + bench_ns(o.burst_for_s)});
   return c;
 }
 
 TrackerFaultConfig tracker_faults(const Options& o) {
-  TrackerFaultConfig c;
-  if (o.offset_at_s < kNever) {
-    c.offset_from_ns = static_cast<std::int64_t>(o.offset_at_s * 1e9);
-    c.offset_m = o.offset_m;
-  }
-  if (o.nan_at_s < kNever) c.nan_from_ns = static_cast<std::int64_t>(o.nan_at_s * 1e9);
+  TrackerFaultConfig c{o.schedule.position_offset, o.schedule.position_nan, o.schedule.position_stop};
+  if (o.offset_at_s < kNever) c.offset.push_back({bench_ns(o.offset_at_s), kNeverNs, o.offset_m});
+  if (o.nan_at_s < kNever) c.nan.push_back({bench_ns(o.nan_at_s), kNeverNs});
   return c;
 }
 
@@ -152,7 +151,7 @@ EmulatedBench::EmulatedBench(const BenchScenario& cfg, const Options& o)
       o_(o),
       plant_(bench_plant(cfg)),
       tracker_(bench_tracker(cfg, o)),
-      rx_faults_(frame_faults(o.rx, o, o.seed)),
+      rx_faults_(frame_faults(o.rx, o, o.seed, o.schedule.rx_corrupt)),
       tx_faults_(tx_frame_faults(o)),
       tracker_faults_(tracker_faults(o)),
       nodes_(make_nodes(cfg, o)),
@@ -345,7 +344,7 @@ void EmulatedBench::send_position(std::int64_t t) {
   d.timestamp_ns = epoch_ns_ + m->timestamp_ns;
   for (int k = 0; k < cfg_.axes; ++k) d.position_m[static_cast<std::size_t>(k)] = m->position_m[k];
   d.quality = static_cast<float>(m->quality);
-  tracker_faults_.apply(t, d);
+  if (!tracker_faults_.apply(t, d)) return;
 #ifdef EMA_HAVE_IGTL
   if (igtl_options_) {
     send_igtl(t, d);

@@ -25,7 +25,7 @@ void FrameFaultInjector::pass(const Frame& f, std::int64_t now_ns, std::vector<F
     return;
   }
   ++n_.frames;
-  if (now_ns >= c_.burst_from_ns && now_ns < c_.burst_to_ns) {
+  if (window_at(c_.bursts, now_ns)) {
     // Only the CRC byte changes (the last one, drivers/can/e2e.hpp): a CRC failure, never a bad value.
     Frame bad = f;
     bad.data[static_cast<std::size_t>(f.len - 1)] ^= 0xFFU;

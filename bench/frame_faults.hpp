@@ -1,10 +1,11 @@
 // Seeded fault injection on CAN frames between the bus and the emulated nodes: drop, delay, repeat or
 // corrupt a share of the end-to-end protected frames (setpoints as the nodes receive them, heartbeat,
-// status and emergency frames as the nodes send them), or corrupt the CRC of every one of them in a time
-// window (a burst). SYNC and NMT carry no CRC and are left alone: a
+// status and emergency frames as the nodes send them), or corrupt the CRC of every one of them in spans
+// of bench time (bursts, bench/fault_window.hpp). SYNC and NMT carry no CRC and are left alone: a
 // corrupted SYNC is not detectable by design, so injecting it would test nothing the protocol promises.
 #pragma once
 
+#include "bench/fault_window.hpp"
 #include "drivers/can/frame.hpp"
 
 #include <cstdint>
@@ -20,13 +21,11 @@ struct FrameFaultConfig {
   double corrupt_share = 0.0;  ///< [1] frames with one payload bit flipped
   double delay_share = 0.0;    ///< [1] frames held back by delay_ns
   std::int64_t delay_ns = 2'000'000;
-  /// [ns] every protected frame passed in [burst_from_ns, burst_to_ns) has its CRC byte inverted
-  std::int64_t burst_from_ns = 0;
-  std::int64_t burst_to_ns = 0;
+  /// every protected frame passed in one of these spans has its CRC byte inverted
+  FaultWindows bursts;
   std::uint64_t seed = 1;
-  bool burst() const { return burst_to_ns > burst_from_ns; }
   bool any() const {
-    return drop_share > 0 || repeat_share > 0 || corrupt_share > 0 || delay_share > 0 || burst();
+    return drop_share > 0 || repeat_share > 0 || corrupt_share > 0 || delay_share > 0 || !bursts.empty();
   }
 };
 
@@ -36,7 +35,7 @@ struct FrameFaultCounters {
   std::uint64_t repeated = 0;
   std::uint64_t corrupted = 0;
   std::uint64_t delayed = 0;
-  std::uint64_t burst_corrupted = 0;  ///< CRC inverted in the burst window (not in corrupted)
+  std::uint64_t burst_corrupted = 0;  ///< CRC inverted in a burst (not in corrupted)
 };
 
 /// True for frames whose end-to-end protection a receiver checks (setpoints, heartbeat, status, EMCY).
@@ -47,7 +46,7 @@ class FrameFaultInjector {
   explicit FrameFaultInjector(const FrameFaultConfig& c) : c_(c), rng_(c.seed) {}
 
   /// Passes f at now_ns: appends what is delivered now (0, 1 or 2 frames) to out; delayed frames come out
-  /// of due() later. In the burst window every protected frame goes out at once with its CRC inverted;
+  /// of due() later. In a burst every protected frame goes out at once with its CRC inverted;
   /// otherwise at most one fault per frame, drawn in the order drop, corrupt, repeat, delay.
   void pass(const drivers::can::Frame& f, std::int64_t now_ns, std::vector<drivers::can::Frame>& out);
   /// Appends the delayed frames due at now_ns to out.

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 
 namespace ema::bench {
 
@@ -52,6 +53,9 @@ void print_usage(std::FILE* out) {
       "  --position-offset T:DX from T every datagram's position on axis 0 is shifted by DX metres\n"
       "  --position-nan T       from T every datagram carries NaN positions (CRC and sequence still valid)\n"
       "  --igtl-restart T:D     the OpenIGTLink tracker stops at T (its sockets closed) and starts again D later\n"
+      "  --schedule FILE        many faults, each in its span: lines 'T D KIND [ARG]', KIND rx-corrupt,\n"
+      "                         tx-corrupt, heartbeat-stop NODE, over-temperature NODE, pre-operational NODE,\n"
+      "                         position-nan, position-offset DX, position-stop (bench/fault_schedule.hpp)\n"
       "times T are seconds after the bench started; D > 0 seconds\n",
       out);
 }
@@ -186,7 +190,13 @@ Options parse_options(int argc, char** argv) {
       o.igtl_restart_at_s = parse_time(a, v.substr(0, colon));
       o.igtl_restart_for_s = parse_number(a, v.substr(colon + 1), 1e-3, 1e6);
     }
-    else if (a == "--settings-table") {
+    else if (a == "--schedule") {
+      try {
+        o.schedule = load_fault_schedule(value());
+      } catch (const std::runtime_error& e) {
+        usage_error(std::string("--schedule ") + e.what());
+      }
+    } else if (a == "--settings-table") {
       // The [bench] settings as Markdown (the README's key table).
       std::fputs(firmware::settings_markdown(settings::kBenchSettings).c_str(), stdout);
       std::exit(0);

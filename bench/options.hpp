@@ -1,6 +1,7 @@
 // ema-bench-sim's command line: the scenario, where the bench runs, and the faults it injects.
 #pragma once
 
+#include "bench/fault_schedule.hpp"
 #include "bench/frame_faults.hpp"
 
 #include <cstdint>
@@ -45,6 +46,7 @@ struct Options {
   bool quiet = false;
   bool arbitration = false;  ///< --arbitration: the nodes receive at the bus's bit rates (bus_arbiter.hpp)
   double babble_at_s = kNever, babble_for_s = 0.0;  ///< --babble T:D (implies arbitration)
+  FaultSchedule schedule;  ///< --schedule FILE (bench/fault_schedule.hpp), on top of the options above
 };
 
 /// The usage text (also printed with a usage error).

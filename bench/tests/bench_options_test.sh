@@ -33,4 +33,15 @@ expect --heartbeat-stop 1.5:2 "NODE:T"         # a node ID is a whole number
 expect --bus-off x:0.5 "T:D"
 expect --babble 3.0 "T:D"
 expect --babble 3.0:0 "T:D"                  # an empty babble injects nothing
+# A schedule file (bench/fault_schedule.hpp): each bad line refused with the file, its line and the field.
+sched=$(mktemp -d)
+trap 'rm -rf -- "$sched"' EXIT
+schedule() { printf '# a comment\n1.0 0.2 rx-corrupt\n%s\n' "$2" >"$sched/$1"; echo "$sched/$1"; }
+expect --schedule "$(schedule kind '2.0 0.3 heartbeat-stpo 1')" ":3: unknown fault 'heartbeat-stpo'"
+expect --schedule "$(schedule node '2.0 0.3 heartbeat-stop 1.5')" ":3: NODE 1.5: expected a whole number in [1, 127]"
+expect --schedule "$(schedule span '2.0 0 position-nan')" ":3: D 0: expected a number"
+expect --schedule "$(schedule time '-1 0.3 position-nan')" ":3: T -1: expected a number in [0, 1e+06]"
+expect --schedule "$(schedule extra '2.0 0.3 position-stop 7')" ":3: '7' after the fault"
+expect --schedule "$(schedule dx '2.0 0.3 position-offset')" ":3: missing DX"
+expect --schedule "$sched/none" "cannot be read"
 exit $failed

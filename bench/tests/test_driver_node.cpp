@@ -299,7 +299,7 @@ DriverNode driven_for_5_ms(const ema::bench::NodeFaults& f, Bus& b) {
 
 TEST(bench_DriverNode, OverTemperatureAtItsTimeSendsEmcyAndDeEnergizes) {
   ema::bench::NodeFaults f;
-  f.over_temperature_at_s = 0.005;
+  f.over_temperature = {{5 * kMs, ema::bench::kNeverNs}};
   Bus b;
   DriverNode n = driven_for_5_ms(f, b);
   EXPECT_EQ(count_emcy(n.take_outbox(), emcy_code::kOverTemperature), 0);
@@ -312,7 +312,7 @@ TEST(bench_DriverNode, OverTemperatureAtItsTimeSendsEmcyAndDeEnergizes) {
 
 TEST(bench_DriverNode, DropToPreOperationalAtItsTimeTurnsTheOutputsOffWithoutEmcy) {
   ema::bench::NodeFaults f;
-  f.pre_operational_at_s = 0.005;
+  f.pre_operational = {{5 * kMs, ema::bench::kNeverNs}};
   Bus b;
   DriverNode n = driven_for_5_ms(f, b);
   EXPECT_EQ(n.state(), NodeState::kOperational);
@@ -337,9 +337,57 @@ TEST(bench_DriverNode, DropToPreOperationalAtItsTimeTurnsTheOutputsOffWithoutEmc
   EXPECT_EQ(n.state(), NodeState::kOperational);
 }
 
+TEST(bench_DriverNode, OverTemperatureOverAtItsSpansEndAndResetRunsAgainUntilTheNextSpan) {
+  ema::bench::NodeFaults f;
+  f.over_temperature = {{5 * kMs, 10 * kMs}, {30 * kMs, 40 * kMs}};
+  Bus b;
+  DriverNode n = driven_for_5_ms(f, b);
+  n.tick(5 * kMs);
+  EXPECT_EQ(n.state(), NodeState::kStopped);
+  n.tick(10 * kMs);  // cooled down; still latched until a reset
+  EXPECT_TRUE(n.latched());
+  n.on_frame(encode(Nmt{NmtCommand::kResetNode, 0}), 11 * kMs);
+  n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 12 * kMs);
+  EXPECT_EQ(n.state(), NodeState::kOperational);
+  EXPECT_FALSE(n.error_flags() & error_flag::kOverTemperature);
+  n.take_outbox();
+  n.tick(30 * kMs);  // the second span: one more emergency
+  EXPECT_EQ(count_emcy(n.take_outbox(), emcy_code::kOverTemperature), 1);
+  EXPECT_EQ(n.state(), NodeState::kStopped);
+}
+
+TEST(bench_DriverNode, DropToPreOperationalOnceInEachSpan) {
+  ema::bench::NodeFaults f;
+  f.pre_operational = {{5 * kMs, 20 * kMs}, {50 * kMs, 60 * kMs}};
+  Bus b;
+  DriverNode n = driven_for_5_ms(f, b);
+  n.tick(5 * kMs);
+  EXPECT_EQ(n.state(), NodeState::kPreOperational);
+  n.on_frame(encode(Nmt{NmtCommand::kStart, 0}), 10 * kMs);  // started again within the first span
+  n.tick(11 * kMs);
+  EXPECT_EQ(n.state(), NodeState::kOperational);
+  n.tick(49 * kMs);
+  EXPECT_EQ(n.state(), NodeState::kOperational);
+  n.tick(50 * kMs);  // the second span
+  EXPECT_EQ(n.state(), NodeState::kPreOperational);
+}
+
+TEST(bench_DriverNode, HeartbeatStopsInItsSpanAndResumes) {
+  ema::bench::NodeFaults f;
+  f.heartbeat_stop = {{150 * kMs, 450 * kMs}};
+  DriverNode n(two_coil_node(), f);
+  n.power_on(0);
+  n.take_outbox();
+  for (int k = 1; k <= 1000; ++k) n.tick(k * kMs);
+  int hb = 0;
+  for (const Frame& fr : n.take_outbox())
+    if (decode_heartbeat(fr).ok()) ++hb;
+  EXPECT_EQ(hb, 7);  // every 100 ms from 100 ms to 1000 ms but 200, 300 and 400 ms
+}
+
 TEST(bench_DriverNode, HeartbeatStopsAtItsTimeWhileStatusContinues) {
   ema::bench::NodeFaults f;
-  f.heartbeat_stop_at_s = 0.25;
+  f.heartbeat_stop = {{250 * kMs, ema::bench::kNeverNs}};
   DriverNode n(two_coil_node(), f);
   n.power_on(0);
   n.take_outbox();

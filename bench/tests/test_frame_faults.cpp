@@ -69,8 +69,7 @@ TEST(bench_FrameFaults, SyncAndNmtPassUntouched) {
 
 TEST(bench_FrameFaults, BurstInvertsTheCrcOfEveryProtectedFrameInItsWindowOnly) {
   FrameFaultConfig c;
-  c.burst_from_ns = 1'000;
-  c.burst_to_ns = 2'000;
+  c.bursts = {{1'000, 2'000}};
   FrameFaultInjector inj(c);
   std::vector<Frame> out;
   const Frame good = status_frame();
@@ -90,10 +89,24 @@ TEST(bench_FrameFaults, BurstInvertsTheCrcOfEveryProtectedFrameInItsWindowOnly) 
   EXPECT_EQ(inj.counters().corrupted, 0U);
 }
 
+TEST(bench_FrameFaults, BurstsActInEachOfTheirSpansOnly) {
+  FrameFaultConfig c;
+  c.bursts = {{1'000, 2'000}, {5'000, 6'000}};
+  FrameFaultInjector inj(c);
+  std::vector<Frame> out;
+  const Frame good = status_frame();
+  for (const std::int64_t t : {1'500, 3'000, 5'000, 6'000}) inj.pass(good, t, out);
+  ASSERT_EQ(out.size(), 4U);
+  EXPECT_EQ(decode_status(out[0]).error, DecodeError::kWrongCrc);
+  EXPECT_TRUE(decode_status(out[1]).ok());  // between the spans
+  EXPECT_EQ(decode_status(out[2]).error, DecodeError::kWrongCrc);
+  EXPECT_TRUE(decode_status(out[3]).ok());  // after the second
+  EXPECT_EQ(inj.counters().burst_corrupted, 2U);
+}
+
 TEST(bench_FrameFaults, BurstLeavesSyncAndNmtAlone) {
   FrameFaultConfig c;
-  c.burst_from_ns = 0;
-  c.burst_to_ns = 1'000;
+  c.bursts = {{0, 1'000}};
   FrameFaultInjector inj(c);
   std::vector<Frame> out;
   const Frame sync = encode(Sync{3});
