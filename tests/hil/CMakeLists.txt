@@ -24,8 +24,10 @@ set_tests_properties(hil.fault_bits PROPERTIES ENVIRONMENT "HIL_FAULT_BITS=${EMA
 # with hil_check.py (the judgements are in hilcheck/, one module per case). About 15-25 s each.
 # states: the operator on the evdev joystick (a FIFO of struct input_event), two runs judged by
 # hil_states_check.py, about 25-40 s.
+# chaos: the short form of the chaos run (every fault kind once, about 40 s of closed loop; the long form,
+# 10 minutes, is `hil_test.sh chaos-long BUILD_DIR`, docs/hil.md).
 set(EMA_HIL_CASES tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input states foreign_sender
-    flood)
+    flood chaos)
 if(EMA_HAVE_IGTL)
   list(APPEND EMA_HIL_CASES igtl)  # the tracker on OpenIGTLink (docs/openigtlink.md)
 endif()
@@ -36,6 +38,11 @@ foreach(case IN LISTS EMA_HIL_CASES)
   # processes that share one virtual CPU inside User-Mode Linux.
   set_tests_properties(hil.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK ema_vcan0 RUN_SERIAL TRUE)
 endforeach()
+
+# The chaos judge can fail: captures and logs written by the protocol's layout, edited to break each
+# invariant (tests/hil/test_chaos_judge.py). No HIL run; under a second.
+add_test(NAME hil.chaos_judge COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_chaos_judge.py)
+set_tests_properties(hil.chaos_judge PROPERTIES ENVIRONMENT "HIL_FAULT_BITS=${EMA_HIL_FAULT_BITS}")
 
 # The systemd notification protocol of ema-controller for real (tests/hil/notify_test.py): READY only
 # after the drivers answered, WATCHDOG pings only while the loop cycles (its thread stopped alone by

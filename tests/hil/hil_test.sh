@@ -3,7 +3,7 @@
 #
 #   bash tests/hil/hil_test.sh CASE BUILD_DIR
 #   CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | supervisor_faults | bad_input | states
-#         | restart | foreign_sender | igtl | flood
+#         | restart | foreign_sender | igtl | flood | chaos | chaos-long [SEED]
 #
 # Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
 # both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
@@ -18,9 +18,23 @@ root=$(cd "$here/../.." && pwd -P)
 case_name=${1:?case}
 build=${2:?build dir}
 
+# chaos-long: 10 minutes of closed loop (docs/hil.md, hil.chaos); its optional seed follows the build dir.
+# Its judge reads 10^5 cycles and 10^6 bench ticks: it runs here, on the outputs copied out of the guest,
+# not inside User-Mode Linux, whose time limit it would otherwise share.
+chaos_seed=${CHAOS_SEED:-1}
+if [[ $case_name == chaos-long && ${3:-} != --inside ]]; then
+	[[ -n ${3:-} ]] && chaos_seed=$3
+	"$root/scripts/vcan-run" --interfaces vcan0 --timeout "${HIL_TIMEOUT:-900}" \
+		-- env CHAOS_SEED="$chaos_seed" bash "$here/hil_test.sh" "$case_name" "$build" --inside
+	rc=$?
+	[[ $rc -ne 0 ]] && exit "$rc"
+	out="$build/tests/hil/$case_name"
+	HIL_FAULT_BITS="$build/tests/hil/fault_bits.json" exec /usr/bin/python3 "$here/hil_chaos_check.py" "$out" \
+		"$out/chaos.toml" "$out/chaos.plan.json"
+fi
 if [[ ${3:-} != --inside ]]; then
 	exec "$root/scripts/vcan-run" --interfaces vcan0 --timeout "${HIL_TIMEOUT:-240}" \
-		-- bash "$here/hil_test.sh" "$case_name" "$build" --inside
+		-- env CHAOS_SEED="$chaos_seed" bash "$here/hil_test.sh" "$case_name" "$build" --inside
 fi
 
 controller="$build/firmware/ema-controller"
@@ -42,7 +56,7 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# run_pair NAME [--kill-at S] [--down-at S] [--scenario FILE] [--operator FIFO] -- [bench options]:
+# run_pair NAME [--kill-at S] [--down-at S] [--scenario FILE] [--operator FIFO] [--rss] -- [bench options]:
 # candump, the bench, then the controller (the bench's nodes must be up when the controller sends NMT
 # start), both on FILE (default the HIL scenario). Waits for the controller, then stops the bench (SIGINT:
 # it prints its counters) and candump. Outputs: WORK/NAME.{dump,ctrl.csv,ctrl.out,ctrl.rc,truth.csv,
@@ -50,9 +64,11 @@ trap cleanup EXIT
 # into FIFO (the controller's evdev device; the last step may signal the controller through
 # WORK/NAME.ctrl.pid), with its time 0 at the controller's start, so operator steps and bench fault times
 # (bench time = player time + about 0.3 s) land where the case says whatever the start-up delays; its
-# outputs are WORK/NAME.player.{log,out,rc}.
+# outputs are WORK/NAME.player.{log,out,rc}. The bench's PID is in WORK/NAME.bench.pid (for the player's
+# signal steps). With --rss the controller's resident memory (VmRSS of /proc/PID/status) is sampled every
+# 0.5 s into WORK/NAME.rss, "<CLOCK_REALTIME ns> <kB>" a line.
 run_pair() {
-	local name=$1 kill_at= down_at= run_scenario=$scenario fifo= player=
+	local name=$1 kill_at= down_at= run_scenario=$scenario fifo= player= rss= sampler=
 	shift
 	while [[ $# -gt 0 && $1 != -- ]]; do
 		case $1 in
@@ -60,6 +76,7 @@ run_pair() {
 		--down-at) down_at=$2; shift 2 ;;
 		--scenario) run_scenario=$2; shift 2 ;;
 		--operator) fifo=$2; shift 2 ;;
+		--rss) rss=1; shift ;;
 		*) echo "run_pair: unknown $1" >&2; return 2 ;;
 		esac
 	done
@@ -81,11 +98,25 @@ run_pair() {
 		>"$work/$name.bench.out" 2>&1 &
 	local b=$!
 	pids+=("$b")
+	echo "$b" >"$work/$name.bench.pid"
 	sleep 0.3
 	"$controller" --scenario "$run_scenario" --log "$work/$name.ctrl.csv" --event-log "$work/$name.ctrl.db" \
 		>"$work/$name.ctrl.out" 2>&1 &
 	local c=$!
 	pids+=("$c")
+	if [[ -n $rss ]]; then
+		# A builtin read of /proc and one sleep a sample: the sampler costs the guest's one CPU little.
+		(
+			while [[ -r /proc/$c/status ]]; do
+				while read -r key kb _; do
+					[[ $key == VmRSS: ]] && echo "${EPOCHREALTIME/./}000 $kb"
+				done </proc/$c/status
+				sleep 0.5
+			done
+		) >"$work/$name.rss" 2>/dev/null &
+		sampler=$!
+		pids+=("$sampler")
+	fi
 	[[ -n $player ]] && echo "$c" >"$work/$name.ctrl.pid.tmp" && mv "$work/$name.ctrl.pid.tmp" "$work/$name.ctrl.pid"
 	if [[ -n $kill_at ]]; then
 		sleep "$kill_at"
@@ -99,6 +130,7 @@ run_pair() {
 	fi
 	wait "$c"
 	echo "exit $?" >"$work/$name.ctrl.rc"
+	[[ -n $sampler ]] && wait "$sampler"
 	if [[ -n $player ]]; then
 		wait "$player"
 		echo "exit $?" >"$work/$name.player.rc"
@@ -121,9 +153,10 @@ variant() {
 	echo "$file"
 }
 
-# operator_variant NAME: the scenario driven by an operator on the evdev FIFO $work/js.fifo (the states
-# and restart cases): no run time limit, the longer watchdog and heartbeat timeout those cases explain,
-# the deadman on key 288, the reset on 289, axis 0 on ABS code 0 over 0..1023, reopened 0.1 s after a loss.
+# operator_variant NAME [MORE]: the scenario driven by an operator on the evdev FIFO $work/js.fifo (the
+# states and restart cases): no run time limit, the longer watchdog and heartbeat timeout those cases
+# explain, the deadman on key 288, the reset on 289, axis 0 on ABS code 0 over 0..1023, reopened 0.1 s after
+# a loss; MORE (TOML) after that.
 operator_variant() {
 	variant "$1" "[can]
 run_duration_s = 0
@@ -140,7 +173,8 @@ code = 0
 min = 0
 max = 1023
 center = 512
-dead_zone = 0.05"
+dead_zone = 0.05
+${2:-}"
 }
 
 # For the runs that judge accuracy and counters, not the heartbeat timeout: 5 heartbeat periods (500 ms)
@@ -318,6 +352,32 @@ igtl)
 		-- --igtl client:127.0.0.1:18944 --igtl-restart 3.5:0.3
 	"${check[@]}" igtl "$work" "$work/sim.csv" 3.5 1.0 0.3
 	;;
+chaos | chaos-long)
+	# Closed loop under a seeded random schedule of faults (tests/hil/chaos_schedule.py, docs/hil.md
+	# hil.chaos): frame faults both ways all along (ema-bench-sim --rx-/--tx- shares, below the
+	# controller's E2E threshold) and in bursts, node faults, tracker faults (the bench's --schedule), and
+	# SIGSTOP/SIGCONT of the controller or the bench (the player's signal steps), each followed by the
+	# operator's reset on the evdev FIFO and a re-arm. chaos: every kind once (about 40 s of closed loop);
+	# chaos-long: 10 minutes. The states case's operator variant (40-cycle watchdog, heartbeat timeout 5
+	# periods, see there), the controller's memory sampled throughout.
+	# The workspace box is ten times the default's, [-0.5, 0.5] m: after each fault the flow carries the
+	# robot downstream while the coils are off (3 mm/s, about 6 mm a fault: 60 mm in the short form), and
+	# in the long form the operator, who steers it back upstream after the re-arm by the time it was off
+	# (chaos_schedule.py --steer), does so blind; the box leaves room for what that misses over 10 minutes.
+	# position-offset shifts by twice its width.
+	mkfifo "$work/js.fifo"
+	ops=$(operator_variant chaos $'[supervisor]\nworkspace_min_m = [-0.5]\nworkspace_max_m = [0.5]')
+	local form=(--each-once)
+	[[ $case_name == chaos-long ]] && form=(--duration 600 --steer)
+	"$py" "$here/chaos_schedule.py" "$ops" "$work/chaos" "$work/chaos" --seed "$chaos_seed" "${form[@]}" || return 1
+	mapfile -t operator_steps <"$work/chaos.steps"
+	local share=0.005
+	run_pair chaos --scenario "$ops" --operator "$work/js.fifo" --rss -- --seed "$chaos_seed" \
+		--rx-corrupt $share --rx-repeat $share --rx-drop 0.002 --rx-delay $share \
+		--tx-corrupt $share --tx-repeat $share --tx-drop 0.002 --tx-delay $share --schedule "$work/chaos.sched"
+	# chaos-long is judged outside the guest (above), on the copied outputs.
+	[[ $case_name == chaos-long ]] || "$py" "$here/hil_chaos_check.py" "$work" "$ops" "$work/chaos.plan.json"
+	;;
 restart)
 	# A restart after a crash comes up disarmed. The operator on the evdev FIFO (the states case's
 	# joystick) arms and tracks; the controller is killed (SIGKILL) while tracking and started again on
@@ -379,18 +439,19 @@ esac
 
 # A run that could not be judged is run again, up to 3 runs in all; still unjudged after that fails: a
 # test that a loaded host keeps from judging must not read as a pass.
-attempt=1
+attempt=1 attempts=3
+[[ $case_name == chaos-long ]] && attempts=1  # 10 minutes a run: one, and its verdict as it is
 while :; do
 	run_case
 	rc=$?
-	[[ $rc -eq 77 && $attempt -lt 3 ]] || break
+	[[ $rc -eq 77 && $attempt -lt $attempts ]] || break
 	echo "hil_test.sh: $case_name: run $attempt not judged (a stall of this host broke a precondition); again"
 	attempt=$((attempt + 1))
 	for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
 	pids=()
 	find "$work" -mindepth 1 -delete
 done
-if [[ $rc -eq 77 ]]; then
+if [[ $rc -eq 77 && $attempts -gt 1 ]]; then
 	echo "hil_test.sh: $case_name: not judged in $attempt runs: this host stalls too much for the case"
 	rc=1
 fi

@@ -8,8 +8,9 @@ same for a pipe and an evdev node, without the ioctls).
 STEP is T=WHAT at T seconds after the start: WHAT is a comma-separated list of KEY:CODE:VALUE or
 ABS:CODE:VALUE (one frame, closed by SYN_REPORT), "close" (the operator's device goes away: the FIFO is
 closed and the controller reads end of stream), "open" (it is plugged in again: the FIFO is opened again;
-frames written before the controller reopens it wait in the FIFO), or "sigint:PIDFILE" (SIGINT to the process whose PID the
-file holds: the operator stops the controller). The FIFO is opened read-write, so opening never blocks
+frames written before the controller reopens it wait in the FIFO), "sigint:PIDFILE" (SIGINT to the process whose PID the
+file holds: the operator stops the controller), or "sigstop:PIDFILE" and "sigcont:PIDFILE" (SIGSTOP and SIGCONT to
+it: a process that the host stops scheduling and then resumes, hil.chaos). The FIFO is opened read-write, so opening never blocks
 and the reader never sees end of stream before "close" (or the player's exit). Each step's CLOCK_REALTIME
 instant is written to LOG as "<ns> <WHAT>" (for sigint: "<ns after> sigint <ns before>"), the first line
 being "<ns> start" (the FIFO is held open). With --wait-for FILE, time 0 is when FILE appears (logged
@@ -41,6 +42,15 @@ def frame(what):
             sys.exit(f"joystick_player: step item '{item}': expected KEY:CODE:VALUE or ABS:CODE:VALUE")
         out += event(TYPES[parts[0]], int(parts[1], 0), int(parts[2], 0))
     return out + event(EV_SYN, SYN_REPORT, 0)
+
+
+SIGNALS = {"sigstop": signal.SIGSTOP, "sigcont": signal.SIGCONT}
+
+
+def pid_in(step):
+    """The PID in the file a signal step names (sigint:FILE, sigstop:FILE, sigcont:FILE)."""
+    with open(step.partition(":")[2]) as f:
+        return int(f.read().split()[0])
 
 
 def main():
@@ -77,11 +87,12 @@ def main():
             elif what == "open":
                 fd = os.open(fifo, os.O_RDWR)
             elif what.startswith("sigint:"):
-                with open(what.partition(":")[2]) as f:
-                    pid = int(f.read().split()[0])
+                pid = pid_in(what)
                 before = time.clock_gettime_ns(time.CLOCK_REALTIME)
                 os.kill(pid, signal.SIGINT)
                 what = f"sigint {before}"
+            elif what.partition(":")[0] in SIGNALS:
+                os.kill(pid_in(what), SIGNALS[what.partition(":")[0]])
             else:
                 os.write(fd, frame(what))
             log.write(f"{time.clock_gettime_ns(time.CLOCK_REALTIME)} {what}\n")

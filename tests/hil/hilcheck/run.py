@@ -14,10 +14,10 @@ import csv
 import io
 import os
 import re
-import tomllib
 
 from . import fault_bits
 from .report import fail, inconclusive, ok
+from .scenario import scenario  # noqa: F401 (the cases import it from here)
 
 TRACKING = "3"        # SupervisorState::kTracking in the CSV's state column
 SYNC_ID = 0x080
@@ -61,21 +61,6 @@ def summary_value(path, prefix):
         if line.startswith(prefix):
             return line[len(prefix):].strip()
     return None
-
-
-def scenario(path):
-    """The scenario's [can] and [loop] numbers, following include = ..."""
-    with open(path, "rb") as f:
-        t = tomllib.load(f)
-    base = {}
-    if "include" in t:
-        base = scenario(os.path.join(os.path.dirname(path), t["include"]))
-    for k, v in t.items():
-        if isinstance(v, dict) and isinstance(base.get(k), dict):
-            base[k].update(v)
-        else:
-            base[k] = v
-    return base
 
 
 def s12(raw):

@@ -14,7 +14,9 @@ from .report import done, fail, inconclusive, ok
 from .run import no_fault_since, read_csv
 
 
-def check_logs(r):
+def check_logs(r, stopped_s=0.0):
+    """The log flushed whole at shutdown, and the timing log's row a second; stopped_s: how long the
+    controller was stopped by a signal (hil.chaos), seconds in which it writes no timing row."""
     m = re.search(r"telemetry\s+(\d+) records written", r.out)
     written = int(m.group(1)) if m else -1
     m = re.search(r"; telemetry dropped (\d+)$", r.out, re.M)
@@ -25,8 +27,9 @@ def check_logs(r):
     timing = read_csv(r.path("ctrl.timing.csv")) if os.path.exists(r.path("ctrl.timing.csv")) else []
     m = re.search(r"^loop: (\d+) cycles", r.out, re.M)
     run_s = r.t[-1] - r.t[0] if r.t else 0.0
-    (ok if timing and m and int(timing[-1]["cycles"]) == int(m.group(1)) and len(timing) >= int(run_s) else fail)(
-        f"{r.name}: timing log: {len(timing)} rows over {run_s:.1f} s, last cycles "
+    (ok if timing and m and int(timing[-1]["cycles"]) == int(m.group(1)) and len(timing) >= int(run_s - stopped_s)
+     else fail)(
+        f"{r.name}: timing log: {len(timing)} rows over {run_s:.1f} s ({stopped_s:.1f} s stopped), last cycles "
         f"{timing[-1]['cycles'] if timing else '?'} (summary {m.group(1) if m else '?'}), wake p99 "
         f"{timing[-1]['wake_p99_us'] if timing else '?'} us")
 
