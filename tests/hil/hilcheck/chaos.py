@@ -21,7 +21,7 @@ from . import fault_bits
 from .e2e import e2e_ok
 from .operator_run import TRACKING, WAITING
 from .report import done, fail, inconclusive, ok
-from .run import BENCH_STALL_S, BENCH_TICK_S, SYNC_ID, whole_lines
+from .run import BENCH_STALL_S, BENCH_TICK_S, SYNC_ID, s12, setpoint_counts, whole_lines
 
 E2E_COUNTER_MODULO = 15          # drivers/can/e2e.hpp: counters run 0..14
 SETPOINT_IDS = range(0x201, 0x205)
@@ -32,10 +32,6 @@ E2E_FAULT_COUNT_DEFAULT = 10
 E2E_WINDOW_S_DEFAULT = 1.0
 MEMORY_GROWTH = 0.01             # resident memory at the end within 1 % of the reference sample
 MEMORY_REFERENCE_S = 60.0        # the reference: after the first minute (a third of a shorter run)
-
-
-def s12(raw):
-    return raw - 4096 if raw & 0x800 else raw
 
 
 # ---- the per-cycle invariants: pure functions of the capture, the log and the scenario -----------------
@@ -144,12 +140,7 @@ def rearm_after(rows, k):
 
 
 def zero_cycle(frames):
-    return bool(frames) and all(all(c == 0 for c in _counts(d)) for _, d in frames)
-
-
-def _counts(d):
-    v = int.from_bytes(d[:6], "little")
-    return [s12((v >> (12 * s)) & 0xFFF) for s in range(COILS_PER_FRAME)]
+    return bool(frames) and all(all(c == 0 for c in setpoint_counts(d)) for _, d in frames)
 
 
 def reaction_violations(cycles, rows):
