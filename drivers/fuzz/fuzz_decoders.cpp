@@ -1,14 +1,20 @@
 // libFuzzer targets for every frame decoder of the coil protocol and for the receive-side supervision.
 // One source, one target per decoder: FUZZ_TARGET selects which (see CMakeLists.txt).
 //
-// Input layout for frame targets: bytes 0..1 identifier (11 bits, little-endian), byte 2 bit 7 = FD,
-// bits 0..6 = length (clamped to the format's maximum), the rest = payload. Besides "no crash, no UB",
-// every target checks that a frame the decoder accepts decodes the same after re-encoding.
+// Input layout (can_fuzz_input.hpp): a frame target takes a mode byte and one frame, the supervisor a mode
+// byte and a stream of frames. The E2E CRC would reject nearly every mutated payload before its fields are
+// looked at, so mode bit 0 makes the harness rewrite the CRC of protected frames and, for the supervisor,
+// bit 1 puts the alive counters of each identifier in sequence; an input without them exercises the
+// rejections. The error-frame target takes the error class (4 bytes, little-endian) and 8 data bytes, the
+// candump target a line of text. Besides "no crash, no UB", every frame target checks that a frame the
+// decoder accepts decodes the same after re-encoding.
 #include "drivers/can/candump.hpp"
 #include "drivers/can/driver_supervisor.hpp"
 #include "drivers/can/protocol.hpp"
 #include "drivers/can/socketcan.hpp"
+#include "drivers/fuzz/can_fuzz_input.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -17,18 +23,13 @@
 namespace {
 
 using namespace ema::drivers::can;
+using namespace ema::drivers::can::fuzz;
 
+// The frame of a frame target's input, its CRC rewritten when the mode byte asks for it.
 [[maybe_unused]] Frame frame_from(const std::uint8_t* data, std::size_t size) {
-  Frame f;
-  if (size < 3) return f;
-  f.id = static_cast<std::uint32_t>(data[0] | (data[1] << 8)) & 0x7FFU;
-  f.fd = (data[2] & 0x80U) != 0;
-  const std::size_t max = f.fd ? kFdMaxLen : kClassicMaxLen;
-  std::size_t len = data[2] & 0x7FU;
-  if (len > max) len = max;
-  if (len > size - 3) len = size - 3;
-  f.len = static_cast<std::uint8_t>(len);
-  std::memcpy(f.data.data(), data + 3, len);
+  if (size < 1) return Frame{};
+  Frame f = take_frame(data + 1, size - 1).frame;
+  if ((data[0] & kFixCrc) != 0 && e2e_protected(f)) fix_crc(f);
   return f;
 }
 
@@ -64,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #elif FUZZ_TARGET == 7
   round_trip<Emcy>(frame_from(data, size), decode_emcy);
 #elif FUZZ_TARGET == 8
-  // A stream of frames (each: 3 header bytes + payload) into one supervisor, timestamps advancing.
+  // A stream of frames into one supervisor, 1 ms apart.
   static const CanLinkConfig config = [] {
     CanLinkConfig c;
     c.node_ids = {1, 2, 3, 127};
@@ -73,14 +74,26 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return c;
   }();
   DriverSupervisor sup(config);
+  if (size < 1) return 0;
+  const std::uint8_t mode = data[0];
+  ++data;
+  --size;
+  std::array<std::uint8_t, 0x800> next_counter{};  // per identifier, for kFixCounter
   std::int64_t t = 0;
-  while (size >= 3) {
-    const Frame f = frame_from(data, size);
+  while (size >= kFrameHeaderLen) {
+    TakenFrame taken = take_frame(data, size);
+    Frame& f = taken.frame;
+    if (e2e_protected(f)) {
+      if ((mode & kFixCounter) != 0) {
+        set_counter(f, next_counter[f.id]);
+        next_counter[f.id] = e2e_next_counter(next_counter[f.id]);
+      }
+      if ((mode & kFixCrc) != 0) fix_crc(f);
+    }
     sup.on_frame(f, t);
     t += 1'000'000;
-    const std::size_t used = 3 + static_cast<std::size_t>(f.len);
-    data += used;
-    size -= used;
+    data += taken.used;
+    size -= taken.used;
   }
   const auto& r = sup.update(t);
   if (r.e2e_rejected + r.rx_unknown > sup.counters().frames) __builtin_trap();

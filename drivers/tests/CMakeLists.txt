@@ -1,8 +1,10 @@
 # drivers/ unit tests.
 ema_add_gtest(drivers_can_unit_test
   SOURCES test_e2e.cpp test_protocol.cpp test_bus_load.cpp test_bus_load_monitor.cpp test_can_link_config.cpp
-          test_setpoint_packer.cpp test_driver_supervisor.cpp test_error_frame.cpp
+          test_setpoint_packer.cpp test_driver_supervisor.cpp test_error_frame.cpp test_fuzz_corpus.cpp
   LIBS ema_can_socket)
+# The CAN fuzzers' committed seeds (drivers/fuzz/make_can_corpus.py) decode as valid (test_fuzz_corpus.cpp).
+target_compile_definitions(drivers_can_unit_test PRIVATE EMA_CAN_CORPUS_DIR="${PROJECT_SOURCE_DIR}/drivers/fuzz/corpus")
 
 ema_add_gtest(drivers_can_no_allocation_test SOURCES test_no_allocation.cpp LIBS ema_can_protocol)
 
