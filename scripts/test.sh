@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Quick start (2): installs what is missing, builds everything and runs every test: unit, closed-loop,
 # configuration, CAN protocol and DBC cross-check, host-in-the-loop over a real vcan (natively, or inside
-# User-Mode Linux where the kernel has no CAN), and a short run of every fuzzer. Then the in-process suite
+# User-Mode Linux where the kernel has no CAN), and every fuzzer over its committed corpus and briefly at
+# random (scripts/fuzz.sh). Then the in-process suite
 # under AddressSanitizer + UndefinedBehaviorSanitizer and the threaded parts under ThreadSanitizer
 # (scripts/sanitize.sh). Then the 32-bit board
 # build (armhf), whose unit, closed-loop and configuration tests run under qemu-user; the 64-bit one is

@@ -62,15 +62,10 @@ add_test(NAME event_log.crash
 set_tests_properties(event_log.crash PROPERTIES TIMEOUT 300
                      ENVIRONMENT "HIL_FAULT_BITS=${CMAKE_CURRENT_BINARY_DIR}/hil/fault_bits.json")
 
-# Every frame and datagram decoder under libFuzzer, briefly (clang, its own build directory).
-add_test(NAME fuzz.decoders COMMAND bash ${PROJECT_SOURCE_DIR}/drivers/fuzz/run_fuzzers.sh 5)
-set_tests_properties(fuzz.decoders PROPERTIES TIMEOUT 1200
-                     ENVIRONMENT "EMA_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
-
-# The OpenIGTLink decoder under libFuzzer, briefly, from its committed corpus (drivers/igtl/fuzz/run.sh).
-add_test(NAME fuzz.igtl COMMAND bash ${PROJECT_SOURCE_DIR}/drivers/igtl/fuzz/run.sh 5)
-set_tests_properties(fuzz.igtl PROPERTIES TIMEOUT 1200
-                     ENVIRONMENT "EMA_IGTL_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz-igtl")
+# Every libFuzzer target (scripts/fuzz.sh, one clang build directory): each committed corpus input once,
+# then 4 s of random run per target (docs/fuzzing.md).
+add_test(NAME fuzz.all COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --build-dir ${CMAKE_BINARY_DIR}/fuzz 4)
+set_tests_properties(fuzz.all PROPERTIES TIMEOUT 1200)
 
 # The README's key table is the one the settings tables generate (scripts/readme-settings.sh).
 add_test(NAME docs.readme_settings_table

@@ -1,10 +1,6 @@
-# libFuzzer targets (clang only): one per frame decoder, plus the supervisor, error frames and the
-# candump parser. Built when EMA_BUILD_FUZZERS is ON; drivers/fuzz/run_fuzzers.sh builds and runs them.
-if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  message(FATAL_ERROR "EMA_BUILD_FUZZERS needs clang (-fsanitize=fuzzer); configure with CMAKE_CXX_COMPILER=clang++")
-endif()
-
-set(EMA_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g -O1)
+# libFuzzer targets (clang only; EMA_BUILD_FUZZERS=ON, cmake/Fuzzers.cmake): one per frame decoder, plus
+# the supervisor, error frames, the candump parser and the position datagram. scripts/fuzz.sh builds and
+# runs them; each has its committed seeds in corpus/<name>/ (make_can_corpus.py, make_position_corpus.py).
 
 # The code under test, instrumented for coverage and sanitizers.
 add_library(ema_can_fuzz_code OBJECT
@@ -18,26 +14,25 @@ add_library(ema_can_fuzz_code OBJECT
 )
 target_include_directories(ema_can_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ema_can_fuzz_code PUBLIC ema_hal PRIVATE ema_warnings)
-target_compile_options(ema_can_fuzz_code PRIVATE ${EMA_FUZZ_FLAGS})
+target_compile_options(ema_can_fuzz_code PRIVATE ${EMA_FUZZ_COMPILE_FLAGS})
 
+# FUZZ_TARGET selects the decoder in fuzz_decoders.cpp (1-based, in this order). An input is a mode byte,
+# then frames of 3 header bytes and up to 64 payload bytes: 128 bytes hold one frame of any kind, the
+# supervisor's stream gets room for a dozen.
 set(EMA_FUZZ_TARGETS setpoint_group setpoint_fd sync nmt heartbeat status emcy supervisor error_frame candump)
 set(index 1)
 foreach(name IN LISTS EMA_FUZZ_TARGETS)
-  add_executable(fuzz_can_${name} fuzz_decoders.cpp $<TARGET_OBJECTS:ema_can_fuzz_code>)
-  target_compile_definitions(fuzz_can_${name} PRIVATE FUZZ_TARGET=${index})
-  target_compile_options(fuzz_can_${name} PRIVATE ${EMA_FUZZ_FLAGS})
-  target_link_options(fuzz_can_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_can_${name} PRIVATE ema_can_fuzz_code ema_warnings)
-  list(APPEND fuzz_target_files fuzz_can_${name})
+  set(max_len 128)
+  if(name STREQUAL "supervisor")
+    set(max_len 512)
+  endif()
+  ema_add_fuzzer(fuzz_can_${name} SOURCES fuzz_decoders.cpp $<TARGET_OBJECTS:ema_can_fuzz_code>
+                 CORPUS corpus/${name} MAX_LEN ${max_len} LIBS ema_hal DEFINITIONS FUZZ_TARGET=${index})
   math(EXPR index "${index} + 1")
 endforeach()
-# The position datagram decoder and its MAC (drivers/udp/), seeded from position_corpus/ by run_fuzzers.sh;
-# named fuzz_can_* so run_fuzzers.sh picks it up. libsodium itself is not instrumented.
-add_executable(fuzz_can_position_datagram fuzz_position_datagram.cpp ../udp/position_datagram.cpp
-               ../udp/datagram_key.cpp)
-target_include_directories(fuzz_can_position_datagram PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_options(fuzz_can_position_datagram PRIVATE ${EMA_FUZZ_FLAGS})
-target_link_options(fuzz_can_position_datagram PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(fuzz_can_position_datagram PRIVATE PkgConfig::SODIUM ema_warnings)
-list(APPEND fuzz_target_files fuzz_can_position_datagram)
-add_custom_target(ema_can_fuzzers DEPENDS ${fuzz_target_files})
+
+# The position datagram decoder and its MAC (drivers/udp/); libsodium itself is not instrumented. A mode
+# byte and a version-2 datagram are 89 bytes.
+ema_add_fuzzer(fuzz_position_datagram
+               SOURCES fuzz_position_datagram.cpp ../udp/position_datagram.cpp ../udp/datagram_key.cpp
+               CORPUS corpus/position_datagram MAX_LEN 128 LIBS PkgConfig::SODIUM)

@@ -1,5 +1,6 @@
 // The byte layout of the CAN fuzzers' inputs (fuzz_decoders.cpp), shared with the test that checks the
-// committed seeds (drivers/tests/test_fuzz_corpus.cpp) and written by make_can_corpus.py.
+// committed seeds (drivers/tests/test_fuzz_corpus.cpp) and written by make_can_corpus.py; docs/fuzzing.md
+// describes it.
 //
 // A frame is 3 header bytes and its payload: bytes 0..1 the identifier (11 bits, little-endian), byte 2
 // bit 7 the FD flag and bits 0..6 the length (clamped to the format's maximum and to the bytes left),

@@ -2,7 +2,7 @@
 // byte is the harness's mode, the rest the datagram: bit 0 rewrites the CRC (bytes 52..55) and bit 1 the
 // tag (bytes 56..87 of an 88-byte input) for the mutated bytes, with the fixed test key (0x00, 0x01, ...,
 // 0x1f), so that mutations get past the integrity checks to the field checks behind them; bit 2 decodes
-// with that key (version 2 only), without it version 1 only. Seeds: position_corpus/, written by
+// with that key (version 2 only), without it version 1 only. Seeds: corpus/position_datagram/, written by
 // make_position_corpus.py. Besides "no crash, no UB": a datagram the decoder accepts re-encodes and
 // decodes to the same fields.
 #include "drivers/udp/position_datagram.hpp"

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writes the CAN fuzzers' seed corpora (corpus/<target>/): valid frames of every message of the coil
 protocol (docs/can-protocol.md), a supervisor's stream of them, error frames and candump lines, in the
-harnesses' input layout (can_fuzz_input.hpp).
+harnesses' input layout (can_fuzz_input.hpp, docs/fuzzing.md).
 
 Encoded here with Python's struct and the independent E2E reference (drivers/tests/e2e_reference.py), not
 with the project's encoder, so that drivers_can_unit_test (drivers_FuzzCorpus.*) checks the C++ decoders
@@ -13,7 +13,9 @@ import os
 import struct
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests"))
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "tests"))
+from corpus_files import output_dir, write_seeds  # noqa: E402
 from e2e_reference import e2e_crc  # noqa: E402
 
 FIX_CRC = 0x01      # mode bit 0: the harness rewrites the E2E CRC of protected frames
@@ -169,14 +171,9 @@ def seeds():
 
 
 def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                                             "corpus")
+    out = output_dir(os.path.join(HERE, "corpus"))
     for target, files in seeds().items():
-        folder = os.path.join(out, target)
-        os.makedirs(folder, exist_ok=True)
-        for name, data in files.items():
-            with open(os.path.join(folder, name), "wb") as f:
-                f.write(data)
+        write_seeds(os.path.join(out, target), files)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes the position-datagram fuzzer's seed corpus (position_corpus/): valid version-1 and version-2
+"""Writes the position-datagram fuzzer's seed corpus (corpus/position_datagram/): valid version-1 and version-2
 datagrams (docs/position-datagram.md), each after the harness's mode byte (bit 0: fix up the CRC, bit 1:
 fix up the tag, bit 2: decode with the test key; fuzz_position_datagram.cpp).
 
@@ -15,6 +15,8 @@ import os
 import struct
 import sys
 import zlib
+
+from corpus_files import output_dir, write_seeds
 
 TEST_KEY = bytes(range(32))
 MAGIC = 0x50414D45  # "EMAP"
@@ -40,14 +42,7 @@ SEEDS = {
 }
 
 
-def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                                             "position_corpus")
-    os.makedirs(out, exist_ok=True)
-    for name, (mode, dg) in SEEDS.items():
-        with open(os.path.join(out, name), "wb") as f:
-            f.write(bytes([mode]) + dg)
-
-
 if __name__ == "__main__":
-    main()
+    here = os.path.dirname(os.path.abspath(__file__))
+    write_seeds(output_dir(os.path.join(here, "corpus", "position_datagram")),
+                {name: bytes([mode]) + dg for name, (mode, dg) in SEEDS.items()})

@@ -12,16 +12,11 @@ target_link_libraries(ema_telemetry_sender PUBLIC ema_telemetry_datagram PRIVATE
 
 if(EMA_BUILD_TESTS)
   ema_add_gtest(drivers_telemetry_test SOURCES tests/test_telemetry_datagram.cpp tests/test_telemetry_sender.cpp
-                LIBS ema_telemetry_sender)
+                tests/test_fuzz_corpus.cpp LIBS ema_telemetry_sender)
+  # The fuzzer's committed seeds (drivers/telemetry/fuzz/gen_corpus.py) decode as valid (test_fuzz_corpus.cpp).
+  target_compile_definitions(drivers_telemetry_test PRIVATE
+                             EMA_TELEMETRY_CORPUS_DIR="${PROJECT_SOURCE_DIR}/drivers/telemetry/fuzz/corpus")
 endif()
 if(EMA_BUILD_FUZZERS)
   add_subdirectory(fuzz)
-endif()
-
-# A short run of the datagram fuzzer from its seed corpus (clang, its own build directory; the host build
-# runs it, a cross build does not register it).
-if(EMA_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
-  add_test(NAME telemetry.fuzz_datagram COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 5)
-  set_tests_properties(telemetry.fuzz_datagram PROPERTIES TIMEOUT 1200
-                       ENVIRONMENT "EMA_TELEMETRY_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz-telemetry")
 endif()

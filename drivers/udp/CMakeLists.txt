@@ -14,7 +14,7 @@ if(EMA_BUILD_TESTS)
                 tests/test_datagram_mac.cpp tests/test_udp_auth.cpp tests/test_position_key_file.cpp LIBS ema_udp)
   # The fuzzer's committed seeds, written by an independent encoder (drivers/fuzz/make_position_corpus.py).
   target_compile_definitions(drivers_udp_test PRIVATE
-                             EMA_POSITION_CORPUS_DIR="${PROJECT_SOURCE_DIR}/drivers/fuzz/position_corpus")
+                             EMA_POSITION_CORPUS_DIR="${PROJECT_SOURCE_DIR}/drivers/fuzz/corpus/position_datagram")
   # Its own executable: the counting operator new replaces the global one for the whole program.
   ema_add_gtest(drivers_udp_no_allocation_test SOURCES tests/test_udp_no_allocation.cpp LIBS ema_udp)
 endif()

@@ -1,6 +1,8 @@
 # Tests of the OpenIGTLink source: the decoder, the source on loopback sockets, and the source against
 # Debian's example programs, which this build compiles from their sources in openigtlink-examples.
-ema_add_gtest(drivers_igtl_test SOURCES test_igtl_decoder.cpp test_igtl_loopback.cpp LIBS ema_igtl)
+ema_add_gtest(drivers_igtl_test SOURCES test_igtl_decoder.cpp test_igtl_loopback.cpp test_fuzz_corpus.cpp LIBS ema_igtl)
+# The fuzzer's committed seeds (drivers/igtl/fuzz/make_corpus.cpp) decode as valid (test_fuzz_corpus.cpp).
+target_compile_definitions(drivers_igtl_test PRIVATE EMA_IGTL_CORPUS_DIR="${PROJECT_SOURCE_DIR}/drivers/igtl/fuzz/corpus")
 # Its own executable: the counting operator new replaces the global one for the whole program.
 ema_add_gtest(drivers_igtl_no_allocation_test SOURCES test_igtl_no_allocation.cpp LIBS ema_igtl)
 

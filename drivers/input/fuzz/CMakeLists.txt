@@ -1,13 +1,5 @@
-# libFuzzer target for the evdev event decoder (clang only; EMA_BUILD_FUZZERS=ON). drivers/input/fuzz/run.sh
-# builds and runs it.
-if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  message(FATAL_ERROR "EMA_BUILD_FUZZERS needs clang (-fsanitize=fuzzer); configure with CMAKE_CXX_COMPILER=clang++")
-endif()
-
-set(EMA_INPUT_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g -O1)
-
-add_executable(fuzz_input_events fuzz_input_events.cpp ../event_decoder.cpp ../joystick_config.cpp)
-target_include_directories(fuzz_input_events PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_options(fuzz_input_events PRIVATE ${EMA_INPUT_FUZZ_FLAGS})
-target_link_options(fuzz_input_events PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(fuzz_input_events PRIVATE ema_hal ema_warnings)
+# libFuzzer target for the evdev event decoder (EMA_BUILD_FUZZERS=ON, cmake/Fuzzers.cmake; scripts/fuzz.sh
+# runs it), seeded with corpus/ (make_corpus.py). 1024 bytes: the 36-byte calibration and 41 events of 24
+# bytes (struct input_event on a 64-bit host).
+ema_add_fuzzer(fuzz_input_events SOURCES fuzz_input_events.cpp ../event_decoder.cpp ../joystick_config.cpp
+               CORPUS corpus MAX_LEN 1024 LIBS ema_hal)

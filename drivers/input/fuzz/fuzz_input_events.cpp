@@ -3,62 +3,22 @@
 // frame: every deflection is finite and within [-1, 1], unused axes read 0, and a deadman that was lost
 // to SYN_DROPPED never reads held before a fresh press.
 #include "drivers/input/event_decoder.hpp"
+#include "drivers/input/fuzz/fuzz_input_layout.hpp"
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
-#include <utility>
 
 namespace {
 
-using ema::drivers::input::AxisCalibration;
 using ema::drivers::input::DecoderConfig;
 using ema::drivers::input::EventFramer;
 using ema::drivers::input::JoystickDecoder;
+using ema::drivers::input::fuzz::config_from;
 
 void require(bool ok) {
   if (!ok) std::abort();
-}
-
-std::int32_t take_i32(const std::uint8_t*& p, std::size_t& n) {
-  std::int32_t v = 0;
-  if (n >= sizeof v) {
-    std::memcpy(&v, p, sizeof v);
-    p += sizeof v;
-    n -= sizeof v;
-  }
-  return v;
-}
-
-// A calibration from the first bytes, repaired into what configuration validation allows.
-DecoderConfig config_from(const std::uint8_t*& p, std::size_t& n) {
-  DecoderConfig c;
-  for (std::size_t k = 0; k < c.axes.size(); ++k) {
-    AxisCalibration& a = c.axes[k];
-    const std::int32_t sel = take_i32(p, n);
-    a.code = (sel & 0x80) ? -1 : static_cast<int>(static_cast<unsigned>(sel) % 4);  // ABS_X..ABS_RX
-    std::int32_t lo = take_i32(p, n);
-    std::int32_t hi = take_i32(p, n);
-    if (lo > hi) std::swap(lo, hi);
-    if (static_cast<std::int64_t>(hi) - lo < 2) {
-      lo = -512;
-      hi = 511;
-    }
-    a.min = lo;
-    a.max = hi;
-    a.center = static_cast<std::int32_t>((static_cast<std::int64_t>(lo) + hi) / 2);
-    a.dead_zone = static_cast<double>(static_cast<unsigned>(sel >> 8) % 91) / 100.0;  // 0..0.9
-    a.invert = (sel & 0x40) != 0;
-  }
-  // Distinct used codes, as validate() requires.
-  for (std::size_t k = 1; k < c.axes.size(); ++k)
-    for (std::size_t j = 0; j < k; ++j)
-      if (c.axes[k].code >= 0 && c.axes[k].code == c.axes[j].code) c.axes[k].code = -1;
-  c.deadman_code = BTN_TRIGGER;
-  c.reset_code = BTN_THUMB;
-  return c;
 }
 
 }  // namespace
