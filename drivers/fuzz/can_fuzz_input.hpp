@@ -21,6 +21,9 @@ namespace ema::drivers::can::fuzz {
 /// Mode byte bits: what the harness repairs in a mutated frame before decoding it.
 inline constexpr std::uint8_t kFixCrc = 1U << 0;      ///< rewrite the E2E CRC of protected frames
 inline constexpr std::uint8_t kFixCounter = 1U << 1;  ///< supervisor: alive counters in sequence per identifier
+/// Supervisor: the controller's start-up before the stream, as CanCoilBus does it.
+inline constexpr std::uint8_t kExpectStart = 1U << 2;    ///< DriverSupervisor::expect_start()
+inline constexpr std::uint8_t kExpectRestart = 1U << 3;  ///< DriverSupervisor::expect_restart()
 
 inline constexpr std::size_t kFrameHeaderLen = 3;  ///< [bytes] identifier (2) and FD flag + length (1)
 

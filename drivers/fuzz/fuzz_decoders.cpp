@@ -4,8 +4,9 @@
 // Input layout (can_fuzz_input.hpp): a frame target takes a mode byte and one frame, the supervisor a mode
 // byte and a stream of frames. The E2E CRC would reject nearly every mutated payload before its fields are
 // looked at, so mode bit 0 makes the harness rewrite the CRC of protected frames and, for the supervisor,
-// bit 1 puts the alive counters of each identifier in sequence; an input without them exercises the
-// rejections. The error-frame target takes the error class (4 bytes, little-endian) and 8 data bytes, the
+// bit 1 puts the alive counters of each identifier in sequence and bits 2 and 3 start the supervisor as
+// the controller does (expect_start, expect_restart); an input without them exercises the rejections.
+// The error-frame target takes the error class (4 bytes, little-endian) and 8 data bytes, the
 // candump target a line of text. Besides "no crash, no UB", every frame target checks that a frame the
 // decoder accepts decodes the same after re-encoding.
 #include "drivers/can/candump.hpp"
@@ -78,6 +79,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t mode = data[0];
   ++data;
   --size;
+  if ((mode & kExpectStart) != 0) sup.expect_start();
+  if ((mode & kExpectRestart) != 0) sup.expect_restart();
   std::array<std::uint8_t, 0x800> next_counter{};  // per identifier, for kFixCounter
   std::int64_t t = 0;
   while (size >= kFrameHeaderLen) {
@@ -97,6 +100,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const auto& r = sup.update(t);
   if (r.e2e_rejected + r.rx_unknown > sup.counters().frames) __builtin_trap();
+  // Start and reset requests name configured nodes only (bit i: node index i).
+  const std::uint32_t configured = (1U << config.node_ids.size()) - 1U;
+  if ((sup.take_nodes_to_start() & ~configured) != 0 || (sup.take_nodes_to_reset() & ~configured) != 0)
+    __builtin_trap();
 #elif FUZZ_TARGET == 9
   std::uint8_t payload[8] = {};
   std::uint32_t id = 0;

@@ -20,6 +20,7 @@ from e2e_reference import e2e_crc  # noqa: E402
 
 FIX_CRC = 0x01      # mode bit 0: the harness rewrites the E2E CRC of protected frames
 FIX_COUNTER = 0x02  # mode bit 1 (supervisor): alive counters in sequence per identifier, from 0
+EXPECT_START = 0x04  # mode bit 2 (supervisor): expect_start() before the stream, as the controller starts
 
 # CiA 301 values and the protocol's identifiers (docs/can-protocol.md, Identifiers and Frame layouts).
 NMT_START, NMT_STOP, NMT_PREOP, NMT_RESET_NODE, NMT_RESET_COMM = 0x01, 0x02, 0x80, 0x81, 0x82
@@ -77,10 +78,10 @@ def one(mode, id_payload, fd=False):
     return bytes([mode]) + frame(can_id, payload, fd)
 
 
-def stream(frames):
+def stream(frames, mode=FIX_CRC | FIX_COUNTER):
     """A supervisor input: every protected identifier's counters run 0, 1, 2, ... in stream order, as
     FIX_COUNTER would rewrite them, so the seed is the same with and without the fix-ups."""
-    return bytes([FIX_CRC | FIX_COUNTER]) + b"".join(frame(i, p) for i, p in frames)
+    return bytes([mode]) + b"".join(frame(i, p) for i, p in frames)
 
 
 def supervisor_seeds():
@@ -93,7 +94,13 @@ def supervisor_seeds():
     fault = [emcy(2, 0x2310, 0x03, 0, 2200, 0), heartbeat(2, STOPPED, 0x0101, 2),
              emcy(2, 0x0000, 0x00, 0xFF, 0, 1)]
     lost_controller = [heartbeat(n, STOPPED, 0x0120, 0) for n in nodes] + [emcy(3, 0xFF02, 0x11, 0xFF, 3, 0)]
+    # The controller's start-up: nodes left latched by a lost controller get a reset, then a start on
+    # their boot-up; nodes booting after the controller get a start (docs/can-protocol.md, NMT states).
+    reset_and_boot = [heartbeat(n, STOPPED, 0x0120, 0) for n in nodes] + [heartbeat(n, BOOT_UP, 0, 1) for n in nodes]
+    started = EXPECT_START | FIX_CRC | FIX_COUNTER
     return {
+        "start_late_nodes": stream(start, started),
+        "start_after_lost_controller": stream(reset_and_boot, started),
         "start": stream(start),
         "running": stream(start + running),
         "emergency": stream(start + fault),

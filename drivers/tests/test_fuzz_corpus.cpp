@@ -64,7 +64,9 @@ void expect_valid_frames(const std::string& target, Decode decode) {
   }
 }
 
-TEST(drivers_FuzzCorpus, SetpointGroupSeedsDecode) { expect_valid_frames<SetpointGroup>("setpoint_group", decode_setpoint_group); }
+TEST(drivers_FuzzCorpus, SetpointGroupSeedsDecode) {
+  expect_valid_frames<SetpointGroup>("setpoint_group", decode_setpoint_group);
+}
 TEST(drivers_FuzzCorpus, SetpointFdSeedsDecode) { expect_valid_frames<SetpointFd>("setpoint_fd", decode_setpoint_fd); }
 TEST(drivers_FuzzCorpus, SyncSeedsDecode) { expect_valid_frames<Sync>("sync", decode_sync); }
 TEST(drivers_FuzzCorpus, NmtSeedsDecode) { expect_valid_frames<Nmt>("nmt", decode_nmt); }
@@ -73,8 +75,13 @@ TEST(drivers_FuzzCorpus, StatusSeedsDecode) { expect_valid_frames<Status>("statu
 TEST(drivers_FuzzCorpus, EmcySeedsDecode) { expect_valid_frames<Emcy>("emcy", decode_emcy); }
 
 // The supervisor's seeds are streams from the harness's link (nodes 1, 2, 3, 127; controller 0x7E), each
-// identifier's counters 0, 1, 2, ...: every frame is accepted, none counted as rejected or unknown.
+// identifier's counters 0, 1, 2, ...: every frame is accepted, none counted as rejected or unknown. The
+// two started by the controller (mode kExpectStart) ask for what docs/can-protocol.md (NMT states) says:
+// nodes reporting boot-up then operational get a start each (bits 0..3); nodes reporting STOPPED with
+// the watchdog latch of a lost controller get a reset each, and a start on their boot-up after it.
 TEST(drivers_FuzzCorpus, SupervisorSeedsAreAcceptedStreams) {
+  const std::map<std::string, std::pair<std::uint32_t, std::uint32_t>> start_reset = {
+      {"start_late_nodes", {0xF, 0x0}}, {"start_after_lost_controller", {0xF, 0xF}}};
   CanLinkConfig config;
   config.node_ids = {1, 2, 3, 127};
   config.coils = {{1, 0}, {2, 0}, {3, 15}, {127, 1}};
@@ -83,6 +90,9 @@ TEST(drivers_FuzzCorpus, SupervisorSeedsAreAcceptedStreams) {
   ASSERT_FALSE(all.empty());
   for (const Seed& s : all) {
     DriverSupervisor sup(config);
+    ASSERT_FALSE(s.bytes.empty()) << s.name;
+    if ((s.bytes[0] & fuzz::kExpectStart) != 0) sup.expect_start();
+    if ((s.bytes[0] & fuzz::kExpectRestart) != 0) sup.expect_restart();
     std::size_t at = 1, frames = 0;
     std::int64_t t = 0;
     while (at < s.bytes.size()) {
@@ -99,6 +109,9 @@ TEST(drivers_FuzzCorpus, SupervisorSeedsAreAcceptedStreams) {
     EXPECT_EQ(rx.e2e_wrong_crc + rx.e2e_wrong_sequence + rx.e2e_repeated + rx.e2e_lost, 0U) << s.name;
     const hal::DriverReport& r = sup.update(t);
     EXPECT_EQ(r.e2e_rejected + r.rx_unknown + r.foreign_sender, 0U) << s.name;
+    const auto expected = start_reset.contains(s.name) ? start_reset.at(s.name) : std::make_pair(0U, 0U);
+    EXPECT_EQ(sup.take_nodes_to_start(), expected.first) << s.name;
+    EXPECT_EQ(sup.take_nodes_to_reset(), expected.second) << s.name;
   }
 }
 
