@@ -1,23 +1,22 @@
 #include "control/estimation/axis_ekf.hpp"
 
 #include <cmath>
-#include <numbers>
 
 namespace ema::control::estimation {
 
 AxisModel make_axis_model(const EstimatorConfig& cfg, int axis) {
   AxisModel m;
   m.plant = cfg.plant;
-  m.omega_rad_s = 2.0 * std::numbers::pi * cfg.heart_rate_hz;
   m.q_accel = cfg.accel_noise_psd;
   m.q_mean = cfg.flow_mean_noise_psd;
   m.q_pulse = cfg.flow_pulse_noise_psd;
   m.max_step_s = 1.0 / cfg.loop_rate_hz;
   m.active = AxisStateVector::Ones();
   const FlowModel model = (cfg.flow_axis < 0 || cfg.flow_axis == axis) ? cfg.flow_model : FlowModel::kZero;
-  if (model != FlowModel::kPeriodic) {
-    m.active(kH1) = 0.0;
-    m.active(kH2) = 0.0;
+  m.harmonics = model == FlowModel::kPeriodic ? cfg.harmonics : 0;
+  for (int k = m.harmonics + 1; k <= kMaxHarmonics; ++k) {
+    m.active(harmonic_index(k)) = 0.0;
+    m.active(harmonic_index(k) + 1) = 0.0;
   }
   if (model == FlowModel::kZero) m.active(kMean) = 0.0;
   return m;
@@ -25,42 +24,55 @@ AxisModel make_axis_model(const EstimatorConfig& cfg, int axis) {
 
 void initial_axis(const EstimatorConfig& cfg, const AxisModel& model, double position_m,
                   AxisStateVector& x, AxisCovariance& p) {
-  x << position_m, 0.0, cfg.flow_prior_mps, 0.0, 0.0;
-  AxisStateVector var;
-  var << cfg.measurement_sigma_m * cfg.measurement_sigma_m,
-      cfg.velocity_prior_sigma_mps * cfg.velocity_prior_sigma_mps,
-      cfg.flow_prior_sigma_mps * cfg.flow_prior_sigma_mps,
-      cfg.pulse_prior_sigma_mps * cfg.pulse_prior_sigma_mps,
-      cfg.pulse_prior_sigma_mps * cfg.pulse_prior_sigma_mps;
+  x.setZero();
+  x(kPos) = position_m;
+  x(kMean) = cfg.flow_prior_mps;
+  AxisStateVector var = AxisStateVector::Constant(cfg.pulse_prior_sigma_mps * cfg.pulse_prior_sigma_mps);
+  var(kPos) = cfg.measurement_sigma_m * cfg.measurement_sigma_m;
+  var(kVel) = cfg.velocity_prior_sigma_mps * cfg.velocity_prior_sigma_mps;
+  var(kMean) = cfg.flow_prior_sigma_mps * cfg.flow_prior_sigma_mps;
   x = x.cwiseProduct(model.active);
   p = var.cwiseProduct(model.active).asDiagonal();
 }
 
-StepTrig make_step_trig(const AxisModel& model, double dt_s) {
+StepTrig make_step_trig(double omega_rad_s, double dt_s) {
   StepTrig t;
   t.dt_s = dt_s;
-  const double half = 0.5 * model.omega_rad_s * dt_s;
-  t.cos_half = std::cos(half);
-  t.sin_half = std::sin(half);
-  t.cos_full = std::cos(2.0 * half);
-  t.sin_full = std::sin(2.0 * half);
+  t.omega_rad_s = omega_rad_s;
+  const double half = 0.5 * omega_rad_s * dt_s;
+  t.cos_half[0] = std::cos(half);
+  t.sin_half[0] = std::sin(half);
+  t.cos_full[0] = std::cos(2.0 * half);
+  t.sin_full[0] = std::sin(2.0 * half);
+  // Harmonic k + 1 from harmonic k and the fundamental: the angle-addition formulas.
+  for (std::size_t k = 1; k < kMaxHarmonics; ++k) {
+    t.cos_half[k] = t.cos_half[k - 1] * t.cos_half[0] - t.sin_half[k - 1] * t.sin_half[0];
+    t.sin_half[k] = t.sin_half[k - 1] * t.cos_half[0] + t.cos_half[k - 1] * t.sin_half[0];
+    t.cos_full[k] = t.cos_full[k - 1] * t.cos_full[0] - t.sin_full[k - 1] * t.sin_full[0];
+    t.sin_full[k] = t.sin_full[k - 1] * t.cos_full[0] + t.cos_full[k - 1] * t.sin_full[0];
+  }
   return t;
 }
 
 void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, AxisStateVector& x,
                   AxisCovariance& p) {
   const double dt = trig.dt_s;
-  const double w = model.omega_rad_s;
   const double m = x(kMean);
-  const double h1 = x(kH1);
-  const double h2 = x(kH2);
-  // The harmonic rotates exactly; the flow seen by RK4 at the start, middle and end of the step.
-  const double h1_mid = trig.cos_half * h1 + trig.sin_half * h2;
-  const double h1_end = trig.cos_full * h1 + trig.sin_full * h2;
-  const double h2_end = -trig.sin_full * h1 + trig.cos_full * h2;
-  const double flow_start = m + h1;
-  const AxisState next = rk4_step(model.plant, AxisState{x(kPos), x(kVel)}, u_tpm, flow_start,
-                                  m + h1_mid, m + h1_end, dt);
+  // The harmonics rotate exactly; the flow seen by RK4 at the start, middle and end of the step.
+  double flow_start = m, flow_mid = m, flow_end = m;
+  AxisStateVector next = x;
+  for (int k = 1; k <= model.harmonics; ++k) {
+    const int i = harmonic_index(k);
+    const auto j = static_cast<std::size_t>(k - 1);
+    const double c = x(i), s = x(i + 1);
+    flow_start += c;
+    flow_mid += trig.cos_half[j] * c + trig.sin_half[j] * s;
+    next(i) = trig.cos_full[j] * c + trig.sin_full[j] * s;
+    next(i + 1) = -trig.sin_full[j] * c + trig.cos_full[j] * s;
+    flow_end += next(i);
+  }
+  const AxisState pv = rk4_step(model.plant, AxisState{x(kPos), x(kVel)}, u_tpm, flow_start, flow_mid,
+                                flow_end, dt);
 
   // Jacobian at the start of the step; F = exp(A dt) to third order (|slope dt| ~ 0.15 at 1 kHz, so
   // the omitted fourth-order term is ~2e-5 of the step).
@@ -69,27 +81,45 @@ void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, Ax
   a(kPos, kVel) = 1.0;
   a(kVel, kVel) = slope;
   a(kVel, kMean) = -slope;
-  a(kVel, kH1) = -slope;
-  a(kH1, kH2) = w;
-  a(kH2, kH1) = -w;
+  for (int k = 1; k <= model.harmonics; ++k) {
+    const int i = harmonic_index(k);
+    const double w = k * trig.omega_rad_s;
+    a(kVel, i) = -slope;
+    a(i, i + 1) = w;
+    a(i + 1, i) = -w;
+  }
   a = (a * dt).eval();
   const AxisCovariance a2 = a * a;
   const AxisCovariance f = AxisCovariance::Identity() + a + 0.5 * a2 + (1.0 / 6.0) * a2 * a;
 
-  AxisStateVector qc;
-  qc << 0.0, model.q_accel, model.q_mean, model.q_pulse, model.q_pulse;
+  AxisStateVector qc = AxisStateVector::Constant(model.q_pulse);
+  qc(kPos) = 0.0;
+  qc(kVel) = model.q_accel;
+  qc(kMean) = model.q_mean;
   qc = qc.cwiseProduct(model.active);
   // Trapezoidal discretisation of the process noise: Qd = (F Qc F' + Qc) dt / 2.
   AxisCovariance qd = f * qc.asDiagonal() * f.transpose();
   qd.diagonal() += qc;
   qd *= 0.5 * dt;
+  // The rate's uncertainty diffuses harmonic k's phase by k^2 D: noise along its direction of rotation
+  // d(c, s)/dw = (s, -c) t, of density k^2 D (c^2 + s^2) (rate_tracker.hpp).
+  for (int k = 1; k <= model.harmonics; ++k) {
+    const int i = harmonic_index(k);
+    const double d = k * k * trig.phase_diffusion_rad2_s * dt;
+    const double c = x(i), s = x(i + 1);
+    qd(i, i) += d * s * s;
+    qd(i + 1, i + 1) += d * c * c;
+    qd(i, i + 1) -= d * c * s;
+    qd(i + 1, i) -= d * c * s;
+  }
 
   const AxisCovariance mask = model.active * model.active.transpose();
   p = (f * p * f.transpose() + qd).cwiseProduct(mask);
   p = (0.5 * (p + p.transpose())).eval();
 
-  x << next.position_m, next.velocity_mps, m, h1_end, h2_end;
-  x = x.cwiseProduct(model.active);
+  next(kPos) = pv.position_m;
+  next(kVel) = pv.velocity_mps;
+  x = next.cwiseProduct(model.active);
 }
 
 void update_axis(const AxisModel& model, double z_m, double r_m2, AxisStateVector& x,
@@ -103,6 +133,27 @@ void update_axis(const AxisModel& model, double z_m, double r_m2, AxisStateVecto
   p = ikh * p * ikh.transpose() + (k * r_m2) * k.transpose();
   p = (0.5 * (p + p.transpose())).eval();
   x = x.cwiseProduct(model.active);
+}
+
+void promote_second_harmonic(double pulse_var_m2s2, AxisStateVector& x, AxisCovariance& p) {
+  const int first = harmonic_index(1), second = harmonic_index(2);
+  x.segment<2>(first) = x.segment<2>(second);
+  x.segment<2>(second).setZero();
+  // Rows and columns of the second harmonic move to the first; the new second is uncorrelated.
+  p.block<2, kAxisStates>(first, 0) = p.block<2, kAxisStates>(second, 0);
+  p.block<kAxisStates, 2>(0, first) = p.block<kAxisStates, 2>(0, second);
+  p.block<2, kAxisStates>(second, 0).setZero();
+  p.block<kAxisStates, 2>(0, second).setZero();
+  p(second, second) = pulse_var_m2s2;
+  p(second + 1, second + 1) = pulse_var_m2s2;
+}
+
+double axis_flow_variance(const AxisCovariance& p) {
+  // flow = h' x with h = e_m + sum_k e_ck: var = h' P h.
+  AxisStateVector h = AxisStateVector::Zero();
+  h(kMean) = 1.0;
+  for (int k = 1; k <= kMaxHarmonics; ++k) h(harmonic_index(k)) = 1.0;
+  return h.dot(p * h);
 }
 
 }  // namespace ema::control::estimation

@@ -1,34 +1,42 @@
 // One axis of the plant-model extended Kalman filter: state, prediction and position update.
 //
-// State x = [p, v, m, h1, h2]: position [m], velocity [m/s], mean flow [m/s] and the two components of
-// the cardiac harmonic [m/s]. The flow is v_f = m + h1; (h1, h2) rotates at the heart rate w:
+// State x = [p, v, m, c1, s1, c2, s2]: position [m], velocity [m/s], mean flow [m/s] and, for each
+// harmonic k = 1..harmonics of the heart rate w, the two components (ck, sk) of its phasor [m/s]. The
+// flow is v_f = m + c1 + c2; (ck, sk) rotates at k w:
 //
 //   dp/dt = v
-//   dv/dt = drag(v - m - h1) + a5 u + n_a          (plant.hpp; n_a white, PSD accel_noise_psd)
-//   dm/dt = n_m                                     (random walk, PSD flow_mean_noise_psd)
-//   dh1/dt = w h2 + n_h,  dh2/dt = -w h1 + n_h      (harmonic, PSD flow_pulse_noise_psd each)
+//   dv/dt = drag(v - v_f) + a5 u + n_a              (plant.hpp; n_a white, PSD accel_noise_psd)
+//   dm/dt = n_m                                      (random walk, PSD flow_mean_noise_psd)
+//   dck/dt = k w sk + n_h,  dsk/dt = -k w ck + n_h   (harmonic k, PSD flow_pulse_noise_psd each)
 //
-// Eq. 29, v_f = v0 (1 + 1.15 sin(2 pi t)), is exactly m = v0, h1 = 1.15 v0 sin(2 pi t): the periodic
-// model holds it with no lag. States a flow model does not use are pinned to 0 with zero covariance.
+// Eq. 29, v_f = v0 (1 + 1.15 sin(2 pi t)), is exactly m = v0, c1 = 1.15 v0 sin(2 pi t) with one
+// harmonic: the periodic model holds it with no lag. The heart rate w is not a state of this filter: it
+// is the shared estimate of the rate tracker (rate_tracker.hpp), passed in. States a flow model does not
+// use (the flow states of a model without flow, harmonics beyond those configured) are pinned to 0 with
+// zero covariance.
 #pragma once
 
 #include "control/estimation/estimator_config.hpp"
 
 #include <Eigen/Core>
 
+#include <array>
+
 namespace ema::control::estimation {
 
-inline constexpr int kAxisStates = 5;
+inline constexpr int kAxisStates = 3 + 2 * kMaxHarmonics;
 using AxisStateVector = Eigen::Matrix<double, kAxisStates, 1>;
 using AxisCovariance = Eigen::Matrix<double, kAxisStates, kAxisStates>;
 
-/// Indices into AxisStateVector.
+/// Indices into AxisStateVector; harmonic k (1-based) is at kH1 + 2 (k - 1), kH2 + 2 (k - 1).
 enum AxisStateIndex : int { kPos = 0, kVel = 1, kMean = 2, kH1 = 3, kH2 = 4 };
+/// Index of the first (cosine-like, part of the flow) component of harmonic k = 1..kMaxHarmonics.
+constexpr int harmonic_index(int k) { return kH1 + 2 * (k - 1); }
 
 /// Constants of the per-axis model, derived once from an EstimatorConfig.
 struct AxisModel {
   PlantCoefficients plant;
-  double omega_rad_s = 0.0;      ///< [rad/s] heart rate
+  int harmonics = 0;             ///< [1] harmonics modelled on this axis (0 without the periodic model)
   double q_accel = 0.0;          ///< [m^2/s^3]
   double q_mean = 0.0;           ///< [m^2/s^3]
   double q_pulse = 0.0;          ///< [m^2/s^3]
@@ -45,16 +53,19 @@ AxisModel make_axis_model(const EstimatorConfig& cfg, int axis);
 void initial_axis(const EstimatorConfig& cfg, const AxisModel& model, double position_m,
                   AxisStateVector& x, AxisCovariance& p);
 
-/// Rotation of the harmonic over one step, shared by all axes of a step.
+/// Rotation of each harmonic over one step at heart rate omega_rad_s, shared by all axes of a step.
 struct StepTrig {
   double dt_s = 0.0;
-  double cos_half = 1.0, sin_half = 0.0;  ///< of w dt / 2
-  double cos_full = 1.0, sin_full = 0.0;  ///< of w dt
+  double omega_rad_s = 0.0;                ///< [rad/s] the fundamental's rate over the step
+  double phase_diffusion_rad2_s = 0.0;     ///< [rad^2/s] of the fundamental, from the rate's uncertainty
+  std::array<double, kMaxHarmonics> cos_half{}, sin_half{};  ///< of k w dt / 2, harmonic k at [k - 1]
+  std::array<double, kMaxHarmonics> cos_full{}, sin_full{};  ///< of k w dt
 };
-StepTrig make_step_trig(const AxisModel& model, double dt_s);
+StepTrig make_step_trig(double omega_rad_s, double dt_s);
 
 /// Advances one axis by trig.dt_s (<= model.max_step_s) under gradient u held constant: RK4 on the
-/// mean, a third-order discretisation of the Jacobian on the covariance. Allocation-free.
+/// plant with the harmonics rotated exactly, a third-order discretisation of the Jacobian on the
+/// covariance. Allocation-free.
 void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, AxisStateVector& x,
                   AxisCovariance& p);
 
@@ -72,7 +83,18 @@ inline Innovation innovation(const AxisStateVector& x, const AxisCovariance& p, 
 void update_axis(const AxisModel& model, double z_m, double r_m2, AxisStateVector& x,
                  AxisCovariance& p);
 
-/// [m/s] The flow the state describes: m + h1.
-inline double axis_flow(const AxisStateVector& x) { return x(kMean) + x(kH1); }
+/// After the heart rate doubled (rate_tracker.hpp, locked_below_octave): the second harmonic becomes the
+/// fundamental, with its covariance, and the new second harmonic starts at 0 with variance pulse_var_m2s2.
+void promote_second_harmonic(double pulse_var_m2s2, AxisStateVector& x, AxisCovariance& p);
+
+/// [m/s] The flow the state describes: m plus the first component of each harmonic.
+inline double axis_flow(const AxisStateVector& x) {
+  double f = x(kMean);
+  for (int k = 1; k <= kMaxHarmonics; ++k) f += x(harmonic_index(k));
+  return f;
+}
+
+/// [m^2/s^2] Variance of axis_flow(x) under covariance p.
+double axis_flow_variance(const AxisCovariance& p);
 
 }  // namespace ema::control::estimation

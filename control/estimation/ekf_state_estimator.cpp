@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 
 namespace ema::control::estimation {
 namespace {
@@ -16,6 +17,7 @@ constexpr std::int64_t kMaxSubsteps = 1000;
 EkfStateEstimator::EkfStateEstimator(const EstimatorConfig& cfg)
     : cfg_(cfg),
       models_{make_axis_model(cfg, 0), make_axis_model(cfg, 1), make_axis_model(cfg, 2)},
+      rate_limits_(make_rate_limits(cfg)),
       r_m2_(cfg.measurement_sigma_m * cfg.measurement_sigma_m),
       gate_nis_(cfg.effective_gate_nis()),
       starvation_ns_(std::llround(cfg.starvation_periods / cfg.measurement_rate_hz * kNsPerS)),
@@ -46,6 +48,7 @@ void EkfStateEstimator::reset(const PositionMeasurement& first) {
   s.t_ns = first.timestamp_ns;
   s.u_tpm.setZero();
   s.n_meas = 0;
+  s.rate = initial_rate(rate_limits_, 2.0 * std::numbers::pi * cfg_.heart_rate_hz);
   for (int a = 0; a < kMaxAxes; ++a) {
     const auto i = static_cast<std::size_t>(a);
     if (a < cfg_.axes) {
@@ -57,13 +60,14 @@ void EkfStateEstimator::reset(const PositionMeasurement& first) {
   }
   x_now_ = s.x;
   p_now_ = s.p;
+  rate_now_ = s.rate;
   last_accept_ns_ = first.timestamp_ns;
   newest_meas_ns_ = first.timestamp_ns;
   last_nis_ = 0.0;
   consecutive_outliers_ = 0;
 }
 
-void EkfStateEstimator::predict_all(States& x, Covariances& p, const AxisVector& u,
+void EkfStateEstimator::predict_all(States& x, Covariances& p, const RateState& rate, const AxisVector& u,
                                     std::int64_t from_ns, std::int64_t to_ns) const {
   const std::int64_t span_ns = to_ns - from_ns;
   if (span_ns <= 0) return;
@@ -71,7 +75,8 @@ void EkfStateEstimator::predict_all(States& x, Covariances& p, const AxisVector&
   const auto steps = std::clamp<std::int64_t>(
       static_cast<std::int64_t>(std::ceil(span_s / models_[0].max_step_s - 1e-9)), 1, kMaxSubsteps);
   // The step's trigonometry depends only on the heart rate and the step, the same on every axis.
-  const StepTrig trig = make_step_trig(models_[0], span_s / static_cast<double>(steps));
+  StepTrig trig = make_step_trig(rate.omega_rad_s, span_s / static_cast<double>(steps));
+  trig.phase_diffusion_rad2_s = phase_diffusion_rad2_s(rate_limits_, rate);
   for (std::int64_t k = 0; k < steps; ++k) {
     for (int a = 0; a < cfg_.axes; ++a) {
       const auto i = static_cast<std::size_t>(a);
@@ -80,35 +85,61 @@ void EkfStateEstimator::predict_all(States& x, Covariances& p, const AxisVector&
   }
 }
 
-void EkfStateEstimator::update_all(States& x, Covariances& p, const AxisVector& z) const {
+void EkfStateEstimator::update_all(States& x, Covariances& p, RateState& rate,
+                                   const AxisVector& z) const {
+  PhaseDetector turn;
   for (int a = 0; a < cfg_.axes; ++a) {
     const auto i = static_cast<std::size_t>(a);
+    const int harmonics = models_[i].harmonics;
+    std::array<double, 3 * kMaxHarmonics> prior{};  // c, s and variance of each harmonic
+    for (int k = 1; k <= harmonics; ++k) {
+      const int h = harmonic_index(k);
+      const auto j = static_cast<std::size_t>(3 * (k - 1));
+      prior[j] = x[i](h);
+      prior[j + 1] = x[i](h + 1);
+      prior[j + 2] = p[i](h, h) + p[i](h + 1, h + 1);
+    }
     update_axis(models_[i], z(a), r_m2_, x[i], p[i]);
+    for (int k = 1; k <= harmonics; ++k) {
+      const int h = harmonic_index(k);
+      const auto j = static_cast<std::size_t>(3 * (k - 1));
+      turn.add(k, prior[j], prior[j + 1], prior[j + 2], x[i](h), x[i](h + 1));
+    }
+  }
+  rate = track_rate(rate_limits_, rate, turn);
+  if (locked_below_octave(rate_limits_, rate, turn, cfg_.harmonics)) {
+    rate = initial_rate(rate_limits_, 2.0 * rate.omega_rad_s);
+    const double pulse_var = cfg_.pulse_prior_sigma_mps * cfg_.pulse_prior_sigma_mps;
+    for (int a = 0; a < cfg_.axes; ++a) {
+      const auto i = static_cast<std::size_t>(a);
+      if (models_[i].harmonics >= 2) promote_second_harmonic(pulse_var, x[i], p[i]);
+    }
   }
 }
 
-void EkfStateEstimator::run_slot(const Slot& s, std::int64_t until_ns, States& x,
-                                 Covariances& p) const {
+void EkfStateEstimator::run_slot(const Slot& s, std::int64_t until_ns, States& x, Covariances& p,
+                                 RateState& rate) const {
   x = s.x;
   p = s.p;
+  rate = s.rate;
   std::int64_t t = s.t_ns;
   for (int k = 0; k < s.n_meas; ++k) {
     const StoredMeasurement& m = s.meas[static_cast<std::size_t>(k)];
     if (m.timestamp_ns > until_ns) break;
-    predict_all(x, p, s.u_tpm, t, m.timestamp_ns);
-    update_all(x, p, m.position_m);
+    predict_all(x, p, rate, s.u_tpm, t, m.timestamp_ns);
+    update_all(x, p, rate, m.position_m);
     t = m.timestamp_ns;
   }
-  predict_all(x, p, s.u_tpm, t, until_ns);
+  predict_all(x, p, rate, s.u_tpm, t, until_ns);
 }
 
 void EkfStateEstimator::replay_from(int age) {
   for (int a = age; a > 0; --a) {
     Slot& next = slot(a - 1);
-    run_slot(slot(a), next.t_ns, next.x, next.p);
+    run_slot(slot(a), next.t_ns, next.x, next.p, next.rate);
   }
   const Slot& head = slot(0);
-  run_slot(head, head.t_ns, x_now_, p_now_);
+  run_slot(head, head.t_ns, x_now_, p_now_, rate_now_);
 }
 
 void EkfStateEstimator::propagate(std::int64_t now_ns, const AxisVector& applied_u_tpm) {
@@ -122,7 +153,7 @@ void EkfStateEstimator::propagate(std::int64_t now_ns, const AxisVector& applied
   head.u_tpm = u;
   const int next_index = (head_ + 1) % capacity_;
   Slot& next = ring_[static_cast<std::size_t>(next_index)];
-  run_slot(head, now_ns, next.x, next.p);
+  run_slot(head, now_ns, next.x, next.p, next.rate);
   next.t_ns = now_ns;
   next.u_tpm.setZero();
   next.n_meas = 0;
@@ -130,6 +161,7 @@ void EkfStateEstimator::propagate(std::int64_t now_ns, const AxisVector& applied
   count_ = std::min(count_ + 1, capacity_);
   x_now_ = next.x;
   p_now_ = next.p;
+  rate_now_ = next.rate;
 }
 
 void EkfStateEstimator::reopen_flow(Slot& s) const {
@@ -139,8 +171,7 @@ void EkfStateEstimator::reopen_flow(Slot& s) const {
     const auto i = static_cast<std::size_t>(a);
     const AxisStateVector& active = models_[i].active;
     s.p[i](kMean, kMean) += mean_var * active(kMean);
-    s.p[i](kH1, kH1) += pulse_var * active(kH1);
-    s.p[i](kH2, kH2) += pulse_var * active(kH2);
+    for (int j = kH1; j < kAxisStates; ++j) s.p[i](j, j) += pulse_var * active(j);
   }
 }
 
@@ -170,7 +201,8 @@ bool EkfStateEstimator::slot_refuses(const Slot& s, const PositionMeasurement& m
 double EkfStateEstimator::prior_nis(const Slot& s, const PositionMeasurement& m) const {
   States x;
   Covariances p;
-  run_slot(s, m.timestamp_ns, x, p);
+  RateState rate;
+  run_slot(s, m.timestamp_ns, x, p, rate);
   double nis = 0.0;
   for (int a = 0; a < cfg_.axes; ++a) {
     const auto i = static_cast<std::size_t>(a);
@@ -273,13 +305,21 @@ EstimatorHealth EkfStateEstimator::health() const {
     finite = finite && p.allFinite() && x_now_[i].allFinite();
     h.position_sigma_m(a) = std::sqrt(std::max(0.0, p(kPos, kPos)));
     h.velocity_sigma_mps(a) = std::sqrt(std::max(0.0, p(kVel, kVel)));
-    // flow = m + h1: var = P_mm + P_hh + 2 P_mh.
-    h.flow_sigma_mps(a) =
-        std::sqrt(std::max(0.0, p(kMean, kMean) + p(kH1, kH1) + 2.0 * p(kMean, kH1)));
+    h.flow_sigma_mps(a) = std::sqrt(std::max(0.0, axis_flow_variance(p)));
   }
   h.diverged = !finite || (h.position_sigma_m.head(cfg_.axes).array() > cfg_.max_position_sigma_m).any() ||
                consecutive_outliers_ >= cfg_.max_consecutive_outliers;
   return h;
+}
+
+double EkfStateEstimator::heart_rate_hz() const { return rate_now_.omega_rad_s / (2.0 * std::numbers::pi); }
+
+void EkfStateEstimator::set_heart_rate_hz(double hz) {
+  if (count_ == 0 || !std::isfinite(hz)) return;
+  const double w = std::clamp(2.0 * std::numbers::pi * hz, rate_limits_.min_rad_s, rate_limits_.max_rad_s);
+  // A known rate: no uncertainty left to diffuse the phase.
+  rate_now_ = RateState{w, 0.0, 0.0};
+  slot(0).rate = rate_now_;
 }
 
 }  // namespace ema::control::estimation

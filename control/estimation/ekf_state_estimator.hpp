@@ -2,8 +2,9 @@
 // plant model of plant.hpp (axis_ekf.hpp holds the per-axis model).
 //
 // Late measurements: every cycle the filter stores, in a fixed ring, the time, the state and covariance
-// at the start of the cycle, the gradient applied over it and the measurements already applied inside
-// it. A measurement stamped t_m in the past is applied at t_m: the filter goes back to the cycle that
+// at the start of the cycle, the heart-rate tracker's state (rate_tracker.hpp), the gradient applied
+// over it and the measurements already applied inside it. A measurement stamped t_m in the past is
+// applied at t_m: the filter goes back to the cycle that
 // contains t_m, integrates to t_m, updates, and re-propagates through the stored gradients (re-applying
 // the stored measurements) to the present. A measurement older than the ring is rejected, never applied
 // at the wrong time.
@@ -14,6 +15,7 @@
 
 #include "control/estimation/axis_ekf.hpp"
 #include "control/estimation/estimator_config.hpp"
+#include "control/estimation/rate_tracker.hpp"
 #include "control/state_estimator.hpp"
 
 #include <array>
@@ -60,6 +62,12 @@ class EkfStateEstimator final : public StateEstimator {
   const AxisCovariance& axis_covariance(int axis) const {
     return p_now_[static_cast<std::size_t>(axis)];
   }
+  /// [Hz] The tracked heart rate now (the prior cfg.heart_rate_hz until the first updates).
+  double heart_rate_hz() const;
+  /// Takes the heart rate from elsewhere (a rate measured by an ECG, or a test's truth), clamped to the
+  /// configured range, from the newest cycle on; the tracker goes on from it. A non-finite rate is
+  /// ignored. Allocation-free.
+  void set_heart_rate_hz(double hz);
 
  private:
   static constexpr int kMeasPerSlot = 2;
@@ -76,6 +84,7 @@ class EkfStateEstimator final : public StateEstimator {
     AxisVector u_tpm = AxisVector::Zero();  ///< gradient applied over the cycle
     std::array<AxisStateVector, kMaxAxes> x{};
     std::array<AxisCovariance, kMaxAxes> p{};
+    RateState rate;  ///< the heart-rate tracker at the start of the cycle
     std::array<StoredMeasurement, kMeasPerSlot> meas{};  ///< sorted by timestamp
     int n_meas = 0;
   };
@@ -85,12 +94,15 @@ class EkfStateEstimator final : public StateEstimator {
 
   Slot& slot(int age);  ///< age 0 is the newest (head) slot
   const Slot& slot(int age) const;
-  void predict_all(States& x, Covariances& p, const AxisVector& u, std::int64_t from_ns,
-                   std::int64_t to_ns) const;
-  void update_all(States& x, Covariances& p, const AxisVector& z) const;
+  void predict_all(States& x, Covariances& p, const RateState& rate, const AxisVector& u,
+                   std::int64_t from_ns, std::int64_t to_ns) const;
+  /// Updates every axis with z, and the heart rate with the turn the updates gave the fundamental
+  /// (rate_tracker.hpp).
+  void update_all(States& x, Covariances& p, RateState& rate, const AxisVector& z) const;
   /// From the slot's stored start, applies its measurements stamped <= until_ns in time order and
   /// integrates to until_ns.
-  void run_slot(const Slot& s, std::int64_t until_ns, States& x, Covariances& p) const;
+  void run_slot(const Slot& s, std::int64_t until_ns, States& x, Covariances& p,
+                RateState& rate) const;
   bool finite_on_axes(const AxisVector& v) const;
   void replay_from(int age);
   /// Adds the prior variance back to the flow states of slot s (after a run of gated frames).
@@ -110,6 +122,7 @@ class EkfStateEstimator final : public StateEstimator {
 
   EstimatorConfig cfg_;
   std::array<AxisModel, kMaxAxes> models_;  ///< per axis: only the vessel axis carries flow states
+  RateTrackerLimits rate_limits_;
   double r_m2_ = 0.0;
   double gate_nis_ = 0.0;
   std::int64_t starvation_ns_ = 0;
@@ -121,6 +134,7 @@ class EkfStateEstimator final : public StateEstimator {
 
   States x_now_{};
   Covariances p_now_{};
+  RateState rate_now_;
   std::int64_t last_accept_ns_ = 0;      ///< loop time of the newest acceptance
   std::int64_t newest_meas_ns_ = 0;      ///< timestamp of the newest accepted measurement
   double last_nis_ = 0.0;

@@ -13,6 +13,9 @@ namespace ema::control::estimation {
 /// Largest number of loop cycles the latency history can hold (128 ms at 1 kHz).
 inline constexpr int kMaxHistory = 128;
 
+/// Largest number of harmonics of the heart rate the periodic flow model carries.
+inline constexpr int kMaxHarmonics = 2;
+
 /// Defaults of the filter's tuning, shared with the configuration's settings table.
 inline constexpr double kDefaultAccelNoisePsd = 1e-6;      ///< [m^2/s^3]
 inline constexpr double kDefaultFlowNoisePsd = 2e-8;       ///< [m^2/s^3] mean flow and each harmonic
@@ -22,7 +25,7 @@ inline constexpr double kDefaultMaxPositionSigmaM = 1e-3;  ///< [m]
 enum class FlowModel {
   kZero,        ///< flow pinned to 0 (the estimator of the seed paper's setting, for comparison)
   kRandomWalk,  ///< flow = m, m a random walk
-  kPeriodic,    ///< flow = m + h1, m a random walk, (h1, h2) a cardiac harmonic rotating at the heart rate
+  kPeriodic,    ///< flow = m + c1 (+ c2), m a random walk, (ck, sk) the k-th cardiac harmonic at k times the heart rate
 };
 
 /// What validate() found wrong: the field, its value and the range it must lie in.
@@ -49,7 +52,13 @@ struct EstimatorConfig {
   /// The vessel axis: blood flows along it only, so the other axes carry no flow states. -1: every axis
   /// has the flow model (a vessel not aligned with an axis).
   int flow_axis = -1;
-  double heart_rate_hz = 1.0;        ///< [Hz] cardiac frequency of the periodic flow model
+  /// [Hz] the prior of the heart rate: the periodic flow model starts at it and tracks the rate online
+  /// within [heart_rate_min_hz, heart_rate_max_hz] (rate_tracker.hpp); min = max fixes it.
+  double heart_rate_hz = 1.0;
+  double heart_rate_min_hz = 0.8;    ///< [Hz] lowest heart rate the tracker may reach
+  double heart_rate_max_hz = 2.0;    ///< [Hz] highest heart rate the tracker may reach
+  double heart_rate_lock_s = 1.0;    ///< [s] time constant of the rate tracker's first-order loop
+  int harmonics = 1;                 ///< [1] harmonics of the heart rate modelled (1..kMaxHarmonics)
 
   double accel_noise_psd = kDefaultAccelNoisePsd;       ///< [m^2/s^3] white acceleration: drag and gain model error
   double flow_mean_noise_psd = kDefaultFlowNoisePsd;   ///< [m^2/s^3] random walk of the mean flow m

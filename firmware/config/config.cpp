@@ -173,7 +173,14 @@ void read_estimator(Section s, ControllerConfig& c) {
   k.measurement_rate_hz = s.number(st::estimator::measurement_rate_hz);
   k.measurement_sigma_m = s.number(st::estimator::measurement_sigma_m);
   k.max_latency_s = s.number(st::estimator::max_latency_s);
-  k.heart_rate_hz = s.number(st::estimator::heart_rate_hz);
+  // The heart rate: a prior inside the range the tracker may reach.
+  k.heart_rate_min_hz = s.number(st::estimator::heart_rate_min_hz);
+  k.heart_rate_max_hz = s.number(st::estimator::heart_rate_max_hz, Range::closed(k.heart_rate_min_hz, 4.0),
+                                 "estimator.heart_rate_min_hz = " + number_text(k.heart_rate_min_hz));
+  k.heart_rate_hz = s.number(st::estimator::heart_rate_hz, Range::closed(k.heart_rate_min_hz, k.heart_rate_max_hz),
+                             "the tracker's range, estimator.heart_rate_min_hz .. heart_rate_max_hz");
+  k.heart_rate_lock_s = s.number(st::estimator::heart_rate_lock_s);
+  k.harmonics = s.integer(st::estimator::harmonics);
   k.flow_axis = s.integer(st::estimator::flow_axis, -1, c.axes - 1);
   const std::string model = s.choice(st::estimator::flow_model);
   k.flow_model = c.flow_knowledge == FlowKnowledge::kZero ? control::estimation::FlowModel::kZero

@@ -117,8 +117,21 @@ inline constexpr Setting max_latency_s{.table = "estimator", .key = "max_latency
     .unit = "s", .range = Range::closed(0.0, 0.1), .fallback = 0.030,
     .help = "EKF: the largest tracker latency compensated"};
 inline constexpr Setting heart_rate_hz{.table = "estimator", .key = "heart_rate_hz", .kind = SettingKind::kNumber,
-    .unit = "Hz", .range = Range::closed(0.3, 4.0), .fallback = 1.0,
-    .help = "EKF: cardiac frequency of the periodic flow model"};
+    .unit = "Hz", .range = Range::closed(0.3, 4.0), .range_note = "[heart_rate_min_hz, heart_rate_max_hz]",
+    .fallback = 1.0, .help = "EKF: prior of the heart rate; the periodic flow model tracks the rate online from it"};
+inline constexpr Setting heart_rate_min_hz{.table = "estimator", .key = "heart_rate_min_hz",
+    .kind = SettingKind::kNumber, .unit = "Hz", .range = Range::closed(0.3, 4.0), .fallback = 0.8,
+    .help = "EKF: lowest heart rate the tracker may reach"};
+inline constexpr Setting heart_rate_max_hz{.table = "estimator", .key = "heart_rate_max_hz",
+    .kind = SettingKind::kNumber, .unit = "Hz", .range = Range::closed(0.3, 4.0),
+    .range_note = "[heart_rate_min_hz, 4]; = heart_rate_min_hz fixes the rate", .fallback = 2.0,
+    .help = "EKF: highest heart rate the tracker may reach"};
+inline constexpr Setting heart_rate_lock_s{.table = "estimator", .key = "heart_rate_lock_s",
+    .kind = SettingKind::kNumber, .unit = "s", .range = Range::closed(0.2, 1e3), .fallback = 1.0,
+    .help = "EKF: time constant of the heart-rate tracker's critically damped loop (docs/estimator.md)"};
+inline constexpr Setting harmonics{.table = "estimator", .key = "harmonics", .kind = SettingKind::kInteger,
+    .range = Range::closed(1, control::estimation::kMaxHarmonics), .fallback = 1,
+    .help = "EKF: harmonics of the heart rate in the periodic flow model"};
 inline constexpr Setting flow_axis{.table = "estimator", .key = "flow_axis", .kind = SettingKind::kInteger,
     .range = Range::closed(-1, control::kMaxAxes - 1),
     .range_note = "-1 (the vessel axis of [sim.flow]) .. axes - 1", .fallback = -1,
@@ -406,6 +419,10 @@ inline constexpr const Setting* kBoardSettings[] = {
     &estimator::measurement_sigma_m,
     &estimator::max_latency_s,
     &estimator::heart_rate_hz,
+    &estimator::heart_rate_min_hz,
+    &estimator::heart_rate_max_hz,
+    &estimator::heart_rate_lock_s,
+    &estimator::harmonics,
     &estimator::flow_axis,
     &estimator::flow_model,
     &estimator::accel_noise_psd,

@@ -1,6 +1,6 @@
-// A small plant simulator for the estimator tests: truth from rk4_step and a flow (a FlowProfile, or the
-// filter's own stochastic flow model), and noisy, delayed position measurements from a seeded
-// std::mt19937.
+// A small plant simulator for the estimator tests: truth from rk4_step and a flow (a FlowProfile, a
+// heartbeat of varying rate with harmonics, or the filter's own stochastic flow model), and noisy,
+// delayed position measurements from a seeded std::mt19937.
 #pragma once
 
 #include "control/estimation/axis_ekf.hpp"
@@ -9,6 +9,7 @@
 #include "control/state_estimator.hpp"
 #include "control/types.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -19,6 +20,35 @@
 
 namespace ema::control::estimation::testing {
 
+/// A heartbeat whose rate drifts linearly from rate_start_hz to rate_end_hz over drift_s (then stays),
+/// with a second harmonic, and a step of the whole flow by step_factor at step_s:
+///   v_f(t) = v0 g(t) (1 + a1 sin(phi) + a2 sin(2 phi + phase2)),  phi' = 2 pi f(t),
+/// g = 1 before step_s, step_factor after.
+struct Heartbeat {
+  double mean_mps = 0.003;
+  double a1 = 1.15, a2 = 0.0, phase2_rad = 0.0;
+  double rate_start_hz = 1.0, rate_end_hz = 1.0, drift_s = 1.0;
+  double step_s = 1e9, step_factor = 1.0;
+
+  /// [Hz] rate at t_s.
+  double rate_hz(double t_s) const {
+    const double r = std::min(t_s / drift_s, 1.0);
+    return rate_start_hz + (rate_end_hz - rate_start_hz) * r;
+  }
+  /// [rad] phi(t_s) = 2 pi int_0^t f, in closed form for the linear drift.
+  double phase_rad(double t_s) const {
+    const double slope = (rate_end_hz - rate_start_hz) / drift_s;
+    const double ramp = std::min(t_s, drift_s);
+    const double turns = rate_start_hz * ramp + 0.5 * slope * ramp * ramp + rate_end_hz * (t_s - ramp);
+    return 2.0 * std::numbers::pi * turns;
+  }
+  double velocity_mps(double t_s) const {
+    const double phi = phase_rad(t_s);
+    const double g = t_s >= step_s ? step_factor : 1.0;
+    return mean_mps * g * (1.0 + a1 * std::sin(phi) + a2 * std::sin(2.0 * phi + phase2_rad));
+  }
+};
+
 struct SimSettings {
   int axes = 1;
   std::int64_t loop_period_ns = 1'000'000;   // 1 kHz
@@ -26,6 +56,7 @@ struct SimSettings {
   std::int64_t latency_ns = 10'000'000;
   double sigma_m = 10e-6;
   FlowProfile flow{FlowKind::kPulsatile, 0.003, 1.15, 1.0, 12.0};
+  std::optional<Heartbeat> heartbeat;  // when set, the flow instead of `flow`
   PlantCoefficients plant = coefficients(PhysicalParams{});
   int substeps = 4;  // truth integration steps per loop cycle
   // Stochastic truth (consistency tests): the flow is m + h1 of the filter's own model, driven by
@@ -49,7 +80,11 @@ class PlantSim {
   std::int64_t now_ns() const { return t_ns_; }
   double flow_mps(int axis) const {
     const auto& tr = truth_[static_cast<std::size_t>(axis)];
-    return cfg_.stochastic ? tr.m + tr.h1 : cfg_.flow.velocity_mps(to_seconds(t_ns_));
+    return cfg_.stochastic ? tr.m + tr.h1 : profile_mps(to_seconds(t_ns_));
+  }
+  /// [m/s] The deterministic flow at t_s (the heartbeat when set, else the profile).
+  double profile_mps(double t_s) const {
+    return cfg_.heartbeat ? cfg_.heartbeat->velocity_mps(t_s) : cfg_.flow.velocity_mps(t_s);
   }
   double normal() { return gauss_(rng_); }
 
@@ -82,8 +117,8 @@ class PlantSim {
           tr.m += std::sqrt(cfg_.q_mean * h) * normal();
           tr.s.velocity_mps += std::sqrt(cfg_.q_accel * h) * normal();
         } else {
-          tr.s = rk4_step(cfg_.plant, tr.s, u(a), cfg_.flow.velocity_mps(t0),
-                          cfg_.flow.velocity_mps(t0 + 0.5 * h), cfg_.flow.velocity_mps(t0 + h), h);
+          tr.s = rk4_step(cfg_.plant, tr.s, u(a), profile_mps(t0), profile_mps(t0 + 0.5 * h),
+                          profile_mps(t0 + h), h);
         }
       }
     }

@@ -12,11 +12,52 @@ TEST(EstimatorConfig, DefaultsAreValid) { EXPECT_FALSE(EstimatorConfig{}.validat
 
 TEST(EstimatorConfig, ErrorNamesFieldValueAndRange) {
   EstimatorConfig cfg;
-  cfg.heart_rate_hz = 10.0;
+  cfg.measurement_sigma_m = 1.0;
   const auto err = cfg.validate();
   ASSERT_TRUE(err.has_value());
-  EXPECT_STREQ(err->field, "heart_rate_hz");
-  EXPECT_EQ(err->message(), "EstimatorConfig.heart_rate_hz = 10 is outside [0.3, 4]");
+  EXPECT_STREQ(err->field, "measurement_sigma_m");
+  EXPECT_EQ(err->message(), "EstimatorConfig.measurement_sigma_m = 1 is outside [1e-07, 0.01]");
+}
+
+// The heart rate is a prior inside the tracker's range (default 0.8 .. 2 Hz), which lies in 0.3 .. 4 Hz.
+TEST(EstimatorConfig, HeartRatePriorMustLieInsideItsRange) {
+  EstimatorConfig cfg;
+  cfg.heart_rate_hz = 2.5;
+  auto err = cfg.validate();
+  ASSERT_TRUE(err.has_value());
+  EXPECT_EQ(err->message(), "EstimatorConfig.heart_rate_hz = 2.5 is outside [0.8, 2]");
+  cfg.heart_rate_max_hz = 3.0;
+  EXPECT_FALSE(cfg.validate().has_value());
+}
+
+TEST(EstimatorConfig, HeartRateRangeMustBeOrderedAndWithinPhysiology) {
+  EstimatorConfig cfg;
+  cfg.heart_rate_max_hz = 0.7;  // below the minimum 0.8
+  auto err = cfg.validate();
+  ASSERT_TRUE(err.has_value());
+  EXPECT_EQ(err->message(), "EstimatorConfig.heart_rate_max_hz = 0.7 is outside [0.8, 4]");
+  cfg = EstimatorConfig{};
+  cfg.heart_rate_min_hz = 0.1;
+  err = cfg.validate();
+  ASSERT_TRUE(err.has_value());
+  EXPECT_STREQ(err->field, "heart_rate_min_hz");
+  // min = max fixes the rate: valid.
+  cfg = EstimatorConfig{};
+  cfg.heart_rate_min_hz = cfg.heart_rate_max_hz = cfg.heart_rate_hz;
+  EXPECT_FALSE(cfg.validate().has_value());
+}
+
+TEST(EstimatorConfig, HarmonicsAndLockTimeAreRangeChecked) {
+  EstimatorConfig cfg;
+  cfg.harmonics = kMaxHarmonics + 1;
+  auto err = cfg.validate();
+  ASSERT_TRUE(err.has_value());
+  EXPECT_EQ(err->message(), "EstimatorConfig.harmonics = 3 is outside [1, 2]");
+  cfg = EstimatorConfig{};
+  cfg.heart_rate_lock_s = 0.1;
+  err = cfg.validate();
+  ASSERT_TRUE(err.has_value());
+  EXPECT_EQ(err->message(), "EstimatorConfig.heart_rate_lock_s = 0.1 is outside [0.2, 1000]");
 }
 
 TEST(EstimatorConfig, HistoryMustCoverTheLatency) {

@@ -22,6 +22,9 @@ double chi2_quantile(double k, double z) {
 // Monte Carlo NEES. Truth follows the filter's own model (plant_sim.hpp, stochastic mode: the flow is
 // m + h1 with the configured random walks, white acceleration noise of the configured density) from an
 // initial state drawn from the filter's prior, measured at 100 Hz with 10 ms latency and sigma 10 um.
+// The truth's heart rate is the model's, so the filter is given it (a range of one point): this is the
+// consistency of the Kalman filter on its own model; with one harmonic its used states are the first 5
+// (the second harmonic's are pinned to 0 with zero covariance).
 // If the filter is consistent, NEES = e' P^-1 e of each axis at the end of each run is chi-square with
 // 5 degrees of freedom; runs and axes are independent, so the sum of N = 30 runs x 3 axes = 90 samples
 // is chi-square(450), and the average NEES lies, with 95 % probability, within
@@ -32,6 +35,8 @@ TEST(EstimatorConsistency, AverageNeesWithinChiSquareBounds) {
   constexpr int kAxes = 3;
   constexpr int kCycles = 1500;  // 1.5 s: the flow states have forgotten most of their prior
   EstimatorConfig cfg;
+  cfg.heart_rate_min_hz = cfg.heart_rate_max_hz = cfg.heart_rate_hz;
+  constexpr int kUsed = 5;  // p, v, m, c1, s1
   testing::SimSettings s;
   s.axes = kAxes;
   s.stochastic = true;
@@ -59,19 +64,20 @@ TEST(EstimatorConsistency, AverageNeesWithinChiSquareBounds) {
     }
     for (int a = 0; a < kAxes; ++a) {
       const auto& tr = sim.truth()[static_cast<std::size_t>(a)];
-      AxisStateVector truth;
+      Eigen::Matrix<double, kUsed, 1> truth;
       truth << tr.s.position_m, tr.s.velocity_mps, tr.m, tr.h1, tr.h2;
-      const AxisStateVector e = est->axis_state(a) - truth;
-      nees_sum += e.dot(est->axis_covariance(a).ldlt().solve(e));
+      const Eigen::Matrix<double, kUsed, 1> e = est->axis_state(a).head<kUsed>() - truth;
+      const Eigen::Matrix<double, kUsed, kUsed> p = est->axis_covariance(a).topLeftCorner<kUsed, kUsed>();
+      nees_sum += e.dot(p.ldlt().solve(e));
     }
   }
   const double n = kRuns * kAxes;
-  const double dof = n * kAxisStates;
+  const double dof = n * kUsed;
   const double lo = chi2_quantile(dof, -1.96) / n;
   const double hi = chi2_quantile(dof, 1.96) / n;
   const double avg = nees_sum / n;
   std::printf("average NEES %.3f over %d samples (95 %% bounds [%.3f, %.3f], expected %d)\n", avg,
-              static_cast<int>(n), lo, hi, kAxisStates);
+              static_cast<int>(n), lo, hi, kUsed);
   EXPECT_GT(avg, lo);
   EXPECT_LT(avg, hi);
 }

@@ -25,6 +25,9 @@ TEST(EstimatorConvergence, WrongInitialFlowConvergesWithinHalfACardiacPeriod) {
   testing::PlantSim sim(s, 7u);
   EstimatorConfig cfg;
   cfg.flow_prior_mps = 0.0;
+  // The heart rate known (a range of one point): the flow's convergence alone. Acquiring an unknown rate
+  // takes the rate tracker's lock time on top (test_estimator_heart_rate.cpp).
+  cfg.heart_rate_min_hz = cfg.heart_rate_max_hz = cfg.heart_rate_hz;
   EkfStateEstimator est(cfg);
   est.reset(sim.capture());
   AxisVector u = testing::test_gradient(0.0);
