@@ -8,6 +8,10 @@
 namespace ema::control::estimation {
 namespace {
 
+// The flow-change test runs once the heart rate's bound (rate_tracker.hpp) is under 0.02 Hz, the lock
+// tolerance of the rate tests: from the default prior's reach of 1 Hz, ln(50) = 3.9 loop time constants.
+constexpr double kChangeTestBoundRadS = 2.0 * std::numbers::pi * 0.02;
+
 // Longest gap a single propagate() integrates in fixed steps; beyond it the steps grow (RK4 on the
 // Stokes drag stays stable up to ~2.78 / 153.6 s = 18 ms per step, i.e. gaps of 18 s).
 constexpr std::int64_t kMaxSubsteps = 1000;
@@ -65,6 +69,7 @@ void EkfStateEstimator::reset(const PositionMeasurement& first) {
   newest_meas_ns_ = first.timestamp_ns;
   last_nis_ = 0.0;
   consecutive_outliers_ = 0;
+  changes_.clear();
 }
 
 void EkfStateEstimator::predict_all(States& x, Covariances& p, const RateState& rate, const AxisVector& u,
@@ -173,6 +178,27 @@ void EkfStateEstimator::reopen_flow(Slot& s) const {
     s.p[i](kMean, kMean) += mean_var * active(kMean);
     for (int j = kH1; j < kAxisStates; ++j) s.p[i](j, j) += pulse_var * active(j);
   }
+  s.rate.hold_frames = rate_limits_.hold_after_reopen_frames;
+}
+
+void EkfStateEstimator::reopen_flow_level(Slot& s) const {
+  const double mean_var = cfg_.flow_prior_sigma_mps * cfg_.flow_prior_sigma_mps;
+  const double pulse_var = cfg_.pulse_prior_sigma_mps * cfg_.pulse_prior_sigma_mps;
+  for (int a = 0; a < cfg_.axes; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    AxisStateVector& x = s.x[i];
+    AxisCovariance& p = s.p[i];
+    const AxisStateVector& active = models_[i].active;
+    p(kMean, kMean) += mean_var * active(kMean);
+    for (int k = 1; k <= models_[i].harmonics; ++k) {
+      // Along the phasor only: its amplitude may have stepped with the flow, its phase has not.
+      const int h = harmonic_index(k);
+      const double power = x(h) * x(h) + x(h + 1) * x(h + 1);
+      if (!(power > 0.0)) continue;
+      const Eigen::Vector2d dir = x.segment<2>(h) / std::sqrt(power);
+      p.block<2, 2>(h, h) += pulse_var * dir * dir.transpose();
+    }
+  }
 }
 
 MeasurementResult EkfStateEstimator::reject(MeasurementResult why) {
@@ -198,7 +224,7 @@ bool EkfStateEstimator::slot_refuses(const Slot& s, const PositionMeasurement& m
   return s.n_meas == kMeasPerSlot;
 }
 
-double EkfStateEstimator::prior_nis(const Slot& s, const PositionMeasurement& m) const {
+double EkfStateEstimator::prior_nis(const Slot& s, const PositionMeasurement& m, AxisVector& z) const {
   States x;
   Covariances p;
   RateState rate;
@@ -208,12 +234,36 @@ double EkfStateEstimator::prior_nis(const Slot& s, const PositionMeasurement& m)
     const auto i = static_cast<std::size_t>(a);
     const Innovation inn = innovation(x[i], p[i], m.position_m(a), r_m2_);
     nis += inn.residual_m * inn.residual_m / inn.variance_m2;
+    z(a) = inn.residual_m / std::sqrt(inn.variance_m2);
   }
   return nis;
 }
 
+bool EkfStateEstimator::flow_changed(const AxisVector& z, std::int64_t t_ns) {
+  // While the heart rate is being acquired the innovations carry the acquisition's transient, not white
+  // noise: the test starts once the rate's bound is under kChangeTestBound.
+  if (rate_now_.bound_rad_s > kChangeTestBoundRadS) return false;
+  bool alarm = false;
+  for (int a = 0; a < cfg_.axes; ++a) {
+    if (models_[static_cast<std::size_t>(a)].active(kMean) == 0.0) continue;  // no flow on this axis
+    alarm = changes_.add(a, z(a), t_ns) || alarm;
+  }
+  if (!alarm) return false;
+  // Re-open where the change began (the oldest stored cycle if it began before), then replay: the frames
+  // since the change are re-applied to a flow free to move.
+  const int age = age_of(std::max(changes_.change_ns(), slot(count_ - 1).t_ns));
+  reopen_flow_level(slot(age));
+  replay_from(age);
+  changes_.clear();
+  ++flow_changes_;
+  return true;
+}
+
 std::optional<double> EkfStateEstimator::gate(Slot& s, int age, const PositionMeasurement& m) {
-  const double nis = prior_nis(s, m);
+  AxisVector z = AxisVector::Zero();
+  double nis = prior_nis(s, m, z);
+  // A step in the flow, detected before the gate would reject the truth: gate against the re-opened prior.
+  if (flow_changed(z, m.timestamp_ns)) nis = prior_nis(s, m, z);
   if (nis <= gate_nis_) return nis;
   ++consecutive_outliers_;
   // A run of gated frames on a healthy tracker is what a step in the flow looks like (eq. 30 halves it):
@@ -223,7 +273,7 @@ std::optional<double> EkfStateEstimator::gate(Slot& s, int age, const PositionMe
   if (consecutive_outliers_ != kReopenAfterOutliers) return std::nullopt;
   reopen_flow(s);
   replay_from(age);
-  const double reopened_nis = prior_nis(s, m);
+  const double reopened_nis = prior_nis(s, m, z);
   ++flow_reopened_;
   if (!(reopened_nis <= gate_nis_)) return std::nullopt;
   return reopened_nis;
@@ -318,7 +368,7 @@ void EkfStateEstimator::set_heart_rate_hz(double hz) {
   if (count_ == 0 || !std::isfinite(hz)) return;
   const double w = std::clamp(2.0 * std::numbers::pi * hz, rate_limits_.min_rad_s, rate_limits_.max_rad_s);
   // A known rate: no uncertainty left to diffuse the phase.
-  rate_now_ = RateState{w, 0.0, 0.0};
+  rate_now_ = RateState{w, 0.0, 0.0, 0};
   slot(0).rate = rate_now_;
 }
 

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "control/estimation/axis_ekf.hpp"
+#include "control/estimation/change_detector.hpp"
 #include "control/estimation/estimator_config.hpp"
 #include "control/estimation/rate_tracker.hpp"
 #include "control/state_estimator.hpp"
@@ -62,6 +63,9 @@ class EkfStateEstimator final : public StateEstimator {
   const AxisCovariance& axis_covariance(int axis) const {
     return p_now_[static_cast<std::size_t>(axis)];
   }
+  /// Steps in the flow the innovations' CUSUM detected (change_detector.hpp), each followed by re-opening
+  /// the flow covariance at the estimated change time.
+  std::uint32_t flow_changes_detected() const { return flow_changes_; }
   /// [Hz] The tracked heart rate now (the prior cfg.heart_rate_hz until the first updates).
   double heart_rate_hz() const;
   /// Takes the heart rate from elsewhere (a rate measured by an ECG, or a test's truth), clamped to the
@@ -105,15 +109,23 @@ class EkfStateEstimator final : public StateEstimator {
                 RateState& rate) const;
   bool finite_on_axes(const AxisVector& v) const;
   void replay_from(int age);
-  /// Adds the prior variance back to the flow states of slot s (after a run of gated frames).
+  /// Adds the prior variance back to the flow states of slot s (after a run of gated frames), and holds
+  /// the rate tracker while they re-converge.
   void reopen_flow(Slot& s) const;
+  /// Adds the prior variance back to the mean flow of slot s and to each harmonic along its phasor: the
+  /// flow's level and the pulse's amplitude may have stepped (eq. 30 halves both), its phase has not.
+  void reopen_flow_level(Slot& s) const;
   MeasurementResult reject(MeasurementResult why);
   /// Age of the slot whose cycle contains t_ns (t_ns within the ring's span).
   int age_of(std::int64_t t_ns) const;
   /// True when m repeats a frame already applied in s (same timestamp and sequence) or s is full.
   static bool slot_refuses(const Slot& s, const PositionMeasurement& m);
-  /// NIS of m against the prior of slot s run to m's timestamp, over the used axes.
-  double prior_nis(const Slot& s, const PositionMeasurement& m) const;
+  /// NIS of m against the prior of slot s run to m's timestamp, over the used axes; z gets each axis's
+  /// normalised innovation.
+  double prior_nis(const Slot& s, const PositionMeasurement& m, AxisVector& z) const;
+  /// Feeds the CUSUM with m's normalised innovations z; on an alarm re-opens the flow covariance at the
+  /// estimated change time, replays to the present and returns true.
+  bool flow_changed(const AxisVector& z, std::int64_t t_ns);
   /// m's NIS when it passes the gate on slot s (of the given age), re-opening the flow covariance after
   /// a run of gated frames; nothing when m is an outlier. Counts consecutive outliers and re-openings.
   std::optional<double> gate(Slot& s, int age, const PositionMeasurement& m);
@@ -139,6 +151,8 @@ class EkfStateEstimator final : public StateEstimator {
   std::int64_t newest_meas_ns_ = 0;      ///< timestamp of the newest accepted measurement
   double last_nis_ = 0.0;
   int consecutive_outliers_ = 0;
+  FlowChangeDetector changes_;
+  std::uint32_t flow_changes_ = 0;
   std::uint32_t flow_reopened_ = 0;  ///< times a run of gated frames re-opened the flow covariance
   /// Gated frames in a row that re-open the flow covariance (fewer than max_consecutive_outliers, 5 by
   /// default, so a flow step is followed before the filter would call itself diverged).

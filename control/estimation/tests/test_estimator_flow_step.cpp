@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace ema::control::estimation {
 namespace {
@@ -41,6 +42,46 @@ TEST(EstimatorFlowStep, HalvedFlowIsFollowedWithoutDivergence) {
   EXPECT_FALSE(ever_diverged);
   EXPECT_LT(worst_late_mps, 0.3e-3);
   EXPECT_GT(est.health().accepted, 1500u);  // 16 s of 100 Hz frames, nearly all accepted
+}
+
+// The same step with the shipped tuning (flow random walks 2e-8, the 99.9 % gate): the filter's flow is
+// too certain to follow a 1.5 mm/s step within the gate, and the innovations' CUSUM must see it first
+// (change_detector.hpp). After the step the prediction runs 1.5 mm/s fast: the position innovation grows
+// by ~15 um per 10 ms frame against its ~12 um sigma, so z passes 1.3 (10 / (1.3 - 0.5) = 13 frames)
+// within 2 frames and the sum reaches h = 10 within about 5 frames; the bound is 10 frames (100 ms)
+// after the step. No alarm before it: the false-alarm interval is ~7e4 frames (12 min) and the run has
+// 1200 before the step, so the chance of one is under 2 %. Once re-opened at the estimated change time
+// the flow converges as from a wrong start: within half a cardiac period (the convergence test's stated
+// time, 0.5 s), so from 12.1 + 0.5 s on the flow error stays under 0.3 mm/s (10 % of v0), and the filter
+// never declares itself diverged.
+TEST(EstimatorFlowStep, StepIsDetectedByTheCusumAndReconvergesWithTheShippedGate) {
+  testing::SimSettings s;
+  s.flow = FlowProfile{FlowKind::kPulsatileHalved, 0.003, 1.15, 1.0, 12.0};
+  testing::PlantSim sim(s, 11u);
+  EstimatorConfig cfg;
+  cfg.axes = 1;
+  EkfStateEstimator est(cfg);
+  est.reset(sim.capture());
+  AxisVector u = testing::test_gradient(0.0);
+  double worst_late_mps = 0.0, detected_at_s = -1.0;
+  bool ever_diverged = false;
+  std::uint32_t alarms_before_step = 0;
+  for (int k = 1; k <= 15000; ++k) {
+    testing::run_cycle(sim, est, u);
+    const double t = to_seconds(sim.now_ns());
+    u = testing::test_gradient(t);
+    ever_diverged = ever_diverged || est.health().diverged;
+    if (t < 12.0) alarms_before_step = est.flow_changes_detected();
+    if (detected_at_s < 0.0 && est.flow_changes_detected() > alarms_before_step) detected_at_s = t;
+    if (t >= 12.6) worst_late_mps = std::max(worst_late_mps, std::abs(est.estimate().flow_mps(0) - sim.flow_mps(0)));
+  }
+  std::printf("step detected at %.3f s; flow error after 12.6 s at most %.1f um/s; %u frames rejected\n",
+              detected_at_s, worst_late_mps * 1e6, est.health().rejected_other);
+  EXPECT_EQ(alarms_before_step, 0u);
+  EXPECT_GE(detected_at_s, 12.0);
+  EXPECT_LE(detected_at_s, 12.1);
+  EXPECT_LT(worst_late_mps, 0.3e-3);
+  EXPECT_FALSE(ever_diverged);
 }
 
 }  // namespace
