@@ -1,5 +1,7 @@
 #include "control/estimation/axis_ekf.hpp"
 
+#include "control/estimation/vector_drag.hpp"
+
 #include <cmath>
 
 namespace ema::control::estimation {
@@ -54,8 +56,8 @@ StepTrig make_step_trig(double omega_rad_s, double dt_s) {
   return t;
 }
 
-void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, AxisStateVector& x,
-                  AxisCovariance& p) {
+void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, double others_m2s2,
+                  AxisStateVector& x, AxisCovariance& p) {
   const double dt = trig.dt_s;
   const double m = x(kMean);
   // The harmonics rotate exactly; the flow seen by RK4 at the start, middle and end of the step.
@@ -71,12 +73,12 @@ void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, Ax
     next(i + 1) = -trig.sin_full[j] * c + trig.cos_full[j] * s;
     flow_end += next(i);
   }
-  const AxisState pv = rk4_step(model.plant, AxisState{x(kPos), x(kVel)}, u_tpm, flow_start, flow_mid,
-                                flow_end, dt);
+  const AxisState pv = vector_rk4_step(model.plant, AxisState{x(kPos), x(kVel)}, u_tpm, flow_start, flow_mid,
+                                       flow_end, others_m2s2, dt);
 
   // Jacobian at the start of the step; F = exp(A dt) to third order (|slope dt| ~ 0.15 at 1 kHz, so
   // the omitted fourth-order term is ~2e-5 of the step).
-  const double slope = drag_accel_slope(model.plant, x(kVel) - flow_start);
+  const double slope = vector_drag_slope(model.plant, x(kVel) - flow_start, others_m2s2);
   AxisCovariance a = AxisCovariance::Zero();
   a(kPos, kVel) = 1.0;
   a(kVel, kVel) = slope;

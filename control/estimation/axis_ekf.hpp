@@ -65,9 +65,10 @@ StepTrig make_step_trig(double omega_rad_s, double dt_s);
 
 /// Advances one axis by trig.dt_s (<= model.max_step_s) under gradient u held constant: RK4 on the
 /// plant with the harmonics rotated exactly, a third-order discretisation of the Jacobian on the
-/// covariance. Allocation-free.
-void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, AxisStateVector& x,
-                  AxisCovariance& p);
+/// covariance. The drag is the vector plant's (vector_drag.hpp), the other axes' squared relative speed
+/// others_m2s2 held over the step. Allocation-free.
+void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, double others_m2s2,
+                  AxisStateVector& x, AxisCovariance& p);
 
 /// Innovation of a position measurement z_m against the prior and its variance (with noise r_m2).
 struct Innovation {

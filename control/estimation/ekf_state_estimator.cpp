@@ -83,9 +83,21 @@ void EkfStateEstimator::predict_all(States& x, Covariances& p, const RateState& 
   StepTrig trig = make_step_trig(rate.omega_rad_s, span_s / static_cast<double>(steps));
   trig.phase_diffusion_rad2_s = phase_diffusion_rad2_s(rate_limits_, rate);
   for (std::int64_t k = 0; k < steps; ++k) {
+    // The drag depends on the relative velocity vector: each axis's filter takes the others' relative
+    // velocities from the estimate at the start of the step (docs/estimator.md, "Vector drag").
+    std::array<double, kMaxAxes> w2{};
     for (int a = 0; a < cfg_.axes; ++a) {
       const auto i = static_cast<std::size_t>(a);
-      predict_axis(models_[i], trig, u(a), x[i], p[i]);
+      const double w = x[i](kVel) - axis_flow(x[i]);
+      w2[i] = w * w;
+    }
+    for (int a = 0; a < cfg_.axes; ++a) {
+      const auto i = static_cast<std::size_t>(a);
+      double others = 0.0;
+      for (int b = 0; b < cfg_.axes; ++b) {
+        if (b != a) others += w2[static_cast<std::size_t>(b)];
+      }
+      predict_axis(models_[i], trig, u(a), others, x[i], p[i]);
     }
   }
 }

@@ -5,6 +5,7 @@ ema_add_gtest(ema_estimation_tests
     test_estimator_convergence.cpp
     test_estimator_flow_step.cpp
     test_estimator_heart_rate.cpp
+    test_estimator_vector_drag.cpp
     test_estimator_consistency.cpp
     test_estimator_health.cpp
     test_estimator_accuracy.cpp

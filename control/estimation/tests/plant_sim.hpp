@@ -57,6 +57,9 @@ struct SimSettings {
   double sigma_m = 10e-6;
   FlowProfile flow{FlowKind::kPulsatile, 0.003, 1.15, 1.0, 12.0};
   std::optional<Heartbeat> heartbeat;  // when set, the flow instead of `flow`
+  // The vector plant: the drag on each axis depends on the norm of the relative velocity over all axes
+  // (docs/physics.md section 1); otherwise each axis has its own scalar drag. Deterministic flow only.
+  bool vector_drag = false;
   PlantCoefficients plant = coefficients(PhysicalParams{});
   int substeps = 4;  // truth integration steps per loop cycle
   // Stochastic truth (consistency tests): the flow is m + h1 of the filter's own model, driven by
@@ -116,14 +119,49 @@ class PlantSim {
           tr.h2 = h2_end + std::sqrt(cfg_.q_pulse * h) * normal();
           tr.m += std::sqrt(cfg_.q_mean * h) * normal();
           tr.s.velocity_mps += std::sqrt(cfg_.q_accel * h) * normal();
-        } else {
+        } else if (!cfg_.vector_drag) {
           tr.s = rk4_step(cfg_.plant, tr.s, u(a), profile_mps(t0), profile_mps(t0 + 0.5 * h),
                           profile_mps(t0 + h), h);
         }
       }
     }
+    if (cfg_.vector_drag) vector_substeps(u, h);
     t_ns_ += cfg_.loop_period_ns;
     if (t_ns_ % cfg_.meas_period_ns == 0 && tracking_) in_flight_.push_back(capture());
+  }
+
+  /// [m/s^2] per axis: the vector plant's acceleration at velocities v and flow f on every axis.
+  AxisVector vector_accel(const AxisVector& v, double f, const AxisVector& u) const {
+    const PlantCoefficients& c = cfg_.plant;
+    AxisVector w = AxisVector::Zero();
+    for (int a = 0; a < cfg_.axes; ++a) w(a) = v(a) - f;
+    const double r = w.norm();
+    const double g = c.a1 + c.a2 * r + c.a3 * r / (1.0 + c.a4 * std::sqrt(r));
+    return g * w + c.a5 * u;
+  }
+
+  /// RK4 of all axes together over the loop period in cfg_.substeps steps of h (vector drag).
+  void vector_substeps(const AxisVector& u, double h) {
+    AxisVector p = AxisVector::Zero(), v = AxisVector::Zero();
+    for (int a = 0; a < cfg_.axes; ++a) {
+      p(a) = truth_[static_cast<std::size_t>(a)].s.position_m;
+      v(a) = truth_[static_cast<std::size_t>(a)].s.velocity_mps;
+    }
+    for (int k = 0; k < cfg_.substeps; ++k) {
+      const double t0 = to_seconds(t_ns_) + k * h;
+      const AxisVector k1 = vector_accel(v, profile_mps(t0), u);
+      const AxisVector v2 = v + 0.5 * h * k1;
+      const AxisVector k2 = vector_accel(v2, profile_mps(t0 + 0.5 * h), u);
+      const AxisVector v3 = v + 0.5 * h * k2;
+      const AxisVector k3 = vector_accel(v3, profile_mps(t0 + 0.5 * h), u);
+      const AxisVector v4 = v + h * k3;
+      const AxisVector k4 = vector_accel(v4, profile_mps(t0 + h), u);
+      p += h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4);
+      v += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    for (int a = 0; a < cfg_.axes; ++a) {
+      truth_[static_cast<std::size_t>(a)].s = AxisState{p(a), v(a)};
+    }
   }
 
   /// The newest frame whose latency has elapsed by now (older arrived ones are dropped, as the loop
