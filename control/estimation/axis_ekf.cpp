@@ -6,6 +6,78 @@
 
 namespace ema::control::estimation {
 
+namespace {
+
+// The states a model uses are a prefix of [p, v, m, c1, s1, c2, s2] (make_axis_model), the rest pinned
+// to 0 with zero covariance: the covariance is propagated and updated on that N x N block alone, with
+// fixed-size types (N = 2, 3, 5 or 7).
+
+/// P <- F (P + Qc dt/2) F' + Qc dt/2 on the used block: the trapezoidal discretisation of the process
+/// noise, (F Qc F' + Qc) dt / 2, with F = exp(A dt) to third order (|slope dt| ~ 0.15 at 1 kHz, so the
+/// omitted fourth-order term is ~2e-5 of the step), plus the phase diffusion of the rate's uncertainty.
+template <int N>
+void propagate_covariance(const AxisModel& model, const StepTrig& trig, double slope, const AxisStateVector& x,
+                          AxisCovariance& p_full) {
+  using M = Eigen::Matrix<double, N, N>;
+  using V = Eigen::Matrix<double, N, 1>;
+  const double dt = trig.dt_s;
+  constexpr int kHarmonics = N > kMean ? (N - 3) / 2 : 0;  // = model.harmonics (make_axis_model)
+  M a = M::Zero();
+  a(kPos, kVel) = dt;
+  a(kVel, kVel) = slope * dt;
+  if constexpr (N > kMean) a(kVel, kMean) = -slope * dt;
+  for (int k = 1; k <= kHarmonics; ++k) {
+    const int i = harmonic_index(k);
+    const double w = k * trig.omega_rad_s * dt;
+    a(kVel, i) = -slope * dt;
+    a(i, i + 1) = w;
+    a(i + 1, i) = -w;
+  }
+  // I + a + a^2/2 + a^3/6 in Horner form.
+  const M f = M::Identity() + a * (M::Identity() + 0.5 * a * (M::Identity() + a * (1.0 / 3.0)));
+
+  V half_q = V::Constant(model.q_pulse);
+  half_q(kPos) = 0.0;
+  half_q(kVel) = model.q_accel;
+  if constexpr (N > kMean) half_q(kMean) = model.q_mean;
+  half_q *= 0.5 * dt;
+  M pb = p_full.template topLeftCorner<N, N>();
+  pb.diagonal() += half_q;
+  M pn = f * pb * f.transpose();
+  pn.diagonal() += half_q;
+  // The rate's uncertainty diffuses harmonic k's phase by k^2 D: noise along its direction of rotation
+  // d(c, s)/dw = (s, -c) t, of density k^2 D (c^2 + s^2) (rate_tracker.hpp).
+  for (int k = 1; k <= kHarmonics; ++k) {
+    const int i = harmonic_index(k);
+    const double d = k * k * trig.phase_diffusion_rad2_s * dt;
+    const double c = x(i), s = x(i + 1);
+    pn(i, i) += d * s * s;
+    pn(i + 1, i + 1) += d * c * c;
+    pn(i, i + 1) -= d * c * s;
+    pn(i + 1, i) -= d * c * s;
+  }
+  p_full.template topLeftCorner<N, N>() = 0.5 * (pn + pn.transpose());
+}
+
+/// Kalman update of the used block with a position measurement (Joseph form, keeps P symmetric positive).
+template <int N>
+void update_states(double z_m, double r_m2, AxisStateVector& x_full, AxisCovariance& p_full) {
+  using M = Eigen::Matrix<double, N, N>;
+  using V = Eigen::Matrix<double, N, 1>;
+  const M p = p_full.template topLeftCorner<N, N>();
+  const double residual = z_m - x_full(kPos);
+  const double variance = p(kPos, kPos) + r_m2;
+  const V k = p.col(kPos) / variance;
+  x_full.template head<N>() += k * residual;
+  // Joseph form: (I - K H) P (I - K H)' + K r K', with H = e_pos'.
+  M ikh = M::Identity();
+  ikh.col(kPos) -= k;
+  const M pn = ikh * p * ikh.transpose() + (k * r_m2) * k.transpose();
+  p_full.template topLeftCorner<N, N>() = 0.5 * (pn + pn.transpose());
+}
+
+}  // namespace
+
 AxisModel make_axis_model(const EstimatorConfig& cfg, int axis) {
   AxisModel m;
   m.plant = cfg.plant;
@@ -21,6 +93,7 @@ AxisModel make_axis_model(const EstimatorConfig& cfg, int axis) {
     m.active(harmonic_index(k) + 1) = 0.0;
   }
   if (model == FlowModel::kZero) m.active(kMean) = 0.0;
+  m.states = model == FlowModel::kZero ? 2 : 3 + 2 * m.harmonics;
   return m;
 }
 
@@ -76,48 +149,14 @@ void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, do
   const AxisState pv = vector_rk4_step(model.plant, AxisState{x(kPos), x(kVel)}, u_tpm, flow_start, flow_mid,
                                        flow_end, others_m2s2, dt);
 
-  // Jacobian at the start of the step; F = exp(A dt) to third order (|slope dt| ~ 0.15 at 1 kHz, so
-  // the omitted fourth-order term is ~2e-5 of the step).
+  // Jacobian at the start of the step.
   const double slope = vector_drag_slope(model.plant, x(kVel) - flow_start, others_m2s2);
-  AxisCovariance a = AxisCovariance::Zero();
-  a(kPos, kVel) = 1.0;
-  a(kVel, kVel) = slope;
-  a(kVel, kMean) = -slope;
-  for (int k = 1; k <= model.harmonics; ++k) {
-    const int i = harmonic_index(k);
-    const double w = k * trig.omega_rad_s;
-    a(kVel, i) = -slope;
-    a(i, i + 1) = w;
-    a(i + 1, i) = -w;
+  switch (model.states) {
+    case 2: propagate_covariance<2>(model, trig, slope, x, p); break;
+    case 3: propagate_covariance<3>(model, trig, slope, x, p); break;
+    case 5: propagate_covariance<5>(model, trig, slope, x, p); break;
+    default: propagate_covariance<kAxisStates>(model, trig, slope, x, p); break;
   }
-  a = (a * dt).eval();
-  const AxisCovariance a2 = a * a;
-  const AxisCovariance f = AxisCovariance::Identity() + a + 0.5 * a2 + (1.0 / 6.0) * a2 * a;
-
-  AxisStateVector qc = AxisStateVector::Constant(model.q_pulse);
-  qc(kPos) = 0.0;
-  qc(kVel) = model.q_accel;
-  qc(kMean) = model.q_mean;
-  qc = qc.cwiseProduct(model.active);
-  // Trapezoidal discretisation of the process noise: Qd = (F Qc F' + Qc) dt / 2.
-  AxisCovariance qd = f * qc.asDiagonal() * f.transpose();
-  qd.diagonal() += qc;
-  qd *= 0.5 * dt;
-  // The rate's uncertainty diffuses harmonic k's phase by k^2 D: noise along its direction of rotation
-  // d(c, s)/dw = (s, -c) t, of density k^2 D (c^2 + s^2) (rate_tracker.hpp).
-  for (int k = 1; k <= model.harmonics; ++k) {
-    const int i = harmonic_index(k);
-    const double d = k * k * trig.phase_diffusion_rad2_s * dt;
-    const double c = x(i), s = x(i + 1);
-    qd(i, i) += d * s * s;
-    qd(i + 1, i + 1) += d * c * c;
-    qd(i, i + 1) -= d * c * s;
-    qd(i + 1, i) -= d * c * s;
-  }
-
-  const AxisCovariance mask = model.active * model.active.transpose();
-  p = (f * p * f.transpose() + qd).cwiseProduct(mask);
-  p = (0.5 * (p + p.transpose())).eval();
 
   next(kPos) = pv.position_m;
   next(kVel) = pv.velocity_mps;
@@ -126,15 +165,12 @@ void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, do
 
 void update_axis(const AxisModel& model, double z_m, double r_m2, AxisStateVector& x,
                  AxisCovariance& p) {
-  const Innovation inn = innovation(x, p, z_m, r_m2);
-  const AxisStateVector k = p.col(kPos) / inn.variance_m2;
-  x += k * inn.residual_m;
-  // Joseph form: (I - K H) P (I - K H)' + K r K', with H = e_pos'.
-  AxisCovariance ikh = AxisCovariance::Identity();
-  ikh.col(kPos) -= k;
-  p = ikh * p * ikh.transpose() + (k * r_m2) * k.transpose();
-  p = (0.5 * (p + p.transpose())).eval();
-  x = x.cwiseProduct(model.active);
+  switch (model.states) {
+    case 2: update_states<2>(z_m, r_m2, x, p); break;
+    case 3: update_states<3>(z_m, r_m2, x, p); break;
+    case 5: update_states<5>(z_m, r_m2, x, p); break;
+    default: update_states<kAxisStates>(z_m, r_m2, x, p); break;
+  }
 }
 
 void promote_second_harmonic(double pulse_var_m2s2, AxisStateVector& x, AxisCovariance& p) {

@@ -37,6 +37,7 @@ constexpr int harmonic_index(int k) { return kH1 + 2 * (k - 1); }
 struct AxisModel {
   PlantCoefficients plant;
   int harmonics = 0;             ///< [1] harmonics modelled on this axis (0 without the periodic model)
+  int states = kAxisStates;      ///< [1] the states used: a prefix of the state vector (2, 3, 5 or 7)
   double q_accel = 0.0;          ///< [m^2/s^3]
   double q_mean = 0.0;           ///< [m^2/s^3]
   double q_pulse = 0.0;          ///< [m^2/s^3]
