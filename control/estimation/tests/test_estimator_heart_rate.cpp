@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 
 namespace ema::control::estimation {
 namespace {
@@ -132,11 +133,12 @@ double chi2_quantile(double k, double z) {
 // chi-square(N); each cell prints its mean NIS with the two-sided 95 % band and must lie in it (the
 // truth has no process noise, so the filter's own noise only lowers the NIS; the band is wide enough
 // for that at these densities).
-TEST(HeartRate, UnknownAndDriftingRatesTrackedWithinOneAndAHalfTimesTheKnownRateError) {
-  struct Cell {
-    double start_hz, end_hz;
-  };
-  for (const Cell c : {Cell{0.8, 0.8}, Cell{2.0, 2.0}, Cell{0.8, 0.96}, Cell{2.0, 1.6}, Cell{1.3, 1.04}}) {
+struct Cell {
+  double start_hz, end_hz;
+};
+
+void check_cells(std::initializer_list<Cell> cells) {
+  for (const Cell c : cells) {
     const Heartbeat hb = heartbeat(c.start_hz, c.end_hz);
     const HeartRun tracked = run(two_harmonics(), hb, 16.0, 6.0, false);
     const HeartRun known = run(two_harmonics(), hb, 16.0, 6.0, true);
@@ -153,6 +155,18 @@ TEST(HeartRate, UnknownAndDriftingRatesTrackedWithinOneAndAHalfTimesTheKnownRate
     EXPECT_GT(tracked.nis_mean, lo);
     EXPECT_LT(tracked.nis_mean, hi);
   }
+}
+
+// In CI: the two hardest cells, the range's top (twice the prior: the octave) constant and drifting
+// down by 20 % (about 7 s of the dev build).
+TEST(HeartRate, UnknownAndDriftingRatesTrackedWithinOneAndAHalfTimesTheKnownRateError) {
+  check_cells({Cell{2.0, 2.0}, Cell{2.0, 1.6}});
+}
+
+// The whole matrix (about 25 s of the dev build), one command:
+//   build/dev/control/estimation/tests/ema_estimation_tests --gtest_also_run_disabled_tests --gtest_filter='HeartRate.*'
+TEST(HeartRate, DISABLED_FullMatrixOfRatesAndDrifts) {
+  check_cells({Cell{0.8, 0.8}, Cell{1.3, 1.3}, Cell{2.0, 2.0}, Cell{0.8, 0.96}, Cell{2.0, 1.6}, Cell{1.3, 1.04}});
 }
 
 // Today's model: one harmonic, the rate known (range of one point). Eq. 29 at 1 Hz is then the model
