@@ -1,108 +1,197 @@
 #include "control/estimation/axis_ekf.hpp"
 
+#include "control/estimation/vector_drag.hpp"
+
 #include <cmath>
-#include <numbers>
 
 namespace ema::control::estimation {
+
+namespace {
+
+// The states a model uses are a prefix of [p, v, m, c1, s1, c2, s2] (make_axis_model), the rest pinned
+// to 0 with zero covariance: the covariance is propagated and updated on that N x N block alone, with
+// fixed-size types (N = 2, 3, 5 or 7).
+
+/// P <- F (P + Qc dt/2) F' + Qc dt/2 on the used block: the trapezoidal discretisation of the process
+/// noise, (F Qc F' + Qc) dt / 2, with F = exp(A dt) to third order (|slope dt| ~ 0.15 at 1 kHz, so the
+/// omitted fourth-order term is ~2e-5 of the step), plus the phase diffusion of the rate's uncertainty.
+template <int N>
+void propagate_covariance(const AxisModel& model, const StepTrig& trig, double slope, const AxisStateVector& x,
+                          AxisCovariance& p_full) {
+  using M = Eigen::Matrix<double, N, N>;
+  using V = Eigen::Matrix<double, N, 1>;
+  const double dt = trig.dt_s;
+  constexpr int kHarmonics = N > kMean ? (N - 3) / 2 : 0;  // = model.harmonics (make_axis_model)
+  M a = M::Zero();
+  a(kPos, kVel) = dt;
+  a(kVel, kVel) = slope * dt;
+  if constexpr (N > kMean) a(kVel, kMean) = -slope * dt;
+  for (int k = 1; k <= kHarmonics; ++k) {
+    const int i = harmonic_index(k);
+    const double w = k * trig.omega_rad_s * dt;
+    a(kVel, i) = -slope * dt;
+    a(i, i + 1) = w;
+    a(i + 1, i) = -w;
+  }
+  // I + a + a^2/2 + a^3/6 in Horner form.
+  const M f = M::Identity() + a * (M::Identity() + 0.5 * a * (M::Identity() + a * (1.0 / 3.0)));
+
+  V half_q = V::Constant(model.q_pulse);
+  half_q(kPos) = 0.0;
+  half_q(kVel) = model.q_accel;
+  if constexpr (N > kMean) half_q(kMean) = model.q_mean;
+  half_q *= 0.5 * dt;
+  M pb = p_full.template topLeftCorner<N, N>();
+  pb.diagonal() += half_q;
+  M pn = f * pb * f.transpose();
+  pn.diagonal() += half_q;
+  // The rate's uncertainty diffuses harmonic k's phase by k^2 D: noise along its direction of rotation
+  // d(c, s)/dw = (s, -c) t, of density k^2 D (c^2 + s^2) (rate_tracker.hpp).
+  for (int k = 1; k <= kHarmonics; ++k) {
+    const int i = harmonic_index(k);
+    const double d = k * k * trig.phase_diffusion_rad2_s * dt;
+    const double c = x(i), s = x(i + 1);
+    pn(i, i) += d * s * s;
+    pn(i + 1, i + 1) += d * c * c;
+    pn(i, i + 1) -= d * c * s;
+    pn(i + 1, i) -= d * c * s;
+  }
+  p_full.template topLeftCorner<N, N>() = 0.5 * (pn + pn.transpose());
+}
+
+/// Kalman update of the used block with a position measurement (Joseph form, keeps P symmetric positive).
+template <int N>
+void update_states(double z_m, double r_m2, AxisStateVector& x_full, AxisCovariance& p_full) {
+  using M = Eigen::Matrix<double, N, N>;
+  using V = Eigen::Matrix<double, N, 1>;
+  const M p = p_full.template topLeftCorner<N, N>();
+  const double residual = z_m - x_full(kPos);
+  const double variance = p(kPos, kPos) + r_m2;
+  const V k = p.col(kPos) / variance;
+  x_full.template head<N>() += k * residual;
+  // Joseph form: (I - K H) P (I - K H)' + K r K', with H = e_pos'.
+  M ikh = M::Identity();
+  ikh.col(kPos) -= k;
+  const M pn = ikh * p * ikh.transpose() + (k * r_m2) * k.transpose();
+  p_full.template topLeftCorner<N, N>() = 0.5 * (pn + pn.transpose());
+}
+
+}  // namespace
 
 AxisModel make_axis_model(const EstimatorConfig& cfg, int axis) {
   AxisModel m;
   m.plant = cfg.plant;
-  m.omega_rad_s = 2.0 * std::numbers::pi * cfg.heart_rate_hz;
   m.q_accel = cfg.accel_noise_psd;
   m.q_mean = cfg.flow_mean_noise_psd;
   m.q_pulse = cfg.flow_pulse_noise_psd;
   m.max_step_s = 1.0 / cfg.loop_rate_hz;
   m.active = AxisStateVector::Ones();
   const FlowModel model = (cfg.flow_axis < 0 || cfg.flow_axis == axis) ? cfg.flow_model : FlowModel::kZero;
-  if (model != FlowModel::kPeriodic) {
-    m.active(kH1) = 0.0;
-    m.active(kH2) = 0.0;
+  m.harmonics = model == FlowModel::kPeriodic ? cfg.harmonics : 0;
+  for (int k = m.harmonics + 1; k <= kMaxHarmonics; ++k) {
+    m.active(harmonic_index(k)) = 0.0;
+    m.active(harmonic_index(k) + 1) = 0.0;
   }
   if (model == FlowModel::kZero) m.active(kMean) = 0.0;
+  m.states = model == FlowModel::kZero ? 2 : 3 + 2 * m.harmonics;
   return m;
 }
 
 void initial_axis(const EstimatorConfig& cfg, const AxisModel& model, double position_m,
                   AxisStateVector& x, AxisCovariance& p) {
-  x << position_m, 0.0, cfg.flow_prior_mps, 0.0, 0.0;
-  AxisStateVector var;
-  var << cfg.measurement_sigma_m * cfg.measurement_sigma_m,
-      cfg.velocity_prior_sigma_mps * cfg.velocity_prior_sigma_mps,
-      cfg.flow_prior_sigma_mps * cfg.flow_prior_sigma_mps,
-      cfg.pulse_prior_sigma_mps * cfg.pulse_prior_sigma_mps,
-      cfg.pulse_prior_sigma_mps * cfg.pulse_prior_sigma_mps;
+  x.setZero();
+  x(kPos) = position_m;
+  x(kMean) = cfg.flow_prior_mps;
+  AxisStateVector var = AxisStateVector::Constant(cfg.pulse_prior_sigma_mps * cfg.pulse_prior_sigma_mps);
+  var(kPos) = cfg.measurement_sigma_m * cfg.measurement_sigma_m;
+  var(kVel) = cfg.velocity_prior_sigma_mps * cfg.velocity_prior_sigma_mps;
+  var(kMean) = cfg.flow_prior_sigma_mps * cfg.flow_prior_sigma_mps;
   x = x.cwiseProduct(model.active);
   p = var.cwiseProduct(model.active).asDiagonal();
 }
 
-StepTrig make_step_trig(const AxisModel& model, double dt_s) {
+StepTrig make_step_trig(double omega_rad_s, double dt_s) {
   StepTrig t;
   t.dt_s = dt_s;
-  const double half = 0.5 * model.omega_rad_s * dt_s;
-  t.cos_half = std::cos(half);
-  t.sin_half = std::sin(half);
-  t.cos_full = std::cos(2.0 * half);
-  t.sin_full = std::sin(2.0 * half);
+  t.omega_rad_s = omega_rad_s;
+  const double half = 0.5 * omega_rad_s * dt_s;
+  t.cos_half[0] = std::cos(half);
+  t.sin_half[0] = std::sin(half);
+  t.cos_full[0] = std::cos(2.0 * half);
+  t.sin_full[0] = std::sin(2.0 * half);
+  // Harmonic k + 1 from harmonic k and the fundamental: the angle-addition formulas.
+  for (std::size_t k = 1; k < kMaxHarmonics; ++k) {
+    t.cos_half[k] = t.cos_half[k - 1] * t.cos_half[0] - t.sin_half[k - 1] * t.sin_half[0];
+    t.sin_half[k] = t.sin_half[k - 1] * t.cos_half[0] + t.cos_half[k - 1] * t.sin_half[0];
+    t.cos_full[k] = t.cos_full[k - 1] * t.cos_full[0] - t.sin_full[k - 1] * t.sin_full[0];
+    t.sin_full[k] = t.sin_full[k - 1] * t.cos_full[0] + t.cos_full[k - 1] * t.sin_full[0];
+  }
   return t;
 }
 
-void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, AxisStateVector& x,
-                  AxisCovariance& p) {
+void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, double others_m2s2,
+                  AxisStateVector& x, AxisCovariance& p) {
   const double dt = trig.dt_s;
-  const double w = model.omega_rad_s;
   const double m = x(kMean);
-  const double h1 = x(kH1);
-  const double h2 = x(kH2);
-  // The harmonic rotates exactly; the flow seen by RK4 at the start, middle and end of the step.
-  const double h1_mid = trig.cos_half * h1 + trig.sin_half * h2;
-  const double h1_end = trig.cos_full * h1 + trig.sin_full * h2;
-  const double h2_end = -trig.sin_full * h1 + trig.cos_full * h2;
-  const double flow_start = m + h1;
-  const AxisState next = rk4_step(model.plant, AxisState{x(kPos), x(kVel)}, u_tpm, flow_start,
-                                  m + h1_mid, m + h1_end, dt);
+  // The harmonics rotate exactly; the flow seen by RK4 at the start, middle and end of the step.
+  double flow_start = m, flow_mid = m, flow_end = m;
+  AxisStateVector next = x;
+  for (int k = 1; k <= model.harmonics; ++k) {
+    const int i = harmonic_index(k);
+    const auto j = static_cast<std::size_t>(k - 1);
+    const double c = x(i), s = x(i + 1);
+    flow_start += c;
+    flow_mid += trig.cos_half[j] * c + trig.sin_half[j] * s;
+    next(i) = trig.cos_full[j] * c + trig.sin_full[j] * s;
+    next(i + 1) = -trig.sin_full[j] * c + trig.cos_full[j] * s;
+    flow_end += next(i);
+  }
+  const AxisState pv = vector_rk4_step(model.plant, AxisState{x(kPos), x(kVel)}, u_tpm, flow_start, flow_mid,
+                                       flow_end, others_m2s2, dt);
 
-  // Jacobian at the start of the step; F = exp(A dt) to third order (|slope dt| ~ 0.15 at 1 kHz, so
-  // the omitted fourth-order term is ~2e-5 of the step).
-  const double slope = drag_accel_slope(model.plant, x(kVel) - flow_start);
-  AxisCovariance a = AxisCovariance::Zero();
-  a(kPos, kVel) = 1.0;
-  a(kVel, kVel) = slope;
-  a(kVel, kMean) = -slope;
-  a(kVel, kH1) = -slope;
-  a(kH1, kH2) = w;
-  a(kH2, kH1) = -w;
-  a = (a * dt).eval();
-  const AxisCovariance a2 = a * a;
-  const AxisCovariance f = AxisCovariance::Identity() + a + 0.5 * a2 + (1.0 / 6.0) * a2 * a;
+  // Jacobian at the start of the step.
+  const double slope = vector_drag_slope(model.plant, x(kVel) - flow_start, others_m2s2);
+  switch (model.states) {
+    case 2: propagate_covariance<2>(model, trig, slope, x, p); break;
+    case 3: propagate_covariance<3>(model, trig, slope, x, p); break;
+    case 5: propagate_covariance<5>(model, trig, slope, x, p); break;
+    default: propagate_covariance<kAxisStates>(model, trig, slope, x, p); break;
+  }
 
-  AxisStateVector qc;
-  qc << 0.0, model.q_accel, model.q_mean, model.q_pulse, model.q_pulse;
-  qc = qc.cwiseProduct(model.active);
-  // Trapezoidal discretisation of the process noise: Qd = (F Qc F' + Qc) dt / 2.
-  AxisCovariance qd = f * qc.asDiagonal() * f.transpose();
-  qd.diagonal() += qc;
-  qd *= 0.5 * dt;
-
-  const AxisCovariance mask = model.active * model.active.transpose();
-  p = (f * p * f.transpose() + qd).cwiseProduct(mask);
-  p = (0.5 * (p + p.transpose())).eval();
-
-  x << next.position_m, next.velocity_mps, m, h1_end, h2_end;
-  x = x.cwiseProduct(model.active);
+  next(kPos) = pv.position_m;
+  next(kVel) = pv.velocity_mps;
+  x = next.cwiseProduct(model.active);
 }
 
 void update_axis(const AxisModel& model, double z_m, double r_m2, AxisStateVector& x,
                  AxisCovariance& p) {
-  const Innovation inn = innovation(x, p, z_m, r_m2);
-  const AxisStateVector k = p.col(kPos) / inn.variance_m2;
-  x += k * inn.residual_m;
-  // Joseph form: (I - K H) P (I - K H)' + K r K', with H = e_pos'.
-  AxisCovariance ikh = AxisCovariance::Identity();
-  ikh.col(kPos) -= k;
-  p = ikh * p * ikh.transpose() + (k * r_m2) * k.transpose();
-  p = (0.5 * (p + p.transpose())).eval();
-  x = x.cwiseProduct(model.active);
+  switch (model.states) {
+    case 2: update_states<2>(z_m, r_m2, x, p); break;
+    case 3: update_states<3>(z_m, r_m2, x, p); break;
+    case 5: update_states<5>(z_m, r_m2, x, p); break;
+    default: update_states<kAxisStates>(z_m, r_m2, x, p); break;
+  }
+}
+
+void promote_second_harmonic(double pulse_var_m2s2, AxisStateVector& x, AxisCovariance& p) {
+  const int first = harmonic_index(1), second = harmonic_index(2);
+  x.segment<2>(first) = x.segment<2>(second);
+  x.segment<2>(second).setZero();
+  // Rows and columns of the second harmonic move to the first; the new second is uncorrelated.
+  p.block<2, kAxisStates>(first, 0) = p.block<2, kAxisStates>(second, 0);
+  p.block<kAxisStates, 2>(0, first) = p.block<kAxisStates, 2>(0, second);
+  p.block<2, kAxisStates>(second, 0).setZero();
+  p.block<kAxisStates, 2>(0, second).setZero();
+  p(second, second) = pulse_var_m2s2;
+  p(second + 1, second + 1) = pulse_var_m2s2;
+}
+
+double axis_flow_variance(const AxisCovariance& p) {
+  // flow = h' x with h = e_m + sum_k e_ck: var = h' P h.
+  AxisStateVector h = AxisStateVector::Zero();
+  h(kMean) = 1.0;
+  for (int k = 1; k <= kMaxHarmonics; ++k) h(harmonic_index(k)) = 1.0;
+  return h.dot(p * h);
 }
 
 }  // namespace ema::control::estimation
