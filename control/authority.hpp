@@ -12,6 +12,8 @@ namespace ema::control {
 
 /// [m/s] Largest steady speed of the robot relative to the blood at gradient cap_tpm: the w > 0 where
 /// drag_accel(w) + a5 cap = 0. Drag is odd and strictly decreasing, so bisection finds the unique root.
+/// The same in every direction: the vector drag at w = s d (|d| = 1) is drag_accel(s) d, whose magnitude
+/// is that of the one-axis drag at the speed s (control/plant.hpp), and the cap bounds |u|.
 double max_relative_speed_mps(const PlantCoefficients& c, double cap_tpm);
 
 /// [T/m] Gradient that holds the acceleration y_d'' at velocity y_d' against flow v_f on one axis,
@@ -19,6 +21,17 @@ double max_relative_speed_mps(const PlantCoefficients& c, double cap_tpm);
 inline double feedforward_gradient_tpm(const PlantCoefficients& c, double yd_dot_mps,
                                        double yd_ddot_mps2, double flow_mps) {
   return (yd_ddot_mps2 - drag_accel(c, yd_dot_mps - flow_mps)) / c.a5;
+}
+
+/// [T/m] The same over `axes` axes with the vector drag: a5 u = y_d'' - D(y_d' - v_f), D coupling the axes
+/// through |y_d' - v_f| (control/plant.hpp). With one axis each entry is feedforward_gradient_tpm().
+inline AxisVector feedforward_gradient_tpm(const PlantCoefficients& c, const AxisVector& yd_dot_mps,
+                                           const AxisVector& yd_ddot_mps2, const AxisVector& flow_mps, int axes,
+                                           DragModel drag = DragModel::kVector) {
+  const AxisVector d = drag_accel(c, yd_dot_mps - flow_mps, axes, drag);
+  AxisVector u = AxisVector::Zero();
+  for (int k = 0; k < axes; ++k) u[k] = (yd_ddot_mps2[k] - d[k]) / c.a5;
+  return u;
 }
 
 // Reachable gradient: how large a gradient the loop can really deliver in a direction.

@@ -30,6 +30,9 @@ struct ControlStackConfig {
   double dt_s = 1e-3;                  ///< [s] loop period
   ActuationMatrix actuation = ActuationMatrix::Zero(1, 1);  ///< [T/m/A] axes x coils
   CoilVector current_limit_a = CoilVector::Ones(1);          ///< [A] per coil
+  /// the drag the GLC cancels and the authority check assumes: the vector form (the physics); kPerAxis
+  /// only reproduces the former law for the drag study (tools/drag_study)
+  DragModel drag = DragModel::kVector;
 };
 
 /// Everything one cycle decided.
@@ -49,7 +52,7 @@ class ControlStack {
   /// cfg must have passed the configuration checks (stability, cap, allocation).
   explicit ControlStack(const ControlStackConfig& cfg)
       : cfg_(cfg),
-        glc_(cfg.plant, cfg.gains, cfg.axes, cfg.anti_windup),
+        glc_(cfg.plant, cfg.gains, cfg.axes, cfg.anti_windup, cfg.drag),
         pid_(cfg.pid, cfg.axes, cfg.anti_windup),
         cap_(cfg.gradient_cap_tpm),
         alloc_(cfg.actuation, cfg.current_limit_a) {}
@@ -77,9 +80,8 @@ class ControlStack {
     else glc_.commit(c.law, c.cap, cfg_.dt_s);
     // Authority: the steady gradient that the reference itself needs against the estimated flow, within
     // the cap and within every coil's current limit (the allocation would scale it down otherwise).
-    AxisVector ff = AxisVector::Zero();
-    for (int k = 0; k < cfg_.axes; ++k)
-      ff[k] = feedforward_gradient_tpm(cfg_.plant, ref.velocity_mps[k], ref.accel_mps2[k], est.flow_mps[k]);
+    const AxisVector ff =
+        feedforward_gradient_tpm(cfg_.plant, ref.velocity_mps, ref.accel_mps2, est.flow_mps, cfg_.axes, cfg_.drag);
     c.authority_ok = ff.norm() <= cap_.cap_tpm() && !alloc_.allocate(ff).limited;
     return c;
   }

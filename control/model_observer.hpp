@@ -38,13 +38,12 @@ class ModelObserver final : public StateEstimator {
     const double dt = to_seconds(now_ns - t_ns_);
     t_ns_ = now_ns;
     if (!(dt > 0.0)) return;
-    for (int k = 0; k < c_.axes; ++k) {
-      AxisState s{est_.position_m[k], est_.velocity_mps[k]};
-      const double vf = est_.flow_mps[k];
-      s = rk4_step(c_.plant, s, applied_u_tpm[k], vf, vf, vf, dt);
-      est_.position_m[k] = s.position_m;
-      est_.velocity_mps[k] = s.velocity_mps;
-    }
+    // The model's drag couples the axes through |w| (control/plant.hpp): one step of the whole vector.
+    const AxisVector& vf = est_.flow_mps;
+    const PlantState s =
+        rk4_step(c_.plant, PlantState{est_.position_m, est_.velocity_mps}, applied_u_tpm, vf, vf, vf, dt, c_.axes);
+    est_.position_m = s.position_m;
+    est_.velocity_mps = s.velocity_mps;
     health_.time_since_measurement_s = to_seconds(now_ns - last_meas_ns_);
     health_.starved = health_.time_since_measurement_s > c_.starvation_s;
   }

@@ -1,11 +1,15 @@
-// The microrobot plant of the seed paper (section 2), one model per axis.
+// The microrobot plant of the seed paper (section 2), in vector form over 1 to 3 axes.
 //
 //   dp/dt = v
-//   dv/dt = a1 w + a2 |w| w + a3 |w| w / (1 + a4 sqrt|w|) + a5 u,   w = v - v_f
+//   dv/dt = a1 w + a2 |w| w + a3 |w| w / (1 + a4 sqrt|w|) + a5 u,   w = v - v_f,  |w| its norm
 //
 // The paper prints w^2 and sqrt(w); the drag opposes the relative motion, so |w| w and sqrt|w| are the
-// sign-consistent forms (docs/physics.md section 1).
+// sign-consistent forms. The drag depends on the speed through the blood, the norm of the relative velocity
+// vector, not on each component apart; with one axis |w| = |w_x| and the two agree (docs/physics.md
+// section 1).
 #pragma once
+
+#include "control/types.hpp"
 
 #include <cmath>
 
@@ -41,10 +45,16 @@ inline PlantCoefficients coefficients(const PhysicalParams& p) {
   return c;
 }
 
-/// [m/s^2] Drag acceleration at relative velocity w [m/s]; odd in w, always opposing w.
+/// [m/s^2] One component of the drag: w_mps [m/s] the component of the relative velocity, speed_mps [m/s]
+/// the norm |w| of the whole vector. The scalar and the vector forms below both evaluate this one
+/// expression, so with one axis (speed = |w_x|) they give the same double.
+inline double drag_component(const PlantCoefficients& c, double speed_mps, double w_mps) {
+  return c.a1 * w_mps + c.a2 * speed_mps * w_mps + c.a3 * speed_mps * w_mps / (1.0 + c.a4 * std::sqrt(speed_mps));
+}
+
+/// [m/s^2] Drag acceleration at relative velocity w [m/s] along one axis; odd in w, always opposing w.
 inline double drag_accel(const PlantCoefficients& c, double w_mps) {
-  const double aw = std::abs(w_mps);
-  return c.a1 * w_mps + c.a2 * aw * w_mps + c.a3 * aw * w_mps / (1.0 + c.a4 * std::sqrt(aw));
+  return drag_component(c, std::abs(w_mps), w_mps);
 }
 
 /// [1/s] d(drag_accel)/dw, used by the estimator's linearisation and by error bounds.
@@ -54,6 +64,38 @@ inline double drag_accel_slope(const PlantCoefficients& c, double w_mps) {
   const double den = 1.0 + c.a4 * s;
   // d/dw (|w| w) = 2|w|;  d/dw (|w| w / (1 + a4 sqrt|w|)) = 2|w|/den - a4 |w|^1.5 / (2 den^2)
   return c.a1 + 2.0 * c.a2 * aw + c.a3 * (2.0 * aw / den - 0.5 * c.a4 * aw * s / (den * den));
+}
+
+/// How the drag acts in 2 or 3 axes. With one axis the two are the same.
+enum class DragModel {
+  kVector,   ///< the physics: every component uses the norm |w| of the relative velocity
+  kPerAxis,  ///< each component its own |w_k| w_k: the former model, kept to measure its error
+};
+
+/// [m/s] The norm of the first `axes` components of w [m/s]; exactly |w_0| with one axis (no square root
+/// of a square, which would round or underflow).
+inline double relative_speed_mps(const AxisVector& w_mps, int axes) {
+  if (axes == 1) return std::abs(w_mps[0]);
+  double sum = 0.0;
+  for (int k = 0; k < axes; ++k) sum += w_mps[k] * w_mps[k];
+  return std::sqrt(sum);
+}
+
+/// [m/s^2] Drag acceleration vector at the relative velocity w [m/s] over the first `axes` components
+/// (the others are zero): a1 w + a2 |w| w + a3 |w| w / (1 + a4 sqrt|w|). It is the scalar factor
+/// a1 + a2 |w| + a3 |w| / (1 + a4 sqrt|w|), negative for every |w|, times w: the drag points against the
+/// relative velocity and its magnitude is the one-axis drag at the speed |w|, whatever the direction.
+/// With one axis, or model = kPerAxis, each component is drag_accel(c, w_k).
+inline AxisVector drag_accel(const PlantCoefficients& c, const AxisVector& w_mps, int axes,
+                             DragModel model = DragModel::kVector) {
+  AxisVector d = AxisVector::Zero();
+  if (model == DragModel::kPerAxis) {
+    for (int k = 0; k < axes; ++k) d[k] = drag_accel(c, w_mps[k]);
+    return d;
+  }
+  const double speed = relative_speed_mps(w_mps, axes);
+  for (int k = 0; k < axes; ++k) d[k] = drag_component(c, speed, w_mps[k]);
+  return d;
 }
 
 /// [m/s^2] The plant's acceleration: drag at w = v - v_f plus the magnetic term a5 u.
@@ -82,6 +124,42 @@ inline AxisState rk4_step(const PlantCoefficients& c, const AxisState& s, double
   const double v4 = v1 + dt_s * k3;
   const double k4 = plant_accel(c, v4, flow_end_mps, gradient_t_per_m);
   AxisState out;
+  out.position_m = s.position_m + dt_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+  out.velocity_mps = v1 + dt_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  return out;
+}
+
+/// [m/s^2] The plant's acceleration vector over `axes` axes: drag at w = v - v_f plus a5 u.
+inline AxisVector plant_accel(const PlantCoefficients& c, const AxisVector& velocity_mps, const AxisVector& flow_mps,
+                              const AxisVector& gradient_tpm, int axes, DragModel model = DragModel::kVector) {
+  AxisVector a = drag_accel(c, velocity_mps - flow_mps, axes, model);
+  for (int k = 0; k < axes; ++k) a[k] += c.a5 * gradient_tpm[k];
+  return a;
+}
+
+/// Position and velocity of every axis (entries beyond the configured axes stay zero).
+struct PlantState {
+  AxisVector position_m = AxisVector::Zero();
+  AxisVector velocity_mps = AxisVector::Zero();
+};
+
+/// One classical RK4 step of the vector plant over dt_s, as rk4_step() does for one axis: the gradient
+/// held, the flow sampled at the start, middle and end of the step. Each component goes through the same
+/// operations in the same order as rk4_step(), so with one axis (or model = kPerAxis, where the axes do
+/// not couple) the result is the same double as rk4_step() on each axis.
+inline PlantState rk4_step(const PlantCoefficients& c, const PlantState& s, const AxisVector& gradient_tpm,
+                           const AxisVector& flow_start_mps, const AxisVector& flow_mid_mps,
+                           const AxisVector& flow_end_mps, double dt_s, int axes,
+                           DragModel model = DragModel::kVector) {
+  const AxisVector v1 = s.velocity_mps;
+  const AxisVector k1 = plant_accel(c, v1, flow_start_mps, gradient_tpm, axes, model);
+  const AxisVector v2 = v1 + 0.5 * dt_s * k1;
+  const AxisVector k2 = plant_accel(c, v2, flow_mid_mps, gradient_tpm, axes, model);
+  const AxisVector v3 = v1 + 0.5 * dt_s * k2;
+  const AxisVector k3 = plant_accel(c, v3, flow_mid_mps, gradient_tpm, axes, model);
+  const AxisVector v4 = v1 + dt_s * k3;
+  const AxisVector k4 = plant_accel(c, v4, flow_end_mps, gradient_tpm, axes, model);
+  PlantState out;
   out.position_m = s.position_m + dt_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
   out.velocity_mps = v1 + dt_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   return out;

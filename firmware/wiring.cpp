@@ -17,6 +17,7 @@ control::ControlStackConfig make_stack_config(const ControllerConfig& cfg) {
   sc.plant = cfg.plant;
   sc.gains = cfg.gains;
   sc.law = cfg.law.law;
+  sc.drag = cfg.law.drag;
   sc.pid = cfg.law.pid;
   sc.axes = cfg.axes;
   sc.anti_windup = cfg.anti_windup;

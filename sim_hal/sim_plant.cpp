@@ -5,7 +5,7 @@
 namespace ema::sim {
 
 SimPlant::SimPlant(const SimPlantConfig& c) : c_(c) {
-  for (int k = 0; k < c_.axes; ++k) state_[static_cast<unsigned>(k)].position_m = c_.initial_position_m[k];
+  for (int k = 0; k < c_.axes; ++k) state_.position_m[k] = c_.initial_position_m[k];
   setpoint_a_ = control::CoilVector::Zero(c_.actuation.cols());
   current_a_ = setpoint_a_;
 }
@@ -16,17 +16,9 @@ control::AxisVector SimPlant::flow_at(double t_s) const {
   return f;
 }
 
-control::AxisVector SimPlant::position_m() const {
-  control::AxisVector p = control::AxisVector::Zero();
-  for (int k = 0; k < c_.axes; ++k) p[k] = state_[static_cast<unsigned>(k)].position_m;
-  return p;
-}
+control::AxisVector SimPlant::position_m() const { return state_.position_m; }
 
-control::AxisVector SimPlant::velocity_mps() const {
-  control::AxisVector v = control::AxisVector::Zero();
-  for (int k = 0; k < c_.axes; ++k) v[k] = state_[static_cast<unsigned>(k)].velocity_mps;
-  return v;
-}
+control::AxisVector SimPlant::velocity_mps() const { return state_.velocity_mps; }
 
 control::AxisVector SimPlant::gradient_tpm() const {
   control::AxisVector g = control::AxisVector::Zero();
@@ -47,10 +39,9 @@ void SimPlant::substep(double dt_s) {
   const control::AxisVector f0 = flow_at(t0);
   const control::AxisVector fm = flow_at(t0 + 0.5 * dt_s);
   const control::AxisVector f1 = flow_at(t0 + dt_s);
-  for (int k = 0; k < c_.axes; ++k) {
-    auto& s = state_[static_cast<unsigned>(k)];
-    s = control::rk4_step(c_.plant, s, u[k], f0[k], fm[k], f1[k], dt_s);
-  }
+  // The drag couples the axes through |w|: one step of the whole vector (the state beyond c_.axes stays
+  // zero: no gradient, no flow and no drag act there).
+  state_ = control::rk4_step(c_.plant, state_, u, f0, fm, f1, dt_s, c_.axes, c_.drag);
 }
 
 void SimPlant::advance_to(std::int64_t t_ns) {

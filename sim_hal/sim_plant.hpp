@@ -1,12 +1,12 @@
 // The physical bench in simulation: coil currents -> gradient (true actuation matrix) -> microrobot plant
-// per axis, integrated with RK4 at a sub-step of the loop period, in blood flowing along one axis.
+// (the vector drag of control/plant.hpp, all axes together), integrated with RK4 at a sub-step of the loop
+// period, in blood flowing along one axis.
 #pragma once
 
 #include "control/flow.hpp"
 #include "control/plant.hpp"
 #include "control/types.hpp"
 
-#include <array>
 #include <cstdint>
 
 namespace ema::sim {
@@ -20,6 +20,8 @@ struct SimPlantConfig {
   double coil_time_constant_s = 0.0;    ///< [s] L/R of the coils' current loop; 0 = ideal
   double substep_s = 1e-4;              ///< [s] RK4 step
   control::AxisVector initial_position_m = control::AxisVector::Zero();
+  /// the drag's physics; kPerAxis (the former model) only to measure what it changes (docs/physics.md)
+  control::DragModel drag = control::DragModel::kVector;
 };
 
 class SimPlant {
@@ -47,7 +49,7 @@ class SimPlant {
   void substep(double dt_s);
 
   SimPlantConfig c_;
-  std::array<control::AxisState, control::kMaxAxes> state_{};
+  control::PlantState state_;
   control::CoilVector setpoint_a_;
   control::CoilVector current_a_;
   std::int64_t t_ns_ = 0;

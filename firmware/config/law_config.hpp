@@ -18,6 +18,9 @@ struct LawConfig {
   /// bandwidth (control/pid_baseline.hpp). Derived whatever the law, so that a comparison can switch
   /// the law of a loaded configuration; all zero when they cannot be derived.
   control::PidGains pid;
+  /// The drag the GLC cancels: the vector form (the physics, control/glc.hpp). No key sets kPerAxis, the
+  /// former law, which only the drag study (tools/drag_study) runs to measure what the vector form changes.
+  control::DragModel drag = control::DragModel::kVector;
 };
 
 /// Reads [control] (optional: the GLC when absent) into c.law. Needs c.plant and c.gains read first.

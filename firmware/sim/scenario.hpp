@@ -32,6 +32,9 @@ struct SimulationConfig {
   /// [s] fault injection: from then on the estimator's velocity is NaN while it reports itself healthy
   double estimate_non_finite_after_s = std::numeric_limits<double>::infinity();
   double actuation_error = 0.0;  ///< [1] relative error of the bench's true matrix vs. the calibrated one
+  /// the plant's drag: the vector form (the physics); no key sets kPerAxis, the former model, which only
+  /// the drag study (tools/drag_study) runs to measure what the vector form changes
+  control::DragModel drag = control::DragModel::kVector;
 };
 
 /// A configuration plus the simulation's inputs: what ema-controller runs on the simulated HAL, what

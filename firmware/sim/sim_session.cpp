@@ -56,6 +56,7 @@ sim::SimPlantConfig plant_config(const Scenario& cfg) {
   pc.coil_time_constant_s = cfg.sim.coil_time_constant_s;
   pc.substep_s = cfg.sim.substep_s;
   pc.initial_position_m = cfg.sim.initial_position_m;
+  pc.drag = cfg.sim.drag;
   return pc;
 }
 
