@@ -13,6 +13,53 @@ namespace {
 
 namespace st = settings;
 
+/// Three significant digits, for figures that are estimates or derived.
+std::string short_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+/// The heart rate's drift and variability (control/flow.hpp), with the rate of every beat of the run within
+/// [kMinHeartRateHz, kMaxHeartRateHz]: the nominal rate is linear, so its extremes over the run are at t = 0
+/// and t = duration_s, and a beat's rate lies within f_n / (1 + 2 eps) .. f_n / (1 - 2 eps).
+void read_heart_rate(Section& f, SimulationConfig& m) {
+  control::FlowProfile& p = m.flow;
+  p.rate_drift_hz_per_s = f.number(st::sim_flow::rate_drift_hz_per_s);
+  p.beat_variability = f.number(st::sim_flow::beat_variability);
+  p.beat_seed = static_cast<std::uint64_t>(f.integer(st::sim_flow::beat_seed));
+  const double f0 = p.pulse_frequency_hz, f_end = f0 + p.rate_drift_hz_per_s * m.duration_s;
+  if (f_end < control::kMinHeartRateHz || f_end > control::kMaxHeartRateHz)
+    f.fail(st::sim_flow::rate_drift_hz_per_s,
+           "= " + number_text(p.rate_drift_hz_per_s) + " Hz/s: from pulse_frequency_hz = " + number_text(f0) +
+               " Hz the heart rate reaches " + short_text(f_end) + " Hz at sim.duration_s = " +
+               number_text(m.duration_s) + " s, outside the allowed [" + number_text(control::kMinHeartRateHz) +
+               ", " + number_text(control::kMaxHeartRateHz) + "] Hz");
+  const double eps = p.beat_variability;
+  const double fastest = std::max(f0, f_end) / (1.0 - 2.0 * eps), slowest = std::min(f0, f_end) / (1.0 + 2.0 * eps);
+  if (fastest > control::kMaxHeartRateHz || slowest < control::kMinHeartRateHz)
+    f.fail(st::sim_flow::beat_variability,
+           "= " + number_text(eps) + ": beats of the run would range over " + short_text(slowest) + " .. " +
+               short_text(fastest) + " Hz (the nominal " + number_text(std::min(f0, f_end)) + " .. " +
+               number_text(std::max(f0, f_end)) + " Hz over 1 + 2 x beat_variability .. 1 - 2 x beat_variability), "
+               "outside the allowed [" + number_text(control::kMinHeartRateHz) + ", " +
+               number_text(control::kMaxHeartRateHz) + "] Hz");
+}
+
+/// The harmonics' amplitudes and phases; phases only with amplitudes, one for each.
+void read_harmonics(Section& f, control::FlowProfile& p) {
+  const auto max = static_cast<std::size_t>(control::kMaxFlowHarmonics);
+  const bool amplitudes_given = f.has(st::sim_flow::harmonics);
+  const std::vector<double> a = f.numbers(st::sim_flow::harmonics, 0, max);
+  const std::vector<double> phases = f.numbers(st::sim_flow::harmonic_phases_rad, 0, max);
+  if (f.has(st::sim_flow::harmonic_phases_rad) && (!amplitudes_given || phases.size() != a.size()))
+    f.fail(st::sim_flow::harmonic_phases_rad,
+           "has " + std::to_string(phases.size()) + " entries: expected one per entry of sim.flow.harmonics (" +
+               (amplitudes_given ? std::to_string(a.size()) + " given" : std::string("not given")) + ")");
+  for (std::size_t i = 0; i < a.size(); ++i) p.harmonic_amplitude[i] = a[i];
+  for (std::size_t i = 0; i < phases.size(); ++i) p.harmonic_phase_rad[i] = phases[i];
+}
+
 void read_flow(Section f, const ControllerConfig& c, SimulationConfig& m) {
   const std::string profile = f.choice(st::sim_flow::profile);
   m.flow.kind = profile == "constant" ? control::FlowKind::kConstant
@@ -22,6 +69,8 @@ void read_flow(Section f, const ControllerConfig& c, SimulationConfig& m) {
   m.flow.pulse_amplitude = f.number(st::sim_flow::pulse_amplitude);
   m.flow.pulse_frequency_hz = f.number(st::sim_flow::pulse_frequency_hz);
   m.flow.halve_after_s = f.number(st::sim_flow::halve_after_s);
+  read_heart_rate(f, m);
+  read_harmonics(f, m.flow);
   m.flow_axis = f.integer(st::sim_flow::axis, 0, c.axes - 1);
   f.finish();
 }
@@ -108,13 +157,6 @@ void read_sim(Section s, const ControllerConfig& c, SimulationConfig& m) {
 ///   which the estimator calls divergence, are expected within the run (a warning within the hour);
 /// - the estimator is told another rate than the tracker has (more than 10 % apart) but the limits above
 ///   hold: a warning, the limits are set for frames at the told rate.
-/// Three significant digits, for figures that are estimates.
-std::string short_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-
 void preflight(Section& s, const ControllerConfig& c, const SimulationConfig& m, std::vector<std::string>& warnings) {
   const auto workspace_text = [&c](int k) {
     return "[" + number_text(c.supervisor.workspace_min_m[k]) + ", " + number_text(c.supervisor.workspace_max_m[k]) +
@@ -139,8 +181,7 @@ void preflight(Section& s, const ControllerConfig& c, const SimulationConfig& m,
   }
   // The flow's peak needs a5 u = -drag(-v_f) to hold (docs/physics.md section 4); beyond the reachable
   // gradient the robot is carried downstream: not a fault by itself, so a warning.
-  const double peak_mps = std::abs(m.flow.mean_mps) *
-                          (m.flow.kind == control::FlowKind::kConstant ? 1.0 : 1.0 + std::abs(m.flow.pulse_amplitude));
+  const double peak_mps = m.flow.peak_mps();
   const double hold_tpm = std::abs(control::feedforward_gradient_tpm(c.plant, 0.0, 0.0, peak_mps));
   if (hold_tpm > c.reachable_gradient_tpm)
     warnings.push_back(s.where("flow") + ": the peak flow " + short_text(peak_mps) + " m/s needs " +

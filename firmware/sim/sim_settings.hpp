@@ -2,10 +2,12 @@
 // firmware/sim/scenario.cpp, printed by --check-config, and part of the README's key table.
 #pragma once
 
+#include "control/flow.hpp"
 #include "control/types.hpp"
 #include "firmware/config/setting.hpp"
 
 #include <limits>
+#include <numbers>
 
 namespace ema::firmware::settings {
 
@@ -36,8 +38,25 @@ inline constexpr Setting pulse_amplitude{.table = "sim.flow", .key = "pulse_ampl
     .kind = SettingKind::kNumber, .range = Range::closed(0.0, 10.0), .fallback = 1.15,
     .help = "relative amplitude of the cardiac pulse"};
 inline constexpr Setting pulse_frequency_hz{.table = "sim.flow", .key = "pulse_frequency_hz",
-    .kind = SettingKind::kNumber, .unit = "Hz", .range = Range::above(0.0, 10.0), .fallback = 1.0,
-    .help = "heart rate of the flow"};
+    .kind = SettingKind::kNumber, .unit = "Hz", .range = Range::closed(control::kMinHeartRateHz, control::kMaxHeartRateHz),
+    .fallback = 1.0, .help = "heart rate of the flow at t = 0"};
+inline constexpr Setting rate_drift_hz_per_s{.table = "sim.flow", .key = "rate_drift_hz_per_s",
+    .kind = SettingKind::kNumber, .unit = "Hz/s", .range = Range::closed(-0.05, 0.05),
+    .range_note = "[-0.05, 0.05], and the rate within [0.8, 2] Hz until duration_s", .fallback = 0.0,
+    .help = "linear drift of the heart rate (the phase integrates the rate)"};
+inline constexpr Setting beat_variability{.table = "sim.flow", .key = "beat_variability",
+    .kind = SettingKind::kNumber, .unit = "beat", .range = Range::closed(0.0, control::kMaxBeatVariability),
+    .range_note = "[0, 0.1], and every beat's rate within [0.8, 2] Hz", .fallback = 0.0,
+    .help = "beat-to-beat variability: each beat starts up to this share of a beat off its nominal instant"};
+inline constexpr Setting beat_seed{.table = "sim.flow", .key = "beat_seed", .kind = SettingKind::kInteger,
+    .range = Range::closed(0, 1 << 30), .fallback = 1, .help = "seed of the beat-to-beat variability"};
+inline constexpr Setting harmonics{.table = "sim.flow", .key = "harmonics", .kind = SettingKind::kNumberList,
+    .range = Range::closed(0.0, 10.0), .range_note = "0..4 entries (harmonics 2..5), each in [0, 10]",
+    .fallback = 0.0, .help = "relative amplitudes of the harmonics of the pulse, as pulse_amplitude is"};
+inline constexpr Setting harmonic_phases_rad{.table = "sim.flow", .key = "harmonic_phases_rad",
+    .kind = SettingKind::kNumberList, .unit = "rad", .range = Range::closed(-std::numbers::pi, std::numbers::pi),
+    .range_note = "one per entry of harmonics, each in [-pi, pi]", .fallback = 0.0,
+    .help = "phase of each harmonic against the fundamental's sine"};
 inline constexpr Setting halve_after_s{.table = "sim.flow", .key = "halve_after_s", .kind = SettingKind::kNumber,
     .unit = "s", .range = Range::closed(0.0, 3600.0), .fallback = 12.0,
     .help = "eq. 30: the flow halves from then on"};
@@ -114,6 +133,11 @@ inline constexpr const Setting* kSimSettings[] = {
     &sim_flow::mean_mps,
     &sim_flow::pulse_amplitude,
     &sim_flow::pulse_frequency_hz,
+    &sim_flow::rate_drift_hz_per_s,
+    &sim_flow::beat_variability,
+    &sim_flow::beat_seed,
+    &sim_flow::harmonics,
+    &sim_flow::harmonic_phases_rad,
     &sim_flow::halve_after_s,
     &sim_flow::axis,
     &sim_sensor::rate_hz,
