@@ -61,10 +61,10 @@ struct FlowProfile {
     if (kind == FlowKind::kConstant) return mean_mps;
     const double phase = phase_rad(t_s);
     double pulse = pulse_amplitude * std::sin(phase);
-    for (int h = 0; h < kMaxFlowHarmonics; ++h) {
-      const auto i = static_cast<std::size_t>(h);
-      if (harmonic_amplitude[i] != 0.0) pulse += harmonic_amplitude[i] * std::sin((h + 2) * phase + harmonic_phase_rad[i]);
-    }
+    static_assert(kMaxFlowHarmonics == 4, "the test below names every harmonic");
+    if (harmonic_amplitude[0] != 0.0 || harmonic_amplitude[1] != 0.0 || harmonic_amplitude[2] != 0.0 ||
+        harmonic_amplitude[3] != 0.0)
+      pulse += harmonics(phase);
     double v = mean_mps * (1.0 + pulse);
     if (kind == FlowKind::kPulsatileHalved && t_s >= halve_after_s) v *= 0.5;
     return v;
@@ -73,8 +73,23 @@ struct FlowProfile {
   /// [rad] Cardiac phase phi(t_s): 2 pi times the beats since t = 0 (the formulas above). Before t = 0 the
   /// rate is f0.
   double phase_rad(double t_s) const {
-    constexpr double kTwoPi = 2.0 * std::numbers::pi;
     if (rate_drift_hz_per_s == 0.0 && beat_variability == 0.0) return 2.0 * std::numbers::pi * pulse_frequency_hz * t_s;
+    return varied_phase_rad(t_s);
+  }
+
+  /// [1] sum_k A_k sin(k phase + theta_k) over the harmonics k >= 2.
+  double harmonics(double phase_rad) const {
+    double sum = 0.0;
+    for (int h = 0; h < kMaxFlowHarmonics; ++h) {
+      const auto i = static_cast<std::size_t>(h);
+      if (harmonic_amplitude[i] != 0.0) sum += harmonic_amplitude[i] * std::sin((h + 2) * phase_rad + harmonic_phase_rad[i]);
+    }
+    return sum;
+  }
+
+  /// [rad] phase_rad() with a drifting or varying rate: the integral of the rate (the formulas above).
+  double varied_phase_rad(double t_s) const {
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
     const double m = nominal_beats(t_s);
     if (beat_variability == 0.0 || m < 0.0) return kTwoPi * m;
     const auto n = beat_holding(m);

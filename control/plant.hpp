@@ -52,6 +52,11 @@ inline double drag_component(const PlantCoefficients& c, double speed_mps, doubl
   return c.a1 * w_mps + c.a2 * speed_mps * w_mps + c.a3 * speed_mps * w_mps / (1.0 + c.a4 * std::sqrt(speed_mps));
 }
 
+/// drag_component() with its denominator 1 + a4 sqrt(speed) computed once for every axis: the same double.
+inline double drag_component(const PlantCoefficients& c, double speed_mps, double denominator, double w_mps) {
+  return c.a1 * w_mps + c.a2 * speed_mps * w_mps + c.a3 * speed_mps * w_mps / denominator;
+}
+
 /// [m/s^2] Drag acceleration at relative velocity w [m/s] along one axis; odd in w, always opposing w.
 inline double drag_accel(const PlantCoefficients& c, double w_mps) {
   return drag_component(c, std::abs(w_mps), w_mps);
@@ -94,7 +99,8 @@ inline AxisVector drag_accel(const PlantCoefficients& c, const AxisVector& w_mps
     return d;
   }
   const double speed = relative_speed_mps(w_mps, axes);
-  for (int k = 0; k < axes; ++k) d[k] = drag_component(c, speed, w_mps[k]);
+  const double denominator = 1.0 + c.a4 * std::sqrt(speed);
+  for (int k = 0; k < axes; ++k) d[k] = drag_component(c, speed, denominator, w_mps[k]);
   return d;
 }
 
@@ -144,24 +150,49 @@ struct PlantState {
 };
 
 /// One classical RK4 step of the vector plant over dt_s, as rk4_step() does for one axis: the gradient
-/// held, the flow sampled at the start, middle and end of the step. Each component goes through the same
-/// operations in the same order as rk4_step(), so with one axis (or model = kPerAxis, where the axes do
-/// not couple) the result is the same double as rk4_step() on each axis.
+/// held, the flow sampled at the start, middle and end of the step. With one axis, or model = kPerAxis
+/// (where the axes do not couple), it is rk4_step() on each axis, the same code; in vector form each
+/// component goes through the operations of rk4_step() in the same order, with the drag's |w| taken over
+/// every axis at each stage (and the drag's denominator once per stage).
 inline PlantState rk4_step(const PlantCoefficients& c, const PlantState& s, const AxisVector& gradient_tpm,
                            const AxisVector& flow_start_mps, const AxisVector& flow_mid_mps,
                            const AxisVector& flow_end_mps, double dt_s, int axes,
                            DragModel model = DragModel::kVector) {
-  const AxisVector v1 = s.velocity_mps;
-  const AxisVector k1 = plant_accel(c, v1, flow_start_mps, gradient_tpm, axes, model);
-  const AxisVector v2 = v1 + 0.5 * dt_s * k1;
-  const AxisVector k2 = plant_accel(c, v2, flow_mid_mps, gradient_tpm, axes, model);
-  const AxisVector v3 = v1 + 0.5 * dt_s * k2;
-  const AxisVector k3 = plant_accel(c, v3, flow_mid_mps, gradient_tpm, axes, model);
-  const AxisVector v4 = v1 + dt_s * k3;
-  const AxisVector k4 = plant_accel(c, v4, flow_end_mps, gradient_tpm, axes, model);
-  PlantState out;
-  out.position_m = s.position_m + dt_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
-  out.velocity_mps = v1 + dt_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  PlantState out = s;
+  if (axes == 1 || model == DragModel::kPerAxis) {
+    for (int k = 0; k < axes; ++k) {
+      const AxisState a = rk4_step(c, AxisState{s.position_m[k], s.velocity_mps[k]}, gradient_tpm[k],
+                                   flow_start_mps[k], flow_mid_mps[k], flow_end_mps[k], dt_s);
+      out.position_m[k] = a.position_m;
+      out.velocity_mps[k] = a.velocity_mps;
+    }
+    return out;
+  }
+  // The acceleration of every axis at velocity v against flow f: drag_component() with the shared |w|.
+  const auto accel = [&](const double* v, const AxisVector& f, double* a) {
+    double w[kMaxAxes] = {};
+    double sum = 0.0;
+    for (int k = 0; k < axes; ++k) {
+      w[k] = v[k] - f[k];
+      sum += w[k] * w[k];
+    }
+    const double speed = std::sqrt(sum), denominator = 1.0 + c.a4 * std::sqrt(speed);
+    for (int k = 0; k < axes; ++k) a[k] = drag_component(c, speed, denominator, w[k]) + c.a5 * gradient_tpm[k];
+  };
+  double v1[kMaxAxes] = {}, v2[kMaxAxes] = {}, v3[kMaxAxes] = {}, v4[kMaxAxes] = {};
+  double k1[kMaxAxes] = {}, k2[kMaxAxes] = {}, k3[kMaxAxes] = {}, k4[kMaxAxes] = {};
+  for (int k = 0; k < axes; ++k) v1[k] = s.velocity_mps[k];
+  accel(v1, flow_start_mps, k1);
+  for (int k = 0; k < axes; ++k) v2[k] = v1[k] + 0.5 * dt_s * k1[k];
+  accel(v2, flow_mid_mps, k2);
+  for (int k = 0; k < axes; ++k) v3[k] = v1[k] + 0.5 * dt_s * k2[k];
+  accel(v3, flow_mid_mps, k3);
+  for (int k = 0; k < axes; ++k) v4[k] = v1[k] + dt_s * k3[k];
+  accel(v4, flow_end_mps, k4);
+  for (int k = 0; k < axes; ++k) {
+    out.position_m[k] = s.position_m[k] + dt_s / 6.0 * (v1[k] + 2.0 * v2[k] + 2.0 * v3[k] + v4[k]);
+    out.velocity_mps[k] = v1[k] + dt_s / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k]);
+  }
   return out;
 }
 

@@ -39,6 +39,16 @@ void SimPlant::substep(double dt_s) {
   const control::AxisVector f0 = flow_at(t0);
   const control::AxisVector fm = flow_at(t0 + 0.5 * dt_s);
   const control::AxisVector f1 = flow_at(t0 + dt_s);
+  if (c_.axes == 1 || c_.drag == control::DragModel::kPerAxis) {
+    // Uncoupled axes: the one-axis step on each, inline (what the vector step does then, without its call).
+    for (int k = 0; k < c_.axes; ++k) {
+      const control::AxisState s = control::rk4_step(
+          c_.plant, control::AxisState{state_.position_m[k], state_.velocity_mps[k]}, u[k], f0[k], fm[k], f1[k], dt_s);
+      state_.position_m[k] = s.position_m;
+      state_.velocity_mps[k] = s.velocity_mps;
+    }
+    return;
+  }
   // The drag couples the axes through |w|: one step of the whole vector (the state beyond c_.axes stays
   // zero: no gradient, no flow and no drag act there).
   state_ = control::rk4_step(c_.plant, state_, u, f0, fm, f1, dt_s, c_.axes, c_.drag);
