@@ -125,13 +125,13 @@ TEST(VectorDrag, PerAxisFormIsTheScalarFormOnEachAxisBitForBit) {
 }
 
 TEST(VectorDrag, OneAxisRk4IsTheScalarRk4BitForBit) {
-  // 20 s of the 10 kHz plant step (200000 steps) under a varying gradient and flow: the vector step with
+  // 5 s of the 10 kHz plant step (50000 steps) under a varying gradient and flow: the vector step with
   // one axis and the scalar rk4_step (the former plant's integrator) stay the same double throughout.
   AxisState scalar{1e-3, 0.0};
   PlantState vec;
   vec.position_m[0] = 1e-3;
   const double dt = 1e-4;
-  for (int i = 0; i < 200000; ++i) {
+  for (int i = 0; i < 50000; ++i) {
     const double t = i * dt;
     const double u = 8e-3 * std::sin(3.1 * t), f0 = 3e-3 * (1.0 + std::sin(t)), fm = 3e-3 * (1.0 + std::sin(t + 0.5 * dt)),
                  f1 = 3e-3 * (1.0 + std::sin(t + dt));

@@ -3,13 +3,12 @@
 #include "firmware/sim/scenario.hpp"
 #include "firmware/config/config_reader.hpp"
 #include "tests/support/config_error.hpp"
+#include "tests/support/scenario_file.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 namespace ema::testing {
@@ -19,11 +18,7 @@ namespace fs = std::filesystem;
 
 /// Path of a scenario that is the shipped 1-axis one plus the given [sim.faults] lines.
 std::string with_faults(const std::string& lines) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("ema_fault_keys_" + std::to_string(::getpid()) + "_" +
-                      ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".toml");
-  std::ofstream(p) << "include = \"" << EMA_CONFIG_DIR << "/feasible_eq29_1d.toml\"\n[sim.faults]\n" << lines;
-  return p.string();
+  return scenario_with(EMA_CONFIG_DIR, "feasible_eq29_1d.toml", "sim.faults", lines);
 }
 
 TEST(FaultsConfig, InjectionKeysReachTheSimulatedHal) {

@@ -3,6 +3,7 @@
 #include "firmware/sim/scenario.hpp"
 #include "firmware/config/config_reader.hpp"
 #include "tests/support/config_error.hpp"
+#include "tests/support/scenario_file.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -21,11 +22,7 @@ namespace fs = std::filesystem;
 
 /// Path of a scenario that is the shipped 1-axis one (20 s, eq. 29) plus the given [sim.flow] lines.
 std::string with_flow(const std::string& lines) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("ema_heart_keys_" + std::to_string(::getpid()) + "_" +
-                      ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".toml");
-  std::ofstream(p) << "include = \"" << EMA_CONFIG_DIR << "/feasible_eq29_1d.toml\"\n[sim.flow]\n" << lines;
-  return p.string();
+  return scenario_with(EMA_CONFIG_DIR, "feasible_eq29_1d.toml", "sim.flow", lines);
 }
 
 std::string refusal(const std::string& lines) {

@@ -40,8 +40,9 @@ TEST(VectorDragLoop, OneAxisRunIsTheSameAsWithThePerAxisDragBitForBit) {
 
 TEST(VectorDragLoop, DiagonalMotionDiffersBetweenTheModels) {
   // The same comparison in 2 axes on the diagonal scenario must differ: the test above would pass as well
-  // if the model switch reached nothing.
-  const firmware::Scenario vector_cfg = shipped("feasible_diagonal_2d.toml");
+  // if the model switch reached nothing. 3 s: the diagonal leg starts at 1 s.
+  firmware::Scenario vector_cfg = shipped("feasible_diagonal_2d.toml");
+  vector_cfg.sim.duration_s = 3.0;
   firmware::Scenario per_axis_cfg = vector_cfg;
   per_axis_cfg.sim.drag = control::DragModel::kPerAxis;
   const SimRun a = run(vector_cfg);
