@@ -285,7 +285,8 @@ int run_on_can(const ema::firmware::Scenario& cfg, const Request& r, RunEvents& 
   options.summary_json_path = r.summary_json;
   options.scripted_operator = [&cfg](const ema::hal::Clock& clock) -> std::unique_ptr<ema::hal::Joystick> {
     return std::make_unique<ema::sim::ScriptedJoystick>(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(),
-                                                        cfg.sim.joystick_disconnect_after_s);
+                                                        cfg.sim.joystick_disconnect_after_s,
+                                                        cfg.sim.joystick_disconnect_until_s);
   };
   std::optional<ema::firmware::RunSummary> summary;  // stays empty when the run could not start
   options.events = ev.sink();

@@ -6,6 +6,7 @@
 
 #include "hal/clock.hpp"
 #include "hal/joystick.hpp"
+#include "sim_hal/fault_window.hpp"
 
 #include <array>
 #include <cstddef>
@@ -26,10 +27,15 @@ class ScriptedJoystick final : public hal::Joystick {
  public:
   static constexpr std::size_t kMaxKeyframes = 256;
 
-  /// disconnect_after_s: fault injection, the device goes silent (no events, not connected) from then on.
+  /// disconnect_after_s: fault injection, the device goes silent (no events, not connected) from then on,
+  /// up to disconnect_until_s (sim_hal/fault_window.hpp), when the script plays on.
   ScriptedJoystick(const hal::Clock& clock, const JoystickKeyframe* frames, std::size_t count,
-                   double disconnect_after_s = std::numeric_limits<double>::infinity())
-      : clock_(clock), count_(count < kMaxKeyframes ? count : kMaxKeyframes), disconnect_after_s_(disconnect_after_s) {
+                   double disconnect_after_s = std::numeric_limits<double>::infinity(),
+                   double disconnect_until_s = std::numeric_limits<double>::infinity())
+      : clock_(clock),
+        count_(count < kMaxKeyframes ? count : kMaxKeyframes),
+        disconnect_after_s_(disconnect_after_s),
+        disconnect_until_s_(disconnect_until_s) {
     for (std::size_t i = 0; i < count_; ++i) frames_[i] = frames[i];
   }
 
@@ -37,7 +43,7 @@ class ScriptedJoystick final : public hal::Joystick {
     const double t_s = static_cast<double>(clock_.now_ns()) * 1e-9;
     while (next_ < count_ && frames_[next_].t_s <= t_s) ++next_;
     hal::JoystickState s;
-    if (t_s >= disconnect_after_s_) {
+    if (fault_active(t_s, disconnect_after_s_, disconnect_until_s_)) {
       s.timestamp_ns = static_cast<std::int64_t>(disconnect_after_s_ * 1e9);  // the last event
       return s;
     }
@@ -57,6 +63,7 @@ class ScriptedJoystick final : public hal::Joystick {
   std::size_t count_;
   std::size_t next_ = 0;
   double disconnect_after_s_;
+  double disconnect_until_s_;
 };
 
 }  // namespace ema::sim

@@ -1,14 +1,15 @@
 #include "sim_hal/sim_position_sensor.hpp"
 
+#include "sim_hal/fault_window.hpp"
+
 namespace ema::sim {
 
 void SimPositionSensor::capture(std::int64_t t_ns, const control::AxisVector& true_position_m) {
   const double t_s = control::to_seconds(t_ns);
-  if (t_s >= c_.stop_after_s) return;
-  if (t_s >= c_.freeze_after_s && !frozen_) {
-    frozen_ = true;
-    frozen_position_m_ = true_position_m;
-  }
+  if (fault_active(t_s, c_.stop_after_s, c_.stop_until_s)) return;
+  const bool freeze = fault_active(t_s, c_.freeze_after_s, c_.freeze_until_s);
+  if (freeze && !frozen_) frozen_position_m_ = true_position_m;
+  frozen_ = freeze;
   control::PositionMeasurement m;
   m.timestamp_ns = t_ns;
   m.sequence = ++sequence_;
@@ -18,7 +19,7 @@ void SimPositionSensor::capture(std::int64_t t_ns, const control::AxisVector& tr
     m.position_m[k] = p[k] + (frozen_ ? 0.0 : n);
   }
   // A tracker whose image processing has failed: the frame still arrives on time, its position is NaN.
-  if (t_s >= c_.non_finite_after_s)
+  if (fault_active(t_s, c_.non_finite_after_s, c_.non_finite_until_s))
     for (int k = 0; k < c_.axes; ++k) m.position_m[k] = std::numeric_limits<double>::quiet_NaN();
   if (tail_ - head_ == kCapacity) ++head_;  // overwrite the oldest undelivered frame
   ring_[tail_ % kCapacity] = {t_ns + static_cast<std::int64_t>(c_.latency_s * control::kNsPerS + 0.5), m};

@@ -1,6 +1,7 @@
 // The imaging/tracking computer in simulation: samples the true position at its frame rate, adds seeded
 // Gaussian noise, and delivers each measurement after its latency. Faults: stop (stale stream), freeze
-// (same position, fresh timestamps) and non-finite (NaN positions, fresh timestamps).
+// (same position, fresh timestamps) and non-finite (NaN positions, fresh timestamps), each over a window
+// [*_after_s, *_until_s) of the frames' capture times (sim_hal/fault_window.hpp); until inf: for ever.
 #pragma once
 
 #include "control/types.hpp"
@@ -20,8 +21,11 @@ struct SimSensorConfig {
   double noise_sigma_m = 0.0;    ///< [m] 1-sigma per axis
   std::uint64_t seed = 1;
   double stop_after_s = std::numeric_limits<double>::infinity();    ///< fault: no frames after this
+  double stop_until_s = std::numeric_limits<double>::infinity();    ///< ... until this
   double freeze_after_s = std::numeric_limits<double>::infinity();  ///< fault: position frozen after this
+  double freeze_until_s = std::numeric_limits<double>::infinity();  ///< ... until this
   double non_finite_after_s = std::numeric_limits<double>::infinity();  ///< fault: frames imaged from then on are NaN
+  double non_finite_until_s = std::numeric_limits<double>::infinity();  ///< ... until this
 };
 
 class SimPositionSensor final : public hal::PositionSource {

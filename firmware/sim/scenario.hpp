@@ -27,10 +27,14 @@ struct SimulationConfig {
   control::AxisVector initial_position_m = control::AxisVector::Zero();
   std::vector<sim::JoystickKeyframe> joystick;  ///< the operator's script ([sim.joystick])
   sim::SimDriverFaults faults;
-  /// [s] fault injection: the joystick goes silent from then on (never by default)
+  /// [s] fault injection: the joystick goes silent from then on (never by default), up to the until (inf:
+  /// for ever; sim_hal/fault_window.hpp)
   double joystick_disconnect_after_s = std::numeric_limits<double>::infinity();
-  /// [s] fault injection: from then on the estimator's velocity is NaN while it reports itself healthy
+  double joystick_disconnect_until_s = std::numeric_limits<double>::infinity();
+  /// [s] fault injection: from then on the estimator's velocity is NaN while it reports itself healthy, up
+  /// to the until
   double estimate_non_finite_after_s = std::numeric_limits<double>::infinity();
+  double estimate_non_finite_until_s = std::numeric_limits<double>::infinity();
   double actuation_error = 0.0;  ///< [1] relative error of the bench's true matrix vs. the calibrated one
 };
 

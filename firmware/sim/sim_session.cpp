@@ -67,10 +67,11 @@ struct SimSession::Parts {
         plant(plant_config(cfg)),
         sensor(cfg.sim.sensor),
         relay(relay_factory ? relay_factory(sensor) : nullptr),
-        joystick(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(), cfg.sim.joystick_disconnect_after_s),
+        joystick(clock, cfg.sim.joystick.data(), cfg.sim.joystick.size(), cfg.sim.joystick_disconnect_after_s,
+                 cfg.sim.joystick_disconnect_until_s),
         drivers(plant, static_cast<int>(cfg.actuation.cols()), cfg.sim.faults),
         estimator(make_estimator(cfg, plant)),
-        faulty_estimator(*estimator, cfg.sim.estimate_non_finite_after_s),
+        faulty_estimator(*estimator, cfg.sim.estimate_non_finite_after_s, cfg.sim.estimate_non_finite_until_s),
         stack(make_stack_config(cfg)),
         shaper(cfg.shaper, cfg.axes, cfg.period_s()),
         summary(cfg.max_relative_speed_mps, !cfg.stability.stable),
@@ -126,6 +127,8 @@ void SimSession::step() {
 ControllerLoop& SimSession::loop() { return parts_->loop; }
 
 RunSummary SimSession::summary() const { return parts_->summary.finish(); }
+
+const sim::SimCoilDrivers& SimSession::drivers() const { return parts_->drivers; }
 
 void SimSession::interrupt() {
   parts_->loop.request_shutdown();

@@ -6,6 +6,7 @@
 #include "firmware/run_summary.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "hal/event_sink.hpp"
+#include "sim_hal/sim_coil_drivers.hpp"
 #include "sim_hal/sim_plant.hpp"
 
 #include <atomic>
@@ -52,6 +53,8 @@ class SimSession {
   ControllerLoop& loop();
   /// The summary of the cycles run so far.
   RunSummary summary() const;
+  /// The simulated coil drivers, for what reached the coils (a check of the loop apart from its record).
+  const sim::SimCoilDrivers& drivers() const;
 
  private:
   struct Parts;

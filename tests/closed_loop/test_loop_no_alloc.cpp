@@ -4,6 +4,7 @@
 // Eigen's heap is forbidden from the second cycle on (EIGEN_RUNTIME_NO_MALLOC aborts on any use).
 #include "closed_loop/sim_fixture.hpp"
 #include "firmware/rt/ring_event_sink.hpp"
+#include "firmware/supervisor.hpp"
 #include "firmware/sim/paced_run.hpp"
 #include "tests/support/counting_new.hpp"
 
@@ -77,6 +78,25 @@ TEST(LoopNoAlloc, TheInjectedFaultPathsAllocateNothing) {
   std::uint64_t cycles = 0;
   EXPECT_EQ(allocations_during_cycles(cfg, &cycles), 0);
   EXPECT_GT(cycles, 2000u);
+}
+
+TEST(LoopNoAlloc, AFaultThatClearsAndTheOperatorsResetAllocateNothing) {
+  // A driver's emergency over a window (sim_hal/fault_window.hpp), then the operator's reset, which sends
+  // the drivers' NMT reset, and the loop arming and tracking again (the soak's cycle, docs/soak.md).
+  firmware::Scenario cfg = shipped("feasible_eq29_1d.toml");
+  cfg.sim.duration_s = 3.0;
+  cfg.sim.faults.emergency_after_s = 1.0;
+  cfg.sim.faults.emergency_until_s = 1.3;
+  sim::JoystickKeyframe reset{1.6, {}, false, true};
+  cfg.sim.joystick = {{0.0, {}, true, false}, {1.5, {}, false, false}, reset, {1.7, {}, false, false},
+                      {2.0, {}, true, false}};
+  std::uint64_t cycles = 0;
+  EXPECT_EQ(allocations_during_cycles(cfg, &cycles), 0);
+  EXPECT_GT(cycles, 2000u);
+  // The same run went through the fault and the reset and tracks at its end: the path was taken.
+  const SimRun r = run(cfg);
+  EXPECT_EQ(r.samples[1200].record.state, static_cast<std::uint8_t>(firmware::SupervisorState::kFault));
+  EXPECT_EQ(r.samples.back().record.state, static_cast<std::uint8_t>(firmware::SupervisorState::kTracking));
 }
 
 TEST(LoopNoAlloc, APacedRunPublishingTelemetryAllocatesNothingOnTheLoopThread) {
