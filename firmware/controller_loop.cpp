@@ -91,7 +91,12 @@ const SupervisorDecision& ControllerLoop::supervise(const Inputs& in) {
                                                    (s.estimator_ready ? 0 : kArmEstimator) | (s.deadman ? 0 : kArmDeadman));
   const std::uint32_t latched_before = supervisor_.latched_faults();
   const SupervisorDecision& d = supervisor_.step(s);
-  if (d.reset_drivers) ports_.drivers.request_reset();
+  if (d.reset_drivers) {
+    ports_.drivers.request_reset();
+    // An estimator still starved or diverged would refuse arming for ever (a diverged one need not come
+    // back by itself): the accepted reset starts it again from the next usable measurement.
+    if (estimator_unhealthy_) estimator_started_ = false;
+  }
   if (events_)
     report_cycle_events(*events_, SupervisedCycle{in.now_ns, before, latched_before, &s, &d, in.drivers, &detector_, &record_});
   return d;

@@ -148,6 +148,25 @@ TEST(FaultWindows, RunResetAfterTheHeartbeatCameBackTracksAgain) {
   EXPECT_GT(last.current_a.head(2).cwiseAbs().maxCoeff(), 0.0);  // holding the robot against the flow
 }
 
+TEST(FaultWindows, ResetRestartsTheEstimatorAFrozenTrackerMadeDiverge) {
+  // The operator drives upstream while the tracker repeats one position for 2 s: the loop chases the
+  // moving reference with a position that does not move, and when the stream thaws the estimator gates
+  // every frame (diverged). The accepted reset starts it again from the next frame, so the run re-arms.
+  firmware::Scenario cfg = one_axis();
+  cfg.sim.duration_s = 10.0;
+  cfg.sim.sensor.freeze_after_s = 3.0;
+  cfg.sim.sensor.freeze_until_s = 5.0;
+  sim::JoystickKeyframe reset{6.2, {}, false, true};
+  cfg.sim.joystick = {{0.0, {}, true, false}, {2.0, {-1.0}, true, false}, {6.0, {}, false, false}, reset,
+                      {6.3, {}, false, false}, {6.6, {}, true, false}};
+  const SimRun r = run(cfg);
+  bool diverged = false;
+  for (const auto& s : r.samples) diverged = diverged || (s.record.fault_flags & firmware::kFaultEstimator) != 0;
+  ASSERT_TRUE(diverged) << "the frozen stream no longer makes the estimator diverge: this test proves nothing";
+  EXPECT_EQ(static_cast<SupervisorState>(r.samples.back().record.state), SupervisorState::kTracking);
+  EXPECT_EQ(r.samples.back().record.fault_flags, 0u);
+}
+
 TEST(FaultWindows, EstimateIsNanOnlyWithinItsWindow) {
   const firmware::Scenario cfg = one_axis();
   auto inner = firmware::make_measurement_estimator(cfg);
