@@ -26,15 +26,21 @@ constexpr std::int64_t kNsPerS = 1'000'000'000;
 
 firmware::Scenario one_axis() { return shipped("feasible_eq29_1d.toml"); }
 
+/// The simulated drivers of the one-axis scenario's two coils, with the faults f.
+struct Drivers {
+  explicit Drivers(const sim::SimDriverFaults& f) : plant(firmware::plant_config(one_axis())), sim(plant, 2, f) {}
+  sim::SimPlant plant;
+  sim::SimCoilDrivers sim;
+};
+
 TEST(FaultWindows, NodeHeartbeatAndBusComeBackAtTheEndOfTheirWindows) {
-  const firmware::Scenario cfg = one_axis();
-  sim::SimPlant plant(firmware::plant_config(cfg));
   sim::SimDriverFaults f;
   f.heartbeat_stop_after_s = 1.0;
   f.heartbeat_stop_until_s = 2.0;
   f.bus_off_after_s = 1.0;
   f.bus_off_until_s = 2.0;
-  sim::SimCoilDrivers drivers(plant, 2, f);
+  Drivers d(f);
+  sim::SimCoilDrivers& drivers = d.sim;
   EXPECT_TRUE(drivers.poll(kNsPerS / 2).all_healthy());
   const hal::DriverReport& during = drivers.poll(3 * kNsPerS / 2);
   EXPECT_FALSE(during.nodes[0].heartbeat_ok);
@@ -44,14 +50,13 @@ TEST(FaultWindows, NodeHeartbeatAndBusComeBackAtTheEndOfTheirWindows) {
 }
 
 TEST(FaultWindows, EmergencyAndLeavingOperationalStayLatchedInTheNodeUntilItsReset) {
-  const firmware::Scenario cfg = one_axis();
-  sim::SimPlant plant(firmware::plant_config(cfg));
   sim::SimDriverFaults f;
   f.emergency_after_s = 1.0;
   f.emergency_until_s = 1.5;
   f.not_operational_after_s = 1.0;
   f.not_operational_until_s = 1.5;
-  sim::SimCoilDrivers drivers(plant, 2, f);
+  Drivers d(f);
+  sim::SimCoilDrivers& drivers = d.sim;
   EXPECT_TRUE(drivers.poll(kNsPerS).nodes[0].emergency);
   // After the window the node still holds both, as a CANopen node does until an NMT reset.
   const hal::DriverReport& after = drivers.poll(3 * kNsPerS);
@@ -62,24 +67,22 @@ TEST(FaultWindows, EmergencyAndLeavingOperationalStayLatchedInTheNodeUntilItsRes
 }
 
 TEST(FaultWindows, AResetWithinTheWindowLeavesTheEmergencyLatched) {
-  const firmware::Scenario cfg = one_axis();
-  sim::SimPlant plant(firmware::plant_config(cfg));
   sim::SimDriverFaults f;
   f.emergency_after_s = 1.0;  // no end: the permanent fault of emergency_after_s
-  sim::SimCoilDrivers drivers(plant, 2, f);
+  Drivers d(f);
+  sim::SimCoilDrivers& drivers = d.sim;
   drivers.poll(kNsPerS);
   drivers.request_reset();
   EXPECT_TRUE(drivers.poll(2 * kNsPerS).nodes[0].emergency);
 }
 
 TEST(FaultWindows, EndToEndRejectionsStopCountingAtTheEndOfTheirWindow) {
-  const firmware::Scenario cfg = one_axis();
-  sim::SimPlant plant(firmware::plant_config(cfg));
   sim::SimDriverFaults f;
   f.e2e_rejections_per_s = 100.0;
   f.e2e_rejections_after_s = 1.0;
   f.e2e_rejections_until_s = 1.5;
-  sim::SimCoilDrivers drivers(plant, 2, f);
+  Drivers d(f);
+  sim::SimCoilDrivers& drivers = d.sim;
   // 100 per second over the 0.5 s window: 50, and no more afterwards.
   EXPECT_EQ(drivers.poll(5 * kNsPerS / 4).e2e_rejected, 25u);
   EXPECT_EQ(drivers.poll(3 * kNsPerS).e2e_rejected, 50u);
