@@ -107,7 +107,10 @@ SoakReport run_soak(const SoakOptions& o) {
       break;
     }
     report.simulated_s += static_cast<double>(seg.cycles) * sc.period_s();
-    if (report.rss_reference_kb == 0 && report.simulated_s >= reference_s) {
+    // The reference waits for every scenario to have run once: a scenario's first session sizes the
+    // heap for it, so a run that starts another one after the reference would grow by that alone.
+    if (report.rss_reference_kb == 0 && report.simulated_s >= reference_s && report.segments >= scenarios.size() &&
+        report.simulated_s < total_s) {
       report.rss_reference_kb = resident_kb();
       report.rss_reference_at_s = report.simulated_s;
     }
@@ -152,8 +155,12 @@ std::string format_report(const SoakReport& r, const SoakOptions& o) {
                 static_cast<unsigned long long>(r.csv_files), static_cast<unsigned long long>(r.csv_rows),
                 static_cast<unsigned long long>(r.resets), static_cast<unsigned long long>(r.rearms));
   s << buf;
-  std::snprintf(buf, sizeof buf, "VmRSS %ld kB after %.2f simulated h, %ld kB at the end\n", r.rss_reference_kb,
-                r.rss_reference_at_s / 3600.0, r.rss_end_kb);
+  if (r.rss_reference_kb > 0)
+    std::snprintf(buf, sizeof buf, "VmRSS %ld kB after %.2f simulated h, %ld kB at the end\n", r.rss_reference_kb,
+                  r.rss_reference_at_s / 3600.0, r.rss_end_kb);
+  else
+    std::snprintf(buf, sizeof buf, "VmRSS %ld kB at the end; memory not judged: the run ended before a segment "
+                  "after every scenario had run once and the reference time\n", r.rss_end_kb);
   s << buf;
   std::snprintf(buf, sizeof buf, "%-24s %10s %10s %12s %12s %10s  %s\n", "fault kind", "injected", "detected",
                 "min [ms]", "max [ms]", "bound [ms]", "latched while injected");
