@@ -89,9 +89,13 @@ def check_controller_heartbeat(r):
     # sends the first heartbeat) and advances a period a heartbeat, whatever cycle sent it; re-anchoring on
     # the sending cycle would add up to a cycle to every period instead, which grows without bound. A cycle
     # a period or more past the due time (a stall) sends and starts a new schedule at its own t.
+    # The log's times are rounded to the microsecond and the controller compares nanoseconds: a cycle
+    # within RESOLUTION of the due time may fall on either side of it (the cycles keep the schedule's
+    # phase, so that happens), and then the cycle after it is as good a sender.
+    resolution = 1.1e-6
     due, restarts, late_worst = r.t[0], 0, 0.0
     for n, (tt, _, j) in enumerate(hbs):
-        first = bisect.bisect_left(r.t, due)
+        first = bisect.bisect_left(r.t, due - resolution)
         if first >= len(r.t):
             fail(f"{r.name}: controller heartbeat {n} sent by the cycle at {r.t[j]:.4f} s, but the next was due "
                  f"at {due:.4f} s, after the last cycle")
@@ -99,6 +103,9 @@ def check_controller_heartbeat(r):
         if r.t[first] - due >= period:
             restarts += 1            # a stall: a new schedule from this cycle
             due = r.t[first]
+        ambiguous = r.t[first] < due + resolution and first + 1 < len(r.t)
+        if j == first + 1 and ambiguous:
+            first = j
         if j != first:
             fail(f"{r.name}: controller heartbeat {n} (captured at {tt:.4f} s) was sent by the cycle at "
                  f"{r.t[j]:.4f} s (row {j}); due at {due:.4f} s, it belongs to the cycle at {r.t[first]:.4f} s "
@@ -109,7 +116,7 @@ def check_controller_heartbeat(r):
     intervals = [r.t[b[2]] - r.t[a[2]] for a, b in zip(hbs, hbs[1:]) if r.t[b[2]] - r.t[a[2]] < 1.5 * period]
     mean = sum(intervals) / len(intervals)
     ok(f"{r.name}: controller heartbeat on a fixed schedule: {len(hbs)} heartbeats, each sent by the first "
-       f"cycle at or after its due time (the sending cycle named by the capture's order), {restarts} restart(s) "
+       f"cycle at or after its due time (to the log's microsecond; the sending cycle named by the capture's order), {restarts} restart(s) "
        f"after a stall, mean interval between the sending cycles {mean * 1e3:.3f} ms (period "
        f"{period * 1e3:.0f} ms), the latest cycle {late_worst * 1e3:.2f} ms after its due time")
     # State byte: a cycle's poll sends what the cycle before reported (its row's state), or pre-operational
