@@ -34,10 +34,13 @@ Eigen::MatrixXd excitation_patterns(int coils) {
 }
 
 Eigen::VectorXd gradient_for_velocity(const control::PlantCoefficients& p, const Eigen::VectorXd& v) {
-  // The project's plant model (control/plant.hpp), axis by axis: at a steady velocity a5 u = -drag(v).
-  Eigen::VectorXd u(v.size());
-  for (Eigen::Index k = 0; k < v.size(); ++k) u[k] = -control::drag_accel(p, v[k]) / p.a5;
-  return u;
+  // The project's plant model (control/plant.hpp): at a steady velocity a5 u = -drag(v), the drag of the
+  // velocity vector (its norm in every component), as the bench's fluid applies it.
+  const int axes = static_cast<int>(v.size());
+  control::AxisVector w = control::AxisVector::Zero();
+  w.head(axes) = v;
+  const control::AxisVector d = control::drag_accel(p, w, axes);
+  return -d.head(axes) / p.a5;
 }
 
 double gradient_per_velocity(const control::PlantCoefficients& p, double v_mps) {
@@ -141,9 +144,9 @@ MotionFit fit_from_motion(const Context& ctx, const CalibrateOptions& o, std::st
     slope(track, sigma_m, v, sigma_v);
     m.input.currents_a.row(k) = target.transpose();
     m.input.gradient_tpm.row(k) = gradient_for_velocity(cfg.plant, v).transpose();
-    // The gradient figures' 1-sigma: the slope's, through the drag's slope at the fastest axis (the
-    // largest |du/dv|; drag_accel_slope grows in magnitude with the speed).
-    m.input.sigma_tpm[k] = std::abs(gradient_per_velocity(cfg.plant, v.cwiseAbs().maxCoeff())) * sigma_v;
+    // The gradient figures' 1-sigma: the slope's, through the drag's slope at the speed |v| (along the
+    // motion, the largest |du/dv| of the vector drag; drag_accel_slope grows in magnitude with the speed).
+    m.input.sigma_tpm[k] = std::abs(gradient_per_velocity(cfg.plant, v.norm())) * sigma_v;
     m.samples_min = std::min<int>(m.samples_min, static_cast<int>(track.t_s.size()));
   }
   e.stop();
