@@ -103,7 +103,11 @@ TEST(EmactlFit, DragInversionHoldsTheVelocityOfThePlant) {
   Eigen::VectorXd v(3);
   v << 2e-3, -1e-3, 0.5e-3;
   const Eigen::VectorXd u = gradient_for_velocity(p, v);
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(control::plant_accel(p, v[k], 0.0, u[k]), 0.0, 1e-12);
+  // The drag of the velocity vector (control/plant.hpp), as the bench's fluid applies it.
+  control::AxisVector w = control::AxisVector::Zero();
+  w.head(3) = v;
+  const control::AxisVector d = control::drag_accel(p, w, 3);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(d[k] + p.a5 * u[k], 0.0, 1e-12);
   // Small speeds: du/dv -> -a1 / a5 = 0.9366 T/m per m/s.
   EXPECT_NEAR(gradient_per_velocity(p, 1e-9), 153.6 / 164.0, 1e-3);
 }
