@@ -3,13 +3,13 @@
 #include "firmware/csv_log.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "firmware/supervisor.hpp"
+#include "firmware/system_check/sysfs.hpp"
 #include "tools/soak/csv_check.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <random>
 #include <sstream>
 
@@ -18,11 +18,8 @@
 namespace ema::soak {
 
 long resident_kb() {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10);
-  return 0;
+  const auto rss = firmware::system_check::status_field("", "/proc/self/status", "VmRSS");  // "5784 kB"
+  return rss ? std::strtol(rss->c_str(), nullptr, 10) : 0;
 }
 
 namespace {
