@@ -21,10 +21,10 @@ from . import fault_bits
 from .e2e import e2e_ok
 from .operator_run import TRACKING, WAITING
 from .report import done, fail, inconclusive, ok
-from .run import BENCH_STALL_S, BENCH_TICK_S, SYNC_ID, s12, setpoint_counts, whole_lines
+from .run import BENCH_STALL_S, BENCH_TICK_S, frames_by_cycle, s12, setpoint_counts, whole_lines
 
-E2E_COUNTER_MODULO = 15          # drivers/can/e2e.hpp: counters run 0..14
 SETPOINT_IDS = range(0x201, 0x205)
+CYCLE_IDS = set(SETPOINT_IDS) | {0x200}  # the classic setpoint frames and the FD one
 COILS_PER_FRAME = 4
 INVALID_COUNT = -2048            # docs/can-protocol.md: -2048 is not a current
 # [supervisor] defaults (firmware/config/supervisor_config.hpp) where the scenario leaves them out.
@@ -38,20 +38,11 @@ MEMORY_REFERENCE_S = 60.0        # the reference: after the first minute (a thir
 
 def cycles_of(cap, n_rows):
     """[(sync counter, [(id, data)] setpoint frames)] one per cycle, in the capture's order, or (None,
-    why) when the capture cannot name each frame's cycle."""
-    cycles, frames = [], []
-    for _, i, d in cap:
-        if i in SETPOINT_IDS or i == 0x200:
-            frames.append((i, d))
-        elif i == SYNC_ID and len(d) == 1:
-            cycles.append((d[0], frames))
-            frames = []
-    if len(cycles) != n_rows:
-        return None, f"{len(cycles)} SYNC frames captured for {n_rows} logged cycles"
-    skips = [k for k in range(1, len(cycles)) if cycles[k][0] != (cycles[k - 1][0] + 1) % E2E_COUNTER_MODULO]
-    if skips:
-        return None, f"the SYNC counter skips at {len(skips)} place(s), first after cycle {skips[0]}"
-    return cycles, None
+    why) when the capture cannot name each frame's cycle (run.frames_by_cycle)."""
+    cycles, why = frames_by_cycle(cap, n_rows, CYCLE_IDS)
+    if cycles is None:
+        return None, why
+    return [(counter, [(i, d) for _, i, d in frames]) for counter, frames in cycles], None
 
 
 def coil_currents(frames, coils, scale):

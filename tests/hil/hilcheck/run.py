@@ -21,8 +21,30 @@ from .scenario import scenario  # noqa: F401 (the cases import it from here)
 
 TRACKING = "3"        # SupervisorState::kTracking in the CSV's state column
 SYNC_ID = 0x080
+E2E_COUNTER_MODULO = 15  # drivers/can/e2e.hpp: counters, the SYNC's among them, run 0..14
 BENCH_TICK_S = 1e-3   # the bench's node/plant/tracker tick (bench/emulated_bench.hpp EmulatedBench::kTickNs)
 BENCH_STALL_S = 5e-3  # a tick later than this is the bench's own stall, forgiven to its watchdogs (kStallNs)
+
+
+def frames_by_cycle(cap, n_rows, ids):
+    """The frames with an identifier in `ids` each logged cycle sent, [(SYNC counter, [(t, id, data)])] one
+    per cycle: a cycle sends its frames and then its SYNC, from one socket, so the frames before a SYNC are
+    its cycle's; the capture's order is the kernel's, exact, where its time stamps are not. (None, why)
+    when the capture cannot name each frame's cycle: a SYNC lost (not one per logged row) or a counter that
+    skips. Frames after the last SYNC belong to no logged cycle and are left out."""
+    cycles, frames = [], []
+    for t, i, d in cap:
+        if i in ids:
+            frames.append((t, i, d))
+        elif i == SYNC_ID and len(d) == 1:
+            cycles.append((d[0], frames))
+            frames = []
+    if len(cycles) != n_rows:
+        return None, f"{len(cycles)} SYNC frames captured for {n_rows} logged cycles"
+    skips = [k for k in range(1, len(cycles)) if cycles[k][0] != (cycles[k - 1][0] + 1) % E2E_COUNTER_MODULO]
+    if skips:
+        return None, f"the SYNC counter skips at {len(skips)} place(s), first after cycle {skips[0]}"
+    return cycles, None
 
 
 def read_dump(path):

@@ -11,7 +11,7 @@ from . import fault_bits
 from .operator_run import (DEADMAN_DOWN, DEADMAN_UP, DEFLECTION, FAULT, HOLD, IDLE, NMT_RESET, NMT_START, NMT_STOP,
                            RESET_DOWN, RESET_UP, SHUTDOWN, SLACK, TRACKING, WAITING, zero)
 from .report import done, fail, inconclusive, ok
-from .run import no_fault_since, read_csv
+from .run import frames_by_cycle, no_fault_since, read_csv
 
 
 def check_logs(r, stopped_s=0.0):
@@ -37,7 +37,6 @@ def check_logs(r, stopped_s=0.0):
 # What the controller's heartbeat says of each supervisor state (docs/can-protocol.md, HEARTBEAT): CiA 301
 # pre-operational while starting, operational while its setpoints stand, stopped once latched or stopping.
 HEARTBEAT_STATE = {0: 0x7F, WAITING: 0x7F, IDLE: 0x05, TRACKING: 0x05, HOLD: 0x05, FAULT: 0x04, SHUTDOWN: 0x04}
-E2E_COUNTER_MODULO = 15  # drivers/can/e2e.hpp: the SYNC's counter runs 0..14
 
 
 def heartbeats_by_cycle(r, hb_id):
@@ -49,29 +48,13 @@ def heartbeats_by_cycle(r, hb_id):
     the kernel's, exact; its time stamps are not (this host stalls either process between a cycle's clock
     read and its send, by tens of ms under load). Returns [(capture time, state byte, row)], or None when
     the capture cannot say (a SYNC lost or a cycle that sent none): then the run is not judged."""
-    seq = [(i, d) for _, i, d in r.cap if i in (hb_id, 0x080)]
-    syncs = [d[0] for i, d in seq if i == 0x080 and d]
-    # The shutdown row's cycle (finish) writes its zeros and SYNC like any other: one SYNC per row.
-    if len(syncs) != len(r.t):
-        inconclusive(f"{r.name}: {len(syncs)} SYNC frames captured for {len(r.t)} logged cycles: the capture "
-                     f"cannot name each heartbeat's cycle")
+    cycles, why = frames_by_cycle(r.cap, len(r.t), {hb_id})
+    if cycles is None:
+        inconclusive(f"{r.name}: {why}: the capture cannot name each heartbeat's cycle")
         return None
-    gaps = [k for k in range(1, len(syncs)) if syncs[k] != (syncs[k - 1] + 1) % E2E_COUNTER_MODULO]
-    if gaps:
-        inconclusive(f"{r.name}: SYNC counter not consecutive at {len(gaps)} place(s), first after row {gaps[0]}")
-        return None
-    out, row = [], 0
-    times = iter(tt for tt, i, _ in r.cap if i == hb_id)
-    for i, d in seq:
-        if i == 0x080:
-            row += 1
-        elif d:
-            tt = next(times)
-            if row < len(r.t):  # a heartbeat after the last cycle (finish's own poll) has no row
-                out.append((tt, d[0], row))
-        else:
-            next(times)
-    return out
+    # The shutdown row's cycle (finish) writes its zeros and SYNC like any other: one SYNC per row; a
+    # heartbeat after the last SYNC (finish's own poll) has no row.
+    return [(tt, d[0], row) for row, (_, frames) in enumerate(cycles) for tt, _, d in frames if d]
 
 
 def check_controller_heartbeat(r):
