@@ -116,23 +116,32 @@ struct AxisState {
   double velocity_mps = 0.0;
 };
 
+/// One classical RK4 step of one axis over dt_s under the acceleration accel(v, flow) [m/s^2], the flow
+/// sampled at the start, middle and end of the step.
+template <class Accel>
+inline AxisState rk4_axis_step(const AxisState& s, double flow_start_mps, double flow_mid_mps,
+                               double flow_end_mps, double dt_s, const Accel& accel) {
+  const double v1 = s.velocity_mps;
+  const double k1 = accel(v1, flow_start_mps);
+  const double v2 = v1 + 0.5 * dt_s * k1;
+  const double k2 = accel(v2, flow_mid_mps);
+  const double v3 = v1 + 0.5 * dt_s * k2;
+  const double k3 = accel(v3, flow_mid_mps);
+  const double v4 = v1 + dt_s * k3;
+  const double k4 = accel(v4, flow_end_mps);
+  AxisState out;
+  out.position_m = s.position_m + dt_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+  out.velocity_mps = v1 + dt_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  return out;
+}
+
 /// One classical RK4 step of one axis over dt_s with the gradient held constant (zero-order hold) and
 /// the flow sampled at the start, middle and end of the step.
 inline AxisState rk4_step(const PlantCoefficients& c, const AxisState& s, double gradient_t_per_m,
                           double flow_start_mps, double flow_mid_mps, double flow_end_mps,
                           double dt_s) {
-  const double v1 = s.velocity_mps;
-  const double k1 = plant_accel(c, v1, flow_start_mps, gradient_t_per_m);
-  const double v2 = v1 + 0.5 * dt_s * k1;
-  const double k2 = plant_accel(c, v2, flow_mid_mps, gradient_t_per_m);
-  const double v3 = v1 + 0.5 * dt_s * k2;
-  const double k3 = plant_accel(c, v3, flow_mid_mps, gradient_t_per_m);
-  const double v4 = v1 + dt_s * k3;
-  const double k4 = plant_accel(c, v4, flow_end_mps, gradient_t_per_m);
-  AxisState out;
-  out.position_m = s.position_m + dt_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
-  out.velocity_mps = v1 + dt_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  return out;
+  return rk4_axis_step(s, flow_start_mps, flow_mid_mps, flow_end_mps, dt_s,
+                       [&](double v, double flow) { return plant_accel(c, v, flow, gradient_t_per_m); });
 }
 
 /// [m/s^2] The plant's acceleration vector over `axes` axes: drag at w = v - v_f plus a5 u.

@@ -15,8 +15,7 @@ namespace ema::control::estimation {
 /// [m/s^2] Drag on one axis at relative velocity w_mps with the others' squared relative speed held.
 inline double vector_drag_accel(const PlantCoefficients& c, double w_mps, double others_m2s2) {
   if (others_m2s2 == 0.0) return drag_accel(c, w_mps);
-  const double r = std::sqrt(w_mps * w_mps + others_m2s2);
-  return w_mps * (c.a1 + c.a2 * r + c.a3 * r / (1.0 + c.a4 * std::sqrt(r)));
+  return drag_component(c, std::sqrt(w_mps * w_mps + others_m2s2), w_mps);  // the plant's own expression
 }
 
 /// [1/s] d(vector_drag_accel)/dw_a: g(r) + g'(r) w_a^2 / r, g'(r) = a2 + a3 (1 + a4 sqrt(r) / 2) / den^2,
@@ -31,22 +30,14 @@ inline double vector_drag_slope(const PlantCoefficients& c, double w_mps, double
   return g + dg * w_mps * w_mps / r;
 }
 
-/// One classical RK4 step of one axis (as plant.hpp's rk4_step) with the vector drag.
+/// One classical RK4 step of one axis (plant.hpp's rk4_axis_step) with the vector drag.
 inline AxisState vector_rk4_step(const PlantCoefficients& c, const AxisState& st, double u_tpm,
                                  double flow_start_mps, double flow_mid_mps, double flow_end_mps,
                                  double others_m2s2, double dt_s) {
   if (others_m2s2 == 0.0) return rk4_step(c, st, u_tpm, flow_start_mps, flow_mid_mps, flow_end_mps, dt_s);
-  const auto accel = [&](double v, double flow) { return vector_drag_accel(c, v - flow, others_m2s2) + c.a5 * u_tpm; };
-  const double v1 = st.velocity_mps;
-  const double k1 = accel(v1, flow_start_mps);
-  const double v2 = v1 + 0.5 * dt_s * k1;
-  const double k2 = accel(v2, flow_mid_mps);
-  const double v3 = v1 + 0.5 * dt_s * k2;
-  const double k3 = accel(v3, flow_mid_mps);
-  const double v4 = v1 + dt_s * k3;
-  const double k4 = accel(v4, flow_end_mps);
-  return {st.position_m + dt_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4),
-          v1 + dt_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)};
+  return rk4_axis_step(st, flow_start_mps, flow_mid_mps, flow_end_mps, dt_s, [&](double v, double flow) {
+    return vector_drag_accel(c, v - flow, others_m2s2) + c.a5 * u_tpm;
+  });
 }
 
 }  // namespace ema::control::estimation
