@@ -194,22 +194,31 @@ void EkfStateEstimator::reopen_flow(Slot& s) const {
 }
 
 void EkfStateEstimator::reopen_flow_level(Slot& s) const {
-  const double mean_var = cfg_.flow_prior_sigma_mps * cfg_.flow_prior_sigma_mps;
-  const double pulse_var = cfg_.pulse_prior_sigma_mps * cfg_.pulse_prior_sigma_mps;
+  const double prior_mean_var = cfg_.flow_prior_sigma_mps * cfg_.flow_prior_sigma_mps;
+  // The smallest step worth re-opening for on its own: the speed that moves the robot by one noise sigma
+  // in one frame period, below which the frames cannot tell a step from noise.
+  const double resolvable = cfg_.measurement_sigma_m * cfg_.measurement_rate_hz;
   for (int a = 0; a < cfg_.axes; ++a) {
     const auto i = static_cast<std::size_t>(a);
     AxisStateVector& x = s.x[i];
     AxisCovariance& p = s.p[i];
     const AxisStateVector& active = models_[i].active;
-    p(kMean, kMean) += mean_var * active(kMean);
-    for (int k = 1; k <= models_[i].harmonics; ++k) {
-      // Along the phasor only: its amplitude may have stepped with the flow, its phase has not.
-      const int h = harmonic_index(k);
-      const double power = x(h) * x(h) + x(h + 1) * x(h + 1);
-      if (!(power > 0.0)) continue;
-      const Eigen::Vector2d dir = x.segment<2>(h) / std::sqrt(power);
-      p.block<2, 2>(h, h) += pulse_var * dir * dir.transpose();
-    }
+    if (active(kMean) == 0.0) continue;  // no flow on this axis
+    // A vessel's flow steps as a whole (eq. 30 halves mean and pulse alike): the flow states f = (m, c1,
+    // s1, ...) may have been scaled, f -> (1 + l) f, by a factor l of 1-sigma 1 (anything from a stop to
+    // a doubling), which is the one direction f f' / 1 of the flow block, with the phase kept. One frame
+    // measures that one scale. Opening mean and harmonics apart (each by its prior) leaves them to be
+    // told apart by a few noisy frames instead: at 30 Hz the next frames then split the step wrongly
+    // between them (a mean of -2 mm/s against the true 1.5), the frames after gate out and the filter
+    // declares divergence. The flow's size is capped by the prior at reset, and the level gets the
+    // resolvable step on its own (a flow that steps from, or to, rest).
+    AxisStateVector f = AxisStateVector::Zero();
+    f(kMean) = x(kMean);
+    for (int k = 1; k <= models_[i].harmonics; ++k) f.segment<2>(harmonic_index(k)) = x.segment<2>(harmonic_index(k));
+    const double size2 = f.squaredNorm();
+    if (size2 > prior_mean_var) f *= std::sqrt(prior_mean_var / size2);
+    p += f * f.transpose();
+    p(kMean, kMean) += resolvable * resolvable;
   }
 }
 
@@ -279,12 +288,15 @@ std::optional<double> EkfStateEstimator::gate(Slot& s, int age, const PositionMe
   if (nis <= gate_nis_) return nis;
   ++consecutive_outliers_;
   // A run of gated frames on a healthy tracker is what a step in the flow looks like (eq. 30 halves it):
-  // the flow states are far more certain than they should be. Re-open their covariance to the prior at
-  // the frame's time and gate the frame once more; a real outlier still fails and counts on toward
-  // divergence.
+  // the flow states are far more certain than they should be. Re-open their covariance where the run
+  // began, at the newest accepted frame (the oldest stored cycle if that is older), replay to the present
+  // and gate the frame once more; a real outlier still fails and counts on toward divergence. Re-opened at
+  // the frame's own time instead, the flow would have to explain the drift of the whole run within
+  // that one cycle: at 30 Hz, 100 um in 1 ms, a flow off by a hundred times the step.
   if (consecutive_outliers_ != kReopenAfterOutliers) return std::nullopt;
-  reopen_flow(s);
-  replay_from(age);
+  const int from = std::max(age, age_of(std::max(newest_meas_ns_, slot(count_ - 1).t_ns)));
+  reopen_flow_level(slot(from));
+  replay_from(from);
   const double reopened_nis = prior_nis(s, m, z);
   ++flow_reopened_;
   if (!(reopened_nis <= gate_nis_)) return std::nullopt;
