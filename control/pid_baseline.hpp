@@ -1,4 +1,4 @@
-// A PID on position WITHOUT linearization: the baseline the GLC is compared against (issue 5).
+// A PID on position WITHOUT linearization: the baseline the GLC is compared against (docs/comparison.md).
 //
 // Design, on the plant linearised at rest (plant.hpp, w = v - v_f small: the a2 and a3 terms are
 // O(w^2) and drop out):

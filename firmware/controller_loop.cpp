@@ -65,6 +65,8 @@ void ControllerLoop::update_estimator(const Inputs& in) {
   record_.estimator_age_s = health.time_since_measurement_s;
   record_.estimator_sigma_m = health.position_sigma_m.head(cfg_.axes).maxCoeff();
   record_.estimator_nis = health.nis;
+  record_.estimator_accepted = health.accepted;
+  record_.estimator_position_sigma_m = health.position_sigma_m;
   record_.estimator_starved = health.starved;
   record_.estimator_diverged = health.diverged;
 }

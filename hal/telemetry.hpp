@@ -41,6 +41,9 @@ struct TelemetryRecord {
   double estimator_age_s = 0.0;    ///< [s] age of the estimator's newest accepted measurement
   double estimator_sigma_m = 0.0;  ///< [m] largest position 1-sigma of any axis
   double estimator_nis = 0.0;      ///< normalised innovation squared of the last accepted measurement
+  std::uint32_t estimator_accepted = 0;  ///< measurements the estimator applied since start
+  /// [m] position 1-sigma of each axis (estimator_sigma_m is their largest)
+  control::AxisVector estimator_position_sigma_m = control::AxisVector::Zero();
   bool estimator_starved = false;
   bool estimator_diverged = false;
   int driver_nodes = 0;            ///< driver nodes in node_temperature_c, in the link's node order

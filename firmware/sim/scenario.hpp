@@ -39,6 +39,9 @@ struct SimulationConfig {
   /// the plant's drag: the vector form (the physics); no key sets kPerAxis, the former model, which only
   /// the drag study (tools/drag_study) runs to measure what the vector form changes
   control::DragModel drag = control::DragModel::kVector;
+  /// the Kalman estimator is handed the plant's true heart rate every cycle instead of tracking it from
+  /// its prior: no key sets it; the comparison's known-rate reference (tools/compare) runs with it
+  bool heart_rate_known = false;
 };
 
 /// A configuration plus the simulation's inputs: what ema-controller runs on the simulated HAL, what

@@ -1,6 +1,7 @@
 #include "firmware/sim/sim_session.hpp"
 
 #include "control/control_stack.hpp"
+#include "control/estimation/ekf_state_estimator.hpp"
 #include "firmware/controller_loop.hpp"
 #include "firmware/wiring.hpp"
 #include "sim_hal/faulty_estimator.hpp"
@@ -81,7 +82,10 @@ struct SimSession::Parts {
              LoopPorts{clock, relay ? *relay : static_cast<hal::PositionSource&>(sensor), joystick, drivers, drivers,
                        telemetry, watchdog},
              faulty_estimator, stack, shaper),
-        frame_ns(sensor.period_ns()) {}
+        frame_ns(sensor.period_ns()),
+        flow(cfg.sim.flow),
+        rate_taker(cfg.sim.heart_rate_known ? dynamic_cast<control::estimation::EkfStateEstimator*>(estimator.get())
+                                            : nullptr) {}
 
   SimCycleObserver observer;
   std::int64_t period_ns;
@@ -102,6 +106,9 @@ struct SimSession::Parts {
   std::int64_t frame_ns;           ///< [ns] tracker frame period
   std::int64_t next_frame_ns = 0;  ///< [ns] the tracker's next frame instant
   std::int64_t cycle = 0;          ///< cycles run so far
+  control::FlowProfile flow;       ///< the plant's flow, for its true heart rate
+  /// the Kalman estimator handed the true heart rate each cycle (sim.heart_rate_known), else null
+  control::estimation::EkfStateEstimator* rate_taker = nullptr;
 };
 
 SimSession::SimSession(const Scenario& cfg, SimCycleObserver on_cycle, const PositionRelay& relay)
@@ -122,6 +129,9 @@ void SimSession::step() {
   b.sensor.set_now(t);
   b.clock.set_ns(t);
   b.loop.cycle();
+  // After the cycle, so that the estimator's newest cycle (its reset at the first) carries the true rate
+  // into the propagation to the next.
+  if (b.rate_taker) b.rate_taker->set_heart_rate_hz(b.flow.heart_rate_hz(control::to_seconds(t)));
   ++b.cycle;
 }
 

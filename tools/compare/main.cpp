@@ -1,4 +1,4 @@
-// ema-compare: runs the comparison matrix of issue 5 in virtual time and writes its table and CSV.
+// ema-compare: runs the estimator and control-law comparison matrix in virtual time and writes its table and CSV.
 //
 //   ema-compare --config-dir DIR --md FILE --csv FILE [--jobs N]
 //   ema-compare --config-dir DIR --trace AXES,RATE_HZ,LATENCY_MS,SIGMA_UM,FLOW,VARIANT FILE
@@ -97,12 +97,18 @@ int run_trace(const Options& o) {
 }
 
 /// The run's summary on stdout: the headline cell of each axis count, the verdicts, the observations.
-void print_summary(const std::vector<ema::compare::Result>& results, std::size_t cell_count,
+void print_summary(const std::vector<ema::compare::Result>& results, std::size_t cell_count, std::size_t heart_runs,
                    const std::vector<ema::compare::Verdict>& verdicts, const ema::compare::RunInfo& info,
                    const Options& o) {
   using namespace ema;
-  std::printf("%zu runs (%zu cells x %d variants) in %.1f s on %d worker threads (%s)\n", results.size(),
-              cell_count, compare::kVariantCount, info.wall_s, o.jobs, info.machine.c_str());
+  std::size_t seed_runs = 0;
+  for (const auto& r : results)
+    if (r.consistency.seeds > 1) seed_runs += static_cast<std::size_t>(r.consistency.seeds - 1);
+  std::printf("%zu runs (%zu cells x %d variants), %zu more tracker seeds of (b) for its consistency and %zu "
+              "heart-rate runs (%zu cells x %d variants) in %.1f s on %d worker threads (%s)\n",
+              results.size(), cell_count, compare::kVariantCount, seed_runs, heart_runs,
+              heart_runs / compare::kHeartVariantCount, compare::kHeartVariantCount, info.wall_s, o.jobs,
+              info.machine.c_str());
   for (int axes : {1, 2}) {
     std::printf("headline %dD (100 Hz, 10 ms, 10 um, eq. 29, v0 = 3 mm/s):\n", axes);
     for (compare::Variant v : compare::kVariants)
@@ -111,6 +117,7 @@ void print_summary(const std::vector<ema::compare::Result>& results, std::size_t
   }
   for (const auto& v : verdicts) std::printf("%s\n", v.line.c_str());
   std::printf("%s\n", compare::observations(results).c_str());
+  std::printf("%s\n", compare::consistency_observation(results).c_str());
   std::printf("wrote %s and %s\n", o.md_path.c_str(), o.csv_path.c_str());
 }
 
@@ -124,19 +131,21 @@ int run_comparison(const Options& o) {
 
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<compare::Result> results = compare::run_matrix(base1d, base2d, cells, o.jobs);
+    const std::vector<compare::HeartResult> heart = compare::run_heart_matrix(base1d, compare::heart_cells(), o.jobs);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     const std::vector<compare::Verdict> verdicts = {compare::headline_verdict(results, 1),
                                                     compare::headline_verdict(results, 2),
-                                                    compare::flow_estimation_verdict(results)};
+                                                    compare::flow_estimation_verdict(results),
+                                                    compare::heart_rate_verdict(heart)};
     compare::RunInfo info;
     info.machine = compare::machine_description();
     info.workers = o.jobs;
     info.wall_s = wall_s;
     info.command = "scripts/compare.sh";
     compare::write_csv(o.csv_path, results);
-    compare::write_markdown(o.md_path, results, verdicts, base1d, info);
-    print_summary(results, cells.size(), verdicts, info, o);
+    compare::write_markdown(o.md_path, results, heart, verdicts, base1d, info);
+    print_summary(results, cells.size(), heart.size(), verdicts, info, o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ema-compare: %s\n", e.what());
     return 2;

@@ -87,13 +87,8 @@ void tune_to_tracker(firmware::Scenario& c, const Cell& cell) {
   k.measurement_rate_hz = cell.tracker_rate_hz;
   k.measurement_sigma_m = cell.noise_sigma_m;
   k.max_latency_s = cell.latency_s;
-  // The innovation gate is a tuning, set here as a configuration sets estimator.gate_nis: eq. 30 halves
-  // the flow in one step at 12 s. The flow random walk cannot follow a step, so the innovations of the
-  // next frames exceed the 99.9 % chi-square gate (10.8 for one axis), the filter rejects the truth five
-  // times in a row and declares itself diverged. A gate of 100 (a 10-sigma innovation) lets it take the
-  // step; the simulated tracker has no outliers to gate. Raising the flow noise instead also takes the
-  // step but costs 10-20 % RMS on every other cell.
-  k.gate_nis = 100.0;
+  // Everything else as shipped, the innovation gate included (the 99.9 % chi-square point): eq. 30's
+  // step is the filter's to follow (control/estimation/ekf_state_estimator.cpp, the flow's re-open).
   c.supervisor.position_timeout_s = std::max(3.0 / cell.tracker_rate_hz, 0.05);
 }
 
@@ -164,15 +159,91 @@ firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, V
   return c;
 }
 
+std::pair<double, double> Consistency::band(long n, int dof) {
+  if (n <= 0 || dof <= 0) return {0.0, 0.0};
+  const double k = static_cast<double>(n) * dof;
+  const auto quantile = [k](double z) {  // Wilson-Hilferty: < 0.1 % off for k > 100, ~1 % at k = 20
+    const double c = 2.0 / (9.0 * k);
+    const double b = 1.0 - c + z * std::sqrt(c);
+    return k * b * b * b;
+  };
+  return {quantile(-1.96) / static_cast<double>(n), quantile(1.96) / static_cast<double>(n)};
+}
+
+void Consistency::merge(const Consistency& o) {
+  seeds += o.seeds;
+  dof = o.dof;
+  nis_frames += o.nis_frames;
+  nis_sum += o.nis_sum;
+  nees_samples += o.nees_samples;
+  nees_sum += o.nees_sum;
+}
+
+namespace {
+
+// One run of cfg, summing the filter's consistency into c. NIS: of every frame the filter accepted (its
+// count rose in the cycle), chi-square(axes) for a filter whose innovations are white with the variance
+// it computes; a frame's NIS is the filter's own (prior_nis over the axes). NEES: of the position, the
+// marginal of the filter's state, (y^ - y)^2 / sigma^2 summed over the axes against the plant's truth,
+// chi-square(axes) when the filter's position 1-sigma describes its error. Consecutive cycles' errors are
+// correlated, so the NEES is sampled once every kNeesSpacingS: the position error of these filters
+// decorrelates within a few tenths of a second (the flow states' time constant at the shipped random
+// walks, docs/estimator.md), so the samples are near independent, as the band assumes. The truth has no
+// process noise, so the filter's own process noise can only lower both means: a cell under its band is
+// conservative, one above it overconfident.
+firmware::RunSummary run_summed(const firmware::Scenario& cfg, Consistency& c) {
+  const auto spacing_ns = static_cast<std::int64_t>(std::llround(kNeesSpacingS * 1e9));
+  const auto settle_ns = static_cast<std::int64_t>(std::llround(kSettleS * 1e9));
+  std::uint32_t accepted = 0;
+  c.seeds += 1;
+  c.dof = cfg.axes;
+  return firmware::run_simulation(cfg, [&](const firmware::LogRow& row) {
+    const hal::TelemetryRecord& t = row.record;
+    const bool new_frame = t.estimator_accepted > accepted;
+    accepted = t.estimator_accepted;
+    if (t.t_ns < settle_ns || !row.truth) return;
+    if (new_frame) {
+      c.nis_sum += t.estimator_nis;
+      ++c.nis_frames;
+    }
+    if (t.t_ns % spacing_ns != 0) return;
+    double nees = 0.0;
+    for (int a = 0; a < cfg.axes; ++a) {
+      const double sigma = t.estimator_position_sigma_m(a);
+      if (!(sigma > 0.0)) return;
+      const double e = t.y_m(a) - row.truth->position_m(a);
+      nees += e * e / (sigma * sigma);
+    }
+    c.nees_sum += nees;
+    ++c.nees_samples;
+  });
+}
+
+bool kalman(Variant v) { return v != Variant::kTruth; }
+
+}  // namespace
+
 Result run_cell(const firmware::Scenario& base, const Cell& cell, Variant v) {
   const firmware::Scenario cfg = configure(base, cell, v);
   Result r;
   r.cell = cell;
   r.variant = v;
-  r.summary = firmware::run_simulation(cfg);
+  if (kalman(v)) {
+    r.summary = run_summed(cfg, r.consistency);
+  } else {
+    r.summary = firmware::run_simulation(cfg);
+  }
   r.closed_loop_s = static_cast<double>(r.summary.cycles) * cfg.period_s();
   r.time_at_cap_s = r.summary.saturated_fraction * r.closed_loop_s;
   r.faulted = r.summary.fault_flags != 0;
+  // Variant (b)'s consistency over more noise seeds of the tracker (the plant and the operator the same).
+  if (v == Variant::kEkfFlow) {
+    for (int seed = 2; seed <= kConsistencySeeds; ++seed) {
+      firmware::Scenario other = cfg;
+      other.sim.sensor.seed = cfg.sim.sensor.seed + static_cast<std::uint64_t>(seed - 1);
+      run_summed(other, r.consistency);
+    }
+  }
   return r;
 }
 
@@ -316,6 +387,136 @@ std::string observations(const std::vector<Result>& results) {
                 "observation: GLC + EKF is within 25 um RMS in %d of %d cells; the PID baseline has a lower RMS "
                 "than GLC + EKF in %d of %d cells",
                 glc_under_25, cells, pid_better, cells);
+  return buf;
+}
+
+
+const char* heart_variant_name(HeartVariant v) {
+  switch (v) {
+    case HeartVariant::kTracked: return "ekf";
+    case HeartVariant::kKnown: return "ekf-known-rate";
+    case HeartVariant::kPid: return "pid";
+  }
+  return "?";
+}
+
+const char* heart_variant_description(HeartVariant v) {
+  switch (v) {
+    case HeartVariant::kTracked: return "GLC, EKF tracking the heart rate from its prior 1.0 Hz (as shipped)";
+    case HeartVariant::kKnown: return "GLC, the same EKF handed the true heart rate every cycle";
+    case HeartVariant::kPid: return "PID baseline, EKF tracking the heart rate for its velocity";
+  }
+  return "?";
+}
+
+std::vector<HeartCell> heart_cells() {
+  return {{0.8, 0.8}, {1.0, 1.0}, {1.4, 1.4}, {2.0, 2.0}, {0.8, 0.96}, {1.2, 1.44}, {1.5, 1.2}, {2.0, 1.6}};
+}
+
+firmware::Scenario configure_heart(const firmware::Scenario& base1d, const HeartCell& cell, HeartVariant v) {
+  if (base1d.axes != 1) throw std::runtime_error("compare: the heart-rate table runs on the 1-axis scenario");
+  firmware::Scenario c = configure(base1d, headline_cell(1), v == HeartVariant::kPid ? Variant::kPid : Variant::kEkfFlow);
+  control::FlowProfile& f = c.sim.flow;
+  // Eq. 29's form with two harmonics of the heart rate, the fundamental at 0.9 v0 and the second at 0.4 v0
+  // (phase 0.5 rad; the estimator's unit tests use the same ratio): peak at most 3 mm/s (1 + 0.9 + 0.4) =
+  // 6.9 mm/s, within the cap with the joystick's 2 mm/s on top (about 9.2e-3 T/m at 7.05 mm/s, docs/physics.md
+  // section 4), so every run can be tracked.
+  f.pulse_amplitude = 0.9;
+  f.harmonic_amplitude = {0.4, 0.0, 0.0, 0.0};
+  f.harmonic_phase_rad = {0.5, 0.0, 0.0, 0.0};
+  f.pulse_frequency_hz = cell.start_hz;
+  f.rate_drift_hz_per_s = (cell.end_hz - cell.start_hz) / c.sim.duration_s;
+  // The estimator as shipped, with the harmonics it can model (the fundamental and the second), from
+  // the prior 1.0 Hz in [0.8, 2.0] Hz.
+  auto& k = c.kalman;
+  k.harmonics = control::estimation::kMaxHarmonics;
+  k.heart_rate_hz = 1.0;
+  c.sim.heart_rate_known = v == HeartVariant::kKnown;
+  if (auto err = k.validate()) throw std::runtime_error("compare: " + err->message());
+  return c;
+}
+
+std::vector<HeartResult> run_heart_matrix(const firmware::Scenario& base1d, const std::vector<HeartCell>& cells,
+                                          int workers) {
+  const std::size_t jobs = cells.size() * kHeartVariantCount;
+  std::vector<HeartResult> results(jobs);
+  std::vector<std::string> errors(jobs);
+  std::atomic<std::size_t> next{0};
+  auto work = [&]() {
+    for (std::size_t j = next.fetch_add(1); j < jobs; j = next.fetch_add(1)) {
+      HeartResult& r = results[j];
+      r.cell = cells[j / kHeartVariantCount];
+      r.variant = kHeartVariants[j % kHeartVariantCount];
+      try {
+        r.summary = firmware::run_simulation(configure_heart(base1d, r.cell, r.variant));
+        r.faulted = r.summary.fault_flags != 0;
+      } catch (const std::exception& e) {
+        errors[j] = e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < std::max(1, workers); ++w) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (!e.empty()) throw std::runtime_error(e);
+  return results;
+}
+
+Verdict heart_rate_verdict(const std::vector<HeartResult>& results) {
+  int cells = 0, misses = 0;
+  double worst = 0.0;
+  std::string missed;
+  for (const auto& r : results) {
+    if (r.variant != HeartVariant::kTracked) continue;
+    const HeartResult* known = nullptr;
+    for (const auto& q : results)
+      if (q.variant == HeartVariant::kKnown && q.cell.start_hz == r.cell.start_hz && q.cell.end_hz == r.cell.end_hz)
+        known = &q;
+    if (!known) continue;
+    ++cells;
+    const double ratio = known->summary.rms_error_m > 0.0 ? r.summary.rms_error_m / known->summary.rms_error_m : 0.0;
+    worst = std::max(worst, ratio);
+    const bool ok = !r.faulted && r.summary.verdict == firmware::Verdict::kTracked && ratio <= 1.5;
+    if (!ok) {
+      ++misses;
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "%s%.2f -> %.2f Hz (ratio %.2f, %s)", missed.empty() ? "" : "; ", r.cell.start_hz,
+                    r.cell.end_hz, ratio, firmware::to_string(r.summary.verdict));
+      missed += buf;
+    }
+  }
+  Verdict v;
+  v.pass = cells > 0 && misses == 0;
+  char buf[300];
+  std::snprintf(buf, sizeof buf,
+                "%s heart rate: the tracked rate's RMS within 1.5x of the known rate's, no fault and the verdict "
+                "tracked in %d of %d cells; largest ratio %.2f",
+                v.pass ? "PASS" : "FAIL", cells - misses, cells, worst);
+  v.line = buf;
+  if (misses > 0) v.line += "; missed: " + missed;
+  return v;
+}
+
+std::string consistency_observation(const std::vector<Result>& results) {
+  int cells = 0, nis_in = 0, nees_in = 0, nis_under = 0, nees_under = 0;
+  for (const auto& r : results) {
+    if (r.variant != Variant::kEkfFlow) continue;
+    const Consistency& c = r.consistency;
+    ++cells;
+    const auto [nis_lo, nis_hi] = Consistency::band(c.nis_frames, c.dof);
+    const auto [nees_lo, nees_hi] = Consistency::band(c.nees_samples, c.dof);
+    nis_in += c.nis_mean() >= nis_lo && c.nis_mean() <= nis_hi;
+    nees_in += c.nees_mean() >= nees_lo && c.nees_mean() <= nees_hi;
+    nis_under += c.nis_mean() < nis_lo;
+    nees_under += c.nees_mean() < nees_lo;
+  }
+  char buf[300];
+  std::snprintf(buf, sizeof buf,
+                "observation: the EKF of (b) over %d tracker seeds: mean NIS in its 95 %% band in %d of %d cells "
+                "(%d under it), mean position NEES in %d of %d (%d under it)",
+                kConsistencySeeds, nis_in, cells, nis_under, nees_in, cells, nees_under);
   return buf;
 }
 

@@ -19,10 +19,11 @@ struct RunInfo {
 /// One row per run. Throws std::runtime_error naming the path when it cannot be written.
 void write_csv(const std::string& path, const std::vector<Result>& results);
 
-/// The Markdown report: setup, PID design, verdicts, headline, one table per (axes, flow).
+/// The Markdown report: setup, PID design, verdicts, headline, one table per (axes, flow), the heart-rate
+/// table and the EKF's consistency per cell.
 /// base1d supplies the tuning figures (GLC gains, PID gains). Throws std::runtime_error naming the path.
-void write_markdown(const std::string& path, const std::vector<Result>& results, const std::vector<Verdict>& verdicts,
-                    const firmware::Scenario& base1d, const RunInfo& info);
+void write_markdown(const std::string& path, const std::vector<Result>& results, const std::vector<HeartResult>& heart,
+                    const std::vector<Verdict>& verdicts, const firmware::Scenario& base1d, const RunInfo& info);
 
 /// "RMS 9.5 um, max 113 um, at the cap 0.0 %" for one run.
 std::string figures(const Result& r);
