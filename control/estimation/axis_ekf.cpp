@@ -2,7 +2,9 @@
 
 #include "control/estimation/vector_drag.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 namespace ema::control::estimation {
 
@@ -11,6 +13,70 @@ namespace {
 // The states a model uses are a prefix of [p, v, m, c1, s1, c2, s2] (make_axis_model), the rest pinned
 // to 0 with zero covariance: the covariance is propagated and updated on that N x N block alone, with
 // fixed-size types (N = 2, 3, 5 or 7).
+
+/// F = exp(A dt) to third order, I + a + a^2/2 + a^3/6 with a = A dt, written out from a's structure
+/// instead of formed by dense products. With s = slope dt, h = dt and w = k omega dt for harmonic k, a has
+/// a(p, v) = h, a(v, v) = s, a(v, j) = -s for j = m and every c_k, and the rotation blocks
+/// [[0, w], [-w, 0]] on (c_k, s_k); a is block upper triangular (the (p, v) block above the flow block),
+/// so the powers of a give, with e = s (1 + s/2 + s^2/6) and g = s (1/2 + s/6):
+///   F(p, p) = 1, F(p, v) = h (1 + s/2 + s^2/6), F(v, v) = 1 + e,
+///   F(p, m) = -h g,  F(v, m) = -e,  F(m, m) = 1,
+///   F(p, c_k) = -h g, F(v, c_k) = -e + s w^2 / 6, F(p, s_k) = -h s w / 6, F(v, s_k) = -g w,
+///   F(c_k, c_k) = F(s_k, s_k) = 1 - w^2/2, F(c_k, s_k) = -F(s_k, c_k) = w - w^3/6,
+/// every other entry 0 (the flow rows never see p or v). These are the Horner form's entries, the same
+/// to within rounding.
+template <int N>
+struct Transition {
+  static constexpr int kHarmonics = N > kMean ? (N - 3) / 2 : 0;  // = model.harmonics (make_axis_model)
+  double pv = 0.0, vv = 0.0;
+  std::array<double, N> p{}, v{};  ///< F(p, j) and F(v, j) for the flow columns j >= kMean (else 0)
+  std::array<double, kHarmonics + 1> rc{}, rs{};  ///< F(c_k, c_k) and F(c_k, s_k) of harmonic k at [k - 1]
+
+  Transition(double slope, double omega_rad_s, double dt) {
+    const double s = slope * dt;
+    const double g = s * (0.5 + s * (1.0 / 6.0));
+    const double e = s * (1.0 + s * (0.5 + s * (1.0 / 6.0)));
+    pv = dt * (1.0 + s * (0.5 + s * (1.0 / 6.0)));
+    vv = 1.0 + e;
+    if constexpr (N > kMean) {
+      p[kMean] = -dt * g;
+      v[kMean] = -e;
+    }
+    for (int k = 1; k <= kHarmonics; ++k) {
+      const auto i = static_cast<std::size_t>(harmonic_index(k));
+      const auto j = static_cast<std::size_t>(k - 1);
+      const double w = k * omega_rad_s * dt;
+      p[i] = -dt * g;
+      v[i] = -e + s * w * w * (1.0 / 6.0);
+      p[i + 1] = -dt * s * w * (1.0 / 6.0);
+      v[i + 1] = -g * w;
+      rc[j] = 1.0 - 0.5 * w * w;
+      rs[j] = w - w * w * w * (1.0 / 6.0);
+    }
+  }
+
+  /// X F': every column of the result a combination of X's columns, at most N - 1 of them (a dense
+  /// product would take N).
+  template <class M>
+  M times_transpose(const M& x) const {
+    M y;
+    y.col(kPos) = x.col(kPos) + pv * x.col(kVel);
+    y.col(kVel) = vv * x.col(kVel);
+    for (int j = kMean; j < N; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      y.col(kPos) += p[ju] * x.col(j);
+      y.col(kVel) += v[ju] * x.col(j);
+    }
+    if constexpr (N > kMean) y.col(kMean) = x.col(kMean);
+    for (int k = 1; k <= kHarmonics; ++k) {
+      const int i = harmonic_index(k);
+      const auto j = static_cast<std::size_t>(k - 1);
+      y.col(i) = rc[j] * x.col(i) + rs[j] * x.col(i + 1);
+      y.col(i + 1) = rc[j] * x.col(i + 1) - rs[j] * x.col(i);
+    }
+    return y;
+  }
+};
 
 /// P <- F (P + Qc dt/2) F' + Qc dt/2 on the used block: the trapezoidal discretisation of the process
 /// noise, (F Qc F' + Qc) dt / 2, with F = exp(A dt) to third order (|slope dt| ~ 0.15 at 1 kHz, so the
@@ -21,20 +87,8 @@ void propagate_covariance(const AxisModel& model, const StepTrig& trig, double s
   using M = Eigen::Matrix<double, N, N>;
   using V = Eigen::Matrix<double, N, 1>;
   const double dt = trig.dt_s;
-  constexpr int kHarmonics = N > kMean ? (N - 3) / 2 : 0;  // = model.harmonics (make_axis_model)
-  M a = M::Zero();
-  a(kPos, kVel) = dt;
-  a(kVel, kVel) = slope * dt;
-  if constexpr (N > kMean) a(kVel, kMean) = -slope * dt;
-  for (int k = 1; k <= kHarmonics; ++k) {
-    const int i = harmonic_index(k);
-    const double w = k * trig.omega_rad_s * dt;
-    a(kVel, i) = -slope * dt;
-    a(i, i + 1) = w;
-    a(i + 1, i) = -w;
-  }
-  // I + a + a^2/2 + a^3/6 in Horner form.
-  const M f = M::Identity() + a * (M::Identity() + 0.5 * a * (M::Identity() + a * (1.0 / 3.0)));
+  constexpr int kHarmonics = Transition<N>::kHarmonics;
+  const Transition<N> f(slope, trig.omega_rad_s, dt);
 
   V half_q = V::Constant(model.q_pulse);
   half_q(kPos) = 0.0;
@@ -43,7 +97,9 @@ void propagate_covariance(const AxisModel& model, const StepTrig& trig, double s
   half_q *= 0.5 * dt;
   M pb = p_full.template topLeftCorner<N, N>();
   pb.diagonal() += half_q;
-  M pn = f * pb * f.transpose();
+  // F pb F' with pb symmetric: (pb F')' F' = F pb F', two passes of column combinations.
+  const M pbft = f.times_transpose(pb);
+  M pn = f.times_transpose(M(pbft.transpose()));
   pn.diagonal() += half_q;
   // The rate's uncertainty diffuses harmonic k's phase by k^2 D: noise along its direction of rotation
   // d(c, s)/dw = (s, -c) t, of density k^2 D (c^2 + s^2) (rate_tracker.hpp).
