@@ -115,21 +115,31 @@ void propagate_covariance(const AxisModel& model, const StepTrig& trig, double s
   p_full.template topLeftCorner<N, N>() = 0.5 * (pn + pn.transpose());
 }
 
-/// Kalman update of the used block with a position measurement (Joseph form, keeps P symmetric positive).
+/// Kalman update of the used block with a position measurement, H = e_pos'. The Joseph form
+/// (I - K H) P (I - K H)' + K r K' written out for the scalar measurement: with c = P H' (P's position
+/// column) and S = c_pos + r, it is P - K c' - c K' + S K K' for any gain K, an identity, not the
+/// optimal-gain shortcut P - c c' / S. So it is the Joseph form itself: a congruence of P plus r K K',
+/// positive semi-definite whenever P is (in exact arithmetic, as the product form was; in floating point
+/// each entry is a sum of four rounded terms, as in the product form, the same to within rounding), and
+/// first-order insensitive to an error in K; at O(N^2) instead of two dense N x N products. Each entry
+/// (i, j) with j >= i is computed once from the upper triangle (P is exactly symmetric: every prediction
+/// ends by symmetrising) and mirrored, so the result is exactly symmetric too.
 template <int N>
 void update_states(double z_m, double r_m2, AxisStateVector& x_full, AxisCovariance& p_full) {
-  using M = Eigen::Matrix<double, N, N>;
   using V = Eigen::Matrix<double, N, 1>;
-  const M p = p_full.template topLeftCorner<N, N>();
+  auto p = p_full.template topLeftCorner<N, N>();
   const double residual = z_m - x_full(kPos);
   const double variance = p(kPos, kPos) + r_m2;
-  const V k = p.col(kPos) / variance;
+  const V c = p.col(kPos);
+  const V k = c / variance;
   x_full.template head<N>() += k * residual;
-  // Joseph form: (I - K H) P (I - K H)' + K r K', with H = e_pos'.
-  M ikh = M::Identity();
-  ikh.col(kPos) -= k;
-  const M pn = ikh * p * ikh.transpose() + (k * r_m2) * k.transpose();
-  p_full.template topLeftCorner<N, N>() = 0.5 * (pn + pn.transpose());
+  for (int j = 0; j < N; ++j) {
+    for (int i = 0; i <= j; ++i) {
+      const double pij = p(i, j) - k(i) * c(j) - c(i) * k(j) + variance * k(i) * k(j);
+      p(i, j) = pij;
+      p(j, i) = pij;
+    }
+  }
 }
 
 }  // namespace

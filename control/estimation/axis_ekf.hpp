@@ -81,7 +81,9 @@ inline Innovation innovation(const AxisStateVector& x, const AxisCovariance& p, 
   return {z_m - x(kPos), p(kPos, kPos) + r_m2};
 }
 
-/// Kalman update of one axis with a position measurement (Joseph form, keeps P symmetric positive).
+/// Kalman update of one axis with a position measurement: the Joseph form, written out for the scalar
+/// measurement (axis_ekf.cpp), keeps P exactly symmetric and, as the product form did, positive
+/// semi-definite.
 void update_axis(const AxisModel& model, double z_m, double r_m2, AxisStateVector& x,
                  AxisCovariance& p);
 
