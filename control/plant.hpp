@@ -116,22 +116,33 @@ struct AxisState {
   double velocity_mps = 0.0;
 };
 
+/// The classical RK4 scheme of one axis over dt_s under the acceleration accel(v, flow) [m/s^2], the flow
+/// sampled at the start, middle and end of the step, on a value type T: double for one axis, or an Eigen
+/// array holding independent axes as lanes, each lane computed with the same operations in the same order
+/// as the double (the lanes' dependency chains through sqrt and division then overlap).
+template <class T, class Accel>
+inline void rk4_scheme(const T& position, const T& velocity, const T& flow_start_mps, const T& flow_mid_mps,
+                       const T& flow_end_mps, double dt_s, const Accel& accel, T& position_out, T& velocity_out) {
+  const T v1 = velocity;
+  const T k1 = accel(v1, flow_start_mps);
+  const T v2 = v1 + 0.5 * dt_s * k1;
+  const T k2 = accel(v2, flow_mid_mps);
+  const T v3 = v1 + 0.5 * dt_s * k2;
+  const T k3 = accel(v3, flow_mid_mps);
+  const T v4 = v1 + dt_s * k3;
+  const T k4 = accel(v4, flow_end_mps);
+  position_out = position + dt_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+  velocity_out = v1 + dt_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
 /// One classical RK4 step of one axis over dt_s under the acceleration accel(v, flow) [m/s^2], the flow
 /// sampled at the start, middle and end of the step.
 template <class Accel>
 inline AxisState rk4_axis_step(const AxisState& s, double flow_start_mps, double flow_mid_mps,
                                double flow_end_mps, double dt_s, const Accel& accel) {
-  const double v1 = s.velocity_mps;
-  const double k1 = accel(v1, flow_start_mps);
-  const double v2 = v1 + 0.5 * dt_s * k1;
-  const double k2 = accel(v2, flow_mid_mps);
-  const double v3 = v1 + 0.5 * dt_s * k2;
-  const double k3 = accel(v3, flow_mid_mps);
-  const double v4 = v1 + dt_s * k3;
-  const double k4 = accel(v4, flow_end_mps);
   AxisState out;
-  out.position_m = s.position_m + dt_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
-  out.velocity_mps = v1 + dt_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  rk4_scheme(s.position_m, s.velocity_mps, flow_start_mps, flow_mid_mps, flow_end_mps, dt_s, accel,
+             out.position_m, out.velocity_mps);
   return out;
 }
 

@@ -195,38 +195,64 @@ StepTrig make_step_trig(double omega_rad_s, double dt_s) {
   return t;
 }
 
-void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, double others_m2s2,
-                  AxisStateVector& x, AxisCovariance& p) {
+void predict_axes(const std::array<AxisModel, kMaxAxes>& models, int axes, const StepTrig& trig,
+                  const AxisVector& u_tpm, const std::array<double, kMaxAxes>& others_m2s2,
+                  std::array<AxisStateVector, kMaxAxes>& x, std::array<AxisCovariance, kMaxAxes>& p) {
+  using Lanes = Eigen::Array<double, kMaxAxes, 1>;
   const double dt = trig.dt_s;
-  const double m = x(kMean);
-  // The harmonics rotate exactly; the flow seen by RK4 at the start, middle and end of the step.
-  double flow_start = m, flow_mid = m, flow_end = m;
-  AxisStateVector next = x;
-  for (int k = 1; k <= model.harmonics; ++k) {
-    const int i = harmonic_index(k);
-    const auto j = static_cast<std::size_t>(k - 1);
-    const double c = x(i), s = x(i + 1);
-    flow_start += c;
-    flow_mid += trig.cos_half[j] * c + trig.sin_half[j] * s;
-    next(i) = trig.cos_full[j] * c + trig.sin_full[j] * s;
-    next(i + 1) = -trig.sin_full[j] * c + trig.cos_full[j] * s;
-    flow_end += next(i);
+  std::array<AxisStateVector, kMaxAxes> next;
+  Lanes position = Lanes::Zero(), velocity = Lanes::Zero();
+  Lanes flow_start = Lanes::Zero(), flow_mid = Lanes::Zero(), flow_end = Lanes::Zero();
+  for (int a = 0; a < axes; ++a) {
+    const auto ia = static_cast<std::size_t>(a);
+    const AxisStateVector& xa = x[ia];
+    // The harmonics rotate exactly; the flow seen by RK4 at the start, middle and end of the step.
+    const double m = xa(kMean);
+    flow_start(a) = m;
+    flow_mid(a) = m;
+    flow_end(a) = m;
+    next[ia] = xa;
+    for (int k = 1; k <= models[ia].harmonics; ++k) {
+      const int i = harmonic_index(k);
+      const auto j = static_cast<std::size_t>(k - 1);
+      const double c = xa(i), s = xa(i + 1);
+      flow_start(a) += c;
+      flow_mid(a) += trig.cos_half[j] * c + trig.sin_half[j] * s;
+      next[ia](i) = trig.cos_full[j] * c + trig.sin_full[j] * s;
+      next[ia](i + 1) = -trig.sin_full[j] * c + trig.cos_full[j] * s;
+      flow_end(a) += next[ia](i);
+    }
+    position(a) = xa(kPos);
+    velocity(a) = xa(kVel);
   }
-  const AxisState pv = vector_rk4_step(model.plant, AxisState{x(kPos), x(kVel)}, u_tpm, flow_start, flow_mid,
-                                       flow_end, others_m2s2, dt);
+  // Every axis's RK4 step at once, lane a the operations of plant.hpp's rk4_axis_step on axis a alone (the
+  // vector drag at the others' held speed, or the one-axis drag where they are at rest in the blood).
+  const auto accel = [&](const Lanes& v, const Lanes& flow) {
+    Lanes out = Lanes::Zero();
+    for (int a = 0; a < axes; ++a) {
+      const auto ia = static_cast<std::size_t>(a);
+      out(a) = vector_drag_accel(models[ia].plant, v(a) - flow(a), others_m2s2[ia]) + models[ia].plant.a5 * u_tpm(a);
+    }
+    return out;
+  };
+  Lanes position_out, velocity_out;
+  rk4_scheme(position, velocity, flow_start, flow_mid, flow_end, dt, accel, position_out, velocity_out);
 
-  // Jacobian at the start of the step.
-  const double slope = vector_drag_slope(model.plant, x(kVel) - flow_start, others_m2s2);
-  switch (model.states) {
-    case 2: propagate_covariance<2>(model, trig, slope, x, p); break;
-    case 3: propagate_covariance<3>(model, trig, slope, x, p); break;
-    case 5: propagate_covariance<5>(model, trig, slope, x, p); break;
-    default: propagate_covariance<kAxisStates>(model, trig, slope, x, p); break;
+  for (int a = 0; a < axes; ++a) {
+    const auto ia = static_cast<std::size_t>(a);
+    const AxisModel& model = models[ia];
+    // Jacobian at the start of the step.
+    const double slope = vector_drag_slope(model.plant, x[ia](kVel) - flow_start(a), others_m2s2[ia]);
+    switch (model.states) {
+      case 2: propagate_covariance<2>(model, trig, slope, x[ia], p[ia]); break;
+      case 3: propagate_covariance<3>(model, trig, slope, x[ia], p[ia]); break;
+      case 5: propagate_covariance<5>(model, trig, slope, x[ia], p[ia]); break;
+      default: propagate_covariance<kAxisStates>(model, trig, slope, x[ia], p[ia]); break;
+    }
+    next[ia](kPos) = position_out(a);
+    next[ia](kVel) = velocity_out(a);
+    x[ia] = next[ia].cwiseProduct(model.active);
   }
-
-  next(kPos) = pv.position_m;
-  next(kVel) = pv.velocity_mps;
-  x = next.cwiseProduct(model.active);
 }
 
 void update_axis(const AxisModel& model, double z_m, double r_m2, AxisStateVector& x,

@@ -64,12 +64,14 @@ struct StepTrig {
 };
 StepTrig make_step_trig(double omega_rad_s, double dt_s);
 
-/// Advances one axis by trig.dt_s (<= model.max_step_s) under gradient u held constant: RK4 on the
-/// plant with the harmonics rotated exactly, a third-order discretisation of the Jacobian on the
-/// covariance. The drag is the vector plant's (vector_drag.hpp), the other axes' squared relative speed
-/// others_m2s2 held over the step. Allocation-free.
-void predict_axis(const AxisModel& model, const StepTrig& trig, double u_tpm, double others_m2s2,
-                  AxisStateVector& x, AxisCovariance& p);
+/// Advances axes 0..axes-1 by trig.dt_s (<= max_step_s) under gradients u_tpm held constant: on each,
+/// RK4 on the plant with the harmonics rotated exactly, a third-order discretisation of the Jacobian on
+/// the covariance. The drag is the vector plant's (vector_drag.hpp), axis a's others' squared relative
+/// speed others_m2s2[a] held over the step. The axes' RK4 steps run side by side (independent, each the
+/// same operations as plant.hpp's rk4_axis_step on that axis alone). Allocation-free.
+void predict_axes(const std::array<AxisModel, kMaxAxes>& models, int axes, const StepTrig& trig,
+                  const AxisVector& u_tpm, const std::array<double, kMaxAxes>& others_m2s2,
+                  std::array<AxisStateVector, kMaxAxes>& x, std::array<AxisCovariance, kMaxAxes>& p);
 
 /// Innovation of a position measurement z_m against the prior and its variance (with noise r_m2).
 struct Innovation {

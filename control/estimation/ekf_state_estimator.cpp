@@ -91,14 +91,13 @@ void EkfStateEstimator::predict_all(States& x, Covariances& p, const RateState& 
       const double w = x[i](kVel) - axis_flow(x[i]);
       w2[i] = w * w;
     }
+    std::array<double, kMaxAxes> others{};
     for (int a = 0; a < cfg_.axes; ++a) {
-      const auto i = static_cast<std::size_t>(a);
-      double others = 0.0;
       for (int b = 0; b < cfg_.axes; ++b) {
-        if (b != a) others += w2[static_cast<std::size_t>(b)];
+        if (b != a) others[static_cast<std::size_t>(a)] += w2[static_cast<std::size_t>(b)];
       }
-      predict_axis(models_[i], trig, u(a), others, x[i], p[i]);
     }
+    predict_axes(models_, cfg_.axes, trig, u, others, x, p);
   }
 }
 

@@ -30,14 +30,4 @@ inline double vector_drag_slope(const PlantCoefficients& c, double w_mps, double
   return g + dg * w_mps * w_mps / r;
 }
 
-/// One classical RK4 step of one axis (plant.hpp's rk4_axis_step) with the vector drag.
-inline AxisState vector_rk4_step(const PlantCoefficients& c, const AxisState& st, double u_tpm,
-                                 double flow_start_mps, double flow_mid_mps, double flow_end_mps,
-                                 double others_m2s2, double dt_s) {
-  if (others_m2s2 == 0.0) return rk4_step(c, st, u_tpm, flow_start_mps, flow_mid_mps, flow_end_mps, dt_s);
-  return rk4_axis_step(st, flow_start_mps, flow_mid_mps, flow_end_mps, dt_s, [&](double v, double flow) {
-    return vector_drag_accel(c, v - flow, others_m2s2) + c.a5 * u_tpm;
-  });
-}
-
 }  // namespace ema::control::estimation
