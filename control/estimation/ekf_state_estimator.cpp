@@ -79,8 +79,12 @@ void EkfStateEstimator::predict_all(States& x, Covariances& p, const RateState& 
   const double span_s = to_seconds(span_ns);
   const auto steps = std::clamp<std::int64_t>(
       static_cast<std::int64_t>(std::ceil(span_s / models_[0].max_step_s - 1e-9)), 1, kMaxSubsteps);
-  // The step's trigonometry depends only on the heart rate and the step, the same on every axis.
-  StepTrig trig = make_step_trig(rate.omega_rad_s, span_s / static_cast<double>(steps));
+  // The step's trigonometry depends only on the heart rate and the step, the same on every axis; the rate
+  // changes only at an update, so consecutive calls (the replay of a late frame, the next cycle) mostly
+  // ask for the rotation of the call before, kept in trig_.
+  const double dt_s = span_s / static_cast<double>(steps);
+  if (!(trig_.omega_rad_s == rate.omega_rad_s && trig_.dt_s == dt_s)) trig_ = make_step_trig(rate.omega_rad_s, dt_s);
+  StepTrig trig = trig_;
   trig.phase_diffusion_rad2_s = phase_diffusion_rad2_s(rate_limits_, rate);
   for (std::int64_t k = 0; k < steps; ++k) {
     // The drag depends on the relative velocity vector: each axis's filter takes the others' relative

@@ -138,6 +138,9 @@ class EkfStateEstimator final : public StateEstimator {
   double r_m2_ = 0.0;
   double gate_nis_ = 0.0;
   std::int64_t starvation_ns_ = 0;
+  /// The rotation of the harmonics over the last integration step (make_step_trig), a cache for
+  /// predict_all: recomputed when the heart rate or the step differs.
+  mutable StepTrig trig_ = make_step_trig(0.0, 0.0);
 
   std::array<Slot, kMaxHistory> ring_{};
   int capacity_ = 0;  ///< slots of ring_ in use as the ring (cfg.history_capacity)
