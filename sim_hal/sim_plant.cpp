@@ -26,19 +26,13 @@ control::AxisVector SimPlant::gradient_tpm() const {
   return g;
 }
 
-void SimPlant::substep(double dt_s) {
-  // Coil currents: exact first-order step toward the setpoint (ideal coils follow at once).
-  if (c_.coil_time_constant_s > 0.0) {
-    const double k = 1.0 - std::exp(-dt_s / c_.coil_time_constant_s);
-    current_a_ += k * (setpoint_a_ - current_a_);
-  } else {
-    current_a_ = setpoint_a_;
-  }
-  const control::AxisVector u = gradient_tpm();
+void SimPlant::substep(double dt_s, const control::AxisVector& u) {
   const double t0 = control::to_seconds(t_ns_);
-  const control::AxisVector f0 = flow_at(t0);
+  const control::AxisVector f0 = t0 == end_t_s_ ? end_flow_mps_ : flow_at(t0);
   const control::AxisVector fm = flow_at(t0 + 0.5 * dt_s);
-  const control::AxisVector f1 = flow_at(t0 + dt_s);
+  end_t_s_ = t0 + dt_s;
+  end_flow_mps_ = flow_at(end_t_s_);
+  const control::AxisVector& f1 = end_flow_mps_;
   if (c_.axes == 1 || c_.drag == control::DragModel::kPerAxis) {
     // Uncoupled axes: the one-axis step on each, inline (what the vector step does then, without its call).
     for (int k = 0; k < c_.axes; ++k) {
@@ -56,9 +50,25 @@ void SimPlant::substep(double dt_s) {
 
 void SimPlant::advance_to(std::int64_t t_ns) {
   const auto step_ns = static_cast<std::int64_t>(std::llround(c_.substep_s * control::kNsPerS));
+  // Ideal coils follow their setpoints at once: the currents, and so the gradient, are the same over
+  // every substep until the next set_current_setpoints().
+  const bool ideal = !(c_.coil_time_constant_s > 0.0);
+  control::AxisVector held_u = control::AxisVector::Zero();
+  if (ideal && t_ns_ < t_ns) {
+    current_a_ = setpoint_a_;
+    held_u = gradient_tpm();
+  }
   while (t_ns_ < t_ns) {
     const std::int64_t dt_ns = std::min(step_ns, t_ns - t_ns_);
-    substep(control::to_seconds(dt_ns));
+    const double dt_s = control::to_seconds(dt_ns);
+    if (ideal) {
+      substep(dt_s, held_u);
+    } else {
+      // Coil currents: exact first-order step toward the setpoint.
+      const double k = 1.0 - std::exp(-dt_s / c_.coil_time_constant_s);
+      current_a_ += k * (setpoint_a_ - current_a_);
+      substep(dt_s, gradient_tpm());
+    }
     t_ns_ += dt_ns;
   }
 }

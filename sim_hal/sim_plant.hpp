@@ -8,6 +8,7 @@
 #include "control/types.hpp"
 
 #include <cstdint>
+#include <limits>
 
 namespace ema::sim {
 
@@ -38,7 +39,10 @@ class SimPlant {
   control::AxisVector position_m() const;
   control::AxisVector velocity_mps() const;
   /// [m/s] true blood velocity per axis at the current time
-  control::AxisVector flow_mps() const { return flow_at(control::to_seconds(t_ns_)); }
+  control::AxisVector flow_mps() const {
+    const double t_s = control::to_seconds(t_ns_);
+    return t_s == end_t_s_ ? end_flow_mps_ : flow_at(t_s);
+  }
   /// [T/m] gradient the coils make now
   control::AxisVector gradient_tpm() const;
   const control::CoilVector& coil_current_a() const { return current_a_; }
@@ -46,13 +50,17 @@ class SimPlant {
 
  private:
   control::AxisVector flow_at(double t_s) const;
-  void substep(double dt_s);
+  void substep(double dt_s, const control::AxisVector& u);
 
   SimPlantConfig c_;
   control::PlantState state_;
   control::CoilVector setpoint_a_;
   control::CoilVector current_a_;
   std::int64_t t_ns_ = 0;
+  /// The flow at the end of the last substep, end_t_s_ = t0 + dt_s: the next substep starts at
+  /// to_seconds(t_ns_), most often the same double (then flow_at would give the same value again).
+  double end_t_s_ = std::numeric_limits<double>::quiet_NaN();
+  control::AxisVector end_flow_mps_ = control::AxisVector::Zero();
 };
 
 }  // namespace ema::sim
