@@ -184,18 +184,6 @@ void EkfStateEstimator::propagate(std::int64_t now_ns, const AxisVector& applied
   rate_now_ = next.rate;
 }
 
-void EkfStateEstimator::reopen_flow(Slot& s) const {
-  const double mean_var = cfg_.flow_prior_sigma_mps * cfg_.flow_prior_sigma_mps;
-  const double pulse_var = cfg_.pulse_prior_sigma_mps * cfg_.pulse_prior_sigma_mps;
-  for (int a = 0; a < cfg_.axes; ++a) {
-    const auto i = static_cast<std::size_t>(a);
-    const AxisStateVector& active = models_[i].active;
-    s.p[i](kMean, kMean) += mean_var * active(kMean);
-    for (int j = kH1; j < kAxisStates; ++j) s.p[i](j, j) += pulse_var * active(j);
-  }
-  s.rate.hold_frames = rate_limits_.hold_after_reopen_frames;
-}
-
 void EkfStateEstimator::reopen_flow_level(Slot& s) const {
   const double prior_mean_var = cfg_.flow_prior_sigma_mps * cfg_.flow_prior_sigma_mps;
   // The smallest step worth re-opening for on its own: the speed that moves the robot by one noise sigma
@@ -395,7 +383,7 @@ void EkfStateEstimator::set_heart_rate_hz(double hz) {
   if (count_ == 0 || !std::isfinite(hz)) return;
   const double w = std::clamp(2.0 * std::numbers::pi * hz, rate_limits_.min_rad_s, rate_limits_.max_rad_s);
   // A known rate: no uncertainty left to diffuse the phase.
-  rate_now_ = RateState{w, 0.0, 0.0, 0};
+  rate_now_ = RateState{w, 0.0, 0.0};
   slot(0).rate = rate_now_;
 }
 

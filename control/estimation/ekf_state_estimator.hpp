@@ -109,11 +109,9 @@ class EkfStateEstimator final : public StateEstimator {
                 RateState& rate) const;
   bool finite_on_axes(const AxisVector& v) const;
   void replay_from(int age);
-  /// Adds the prior variance back to the flow states of slot s (after a run of gated frames), and holds
-  /// the rate tracker while they re-converge.
-  void reopen_flow(Slot& s) const;
-  /// Adds the prior variance back to the mean flow of slot s and to each harmonic along its phasor: the
-  /// flow's level and the pulse's amplitude may have stepped (eq. 30 halves both), its phase has not.
+  /// Re-opens the flow of slot s for a step (a CUSUM alarm, or a run of gated frames): one scale of the
+  /// whole flow, f -> (1 + l) f with l of 1-sigma 1 (eq. 30 halves mean and pulse alike; the phase is
+  /// kept), and the smallest resolvable step on the level alone (ekf_state_estimator.cpp).
   void reopen_flow_level(Slot& s) const;
   MeasurementResult reject(MeasurementResult why);
   /// Age of the slot whose cycle contains t_ns (t_ns within the ring's span).

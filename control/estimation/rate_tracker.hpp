@@ -93,7 +93,6 @@ struct RateState {
   double omega_rad_s = 0.0;    ///< [rad/s] w^
   double drift_rad_s2 = 0.0;   ///< [rad/s^2] r, the loop's integral: the rate's drift
   double bound_rad_s = 0.0;    ///< [rad/s] b, the bound on |w - w^|
-  int hold_frames = 0;         ///< updates left during which the loop holds (the flow re-converging)
 };
 
 /// The tracker's settings, in rad/s.
@@ -103,30 +102,21 @@ struct RateTrackerLimits {
   double lock_s = 1.0;       ///< [s] tau, the loop's time constant
   double frame_period_s = 0.01;  ///< [s] T, the tracker's nominal frame period
   double bound_decay = 1.0;       ///< [1] exp(-T / tau): the bound's shrinking per frame period T
-  /// [frames] After the filter re-opens its flow covariance (a step in the flow) the phasor re-converges
-  /// and its turns say nothing of the rate: the loop holds for half a period of the slowest heart in the
-  /// range, the time in which mean and harmonic separate (the convergence test's stated time).
-  int hold_after_reopen_frames = 0;
 };
 
 inline RateTrackerLimits make_rate_limits(const EstimatorConfig& cfg) {
   const double two_pi = 2.0 * std::numbers::pi;
   return {two_pi * cfg.heart_rate_min_hz, two_pi * cfg.heart_rate_max_hz, cfg.heart_rate_lock_s,
-          cfg.measurement_period_s(), std::exp(-cfg.measurement_period_s() / cfg.heart_rate_lock_s),
-          static_cast<int>(std::ceil(0.5 / cfg.heart_rate_min_hz * cfg.measurement_rate_hz))};
+          cfg.measurement_period_s(), std::exp(-cfg.measurement_period_s() / cfg.heart_rate_lock_s)};
 }
 
 /// At reset: w^ at the prior, b its reach to the farther end of the range.
 inline RateState initial_rate(const RateTrackerLimits& lim, double prior_rad_s) {
-  return {prior_rad_s, 0.0, std::max(lim.max_rad_s - prior_rad_s, prior_rad_s - lim.min_rad_s), 0};
+  return {prior_rad_s, 0.0, std::max(lim.max_rad_s - prior_rad_s, prior_rad_s - lim.min_rad_s)};
 }
 
 /// The tracker after an update whose turns the detector summed; unchanged without a phase.
 inline RateState track_rate(const RateTrackerLimits& lim, RateState r, const PhaseDetector& d) {
-  if (r.hold_frames > 0) {
-    --r.hold_frames;
-    return r;
-  }
   bool any = false;
   const double turn = d.fundamental_turn_rad(any);
   if (!any) return r;
