@@ -18,7 +18,7 @@ install(TARGETS ema-bench-sim RUNTIME DESTINATION bin COMPONENT bench)
 
 if(EMA_BUILD_TESTS)
   ema_add_gtest(bench_test SOURCES tests/test_bus_arbiter.cpp tests/test_driver_node.cpp tests/test_frame_faults.cpp
-                tests/test_tracker_faults.cpp tests/test_fault_schedule.cpp tests/test_bench_config.cpp tests/test_bench_truth.cpp LIBS ema_bench_sim)
+                tests/test_tracker_faults.cpp tests/test_tracker_clock.cpp tests/test_fault_schedule.cpp tests/test_bench_config.cpp tests/test_bench_truth.cpp LIBS ema_bench_sim)
   target_compile_definitions(bench_test PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   # The executable's option parsing: runs no bus (the options are refused before anything is opened).
   # In a cross build the bench runs under the emulator (CMAKE_CROSSCOMPILING_EMULATOR, empty on the host).

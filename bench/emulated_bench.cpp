@@ -227,6 +227,13 @@ void EmulatedBench::run(const std::atomic<bool>& stop) {
                 udp_->signs() ? " (signed: version 2)" : " (version 1)", static_cast<long long>(epoch_ns_),
                 static_cast<long long>(firmware::rt::realtime_at_ns(epoch_ns_)));
   }
+  if (!o_.quiet && o_.tracker_clock.set()) {
+    // What the tracker's stamps are, so that a test can put the controller's estimate beside the truth
+    // (the truth log's t_tracker_ns column has the reading at every tick).
+    const TrackerClock& c = o_.tracker_clock;
+    std::printf("ema-bench-sim: tracker clock offset %.9f s, drift %.3f ppm, step %.9f s at %.6f s\n", c.offset_s,
+                c.drift_ppm, c.step_s, std::isinf(c.step_at_s) ? -1.0 : c.step_at_s);
+  }
   if (!o_.quiet && cfg_.truth.actuation_tpm_per_a) print_true_actuation(*cfg_.truth.actuation_tpm_per_a);
   std::fflush(stdout);
   for (auto& n : nodes_) n.power_on(0);
@@ -341,7 +348,10 @@ void EmulatedBench::send_position(std::int64_t t) {
   drivers::udp::PositionDatagram d;
   d.axes = static_cast<std::uint8_t>(cfg_.axes);
   d.sequence = m->sequence;
-  d.timestamp_ns = epoch_ns_ + m->timestamp_ns;
+  // The image instant on the tracking computer's clock (--tracker-clock; CLOCK_MONOTONIC without it).
+  d.timestamp_ns = o_.tracker_clock.reading_ns(epoch_ns_, m->timestamp_ns);
+  if (o_.tracker_clock.set() && static_cast<double>(m->timestamp_ns) * 1e-9 >= o_.tracker_clock.step_at_s)
+    ++stamps_after_step_;
   for (int k = 0; k < cfg_.axes; ++k) d.position_m[static_cast<std::size_t>(k)] = m->position_m[k];
   d.quality = static_cast<float>(m->quality);
   if (!tracker_faults_.apply(t, d)) return;
@@ -392,7 +402,7 @@ void EmulatedBench::write_truth_header() {
   std::fprintf(truth_, "t_mono_ns,t_s");
   for (int k = 0; k < cfg_.axes; ++k) std::fprintf(truth_, ",y%d_m,v%d_mps,vf%d_mps", k, k, k);
   for (int j = 0; j < coils_; ++j) std::fprintf(truth_, ",i%d_a", j);
-  std::fprintf(truth_, "\n");
+  std::fprintf(truth_, ",t_tracker_ns\n");
 }
 
 void EmulatedBench::write_truth(std::int64_t t) {
@@ -400,7 +410,7 @@ void EmulatedBench::write_truth(std::int64_t t) {
   std::fprintf(truth_, "%lld,%.6f", static_cast<long long>(epoch_ns_ + t), control::to_seconds(t));
   for (int k = 0; k < cfg_.axes; ++k) std::fprintf(truth_, ",%.9g,%.9g,%.9g", y[k], v[k], vf[k]);
   for (int j = 0; j < coils_; ++j) std::fprintf(truth_, ",%.6g", currents_[j]);
-  std::fprintf(truth_, "\n");
+  std::fprintf(truth_, ",%lld\n", static_cast<long long>(o_.tracker_clock.reading_ns(epoch_ns_, t)));
 }
 
 void EmulatedBench::report() const {
@@ -425,6 +435,13 @@ void EmulatedBench::report() const {
                 "waiting, longest wait %.3f ms\n",
                 static_cast<unsigned long long>(a.passed), static_cast<unsigned long long>(a.delivered),
                 static_cast<unsigned long long>(a.dropped), arbiter_->waiting(), a.longest_wait_ns * 1e-6);
+  }
+  if (o_.tracker_clock.set()) {
+    const TrackerClock& c = o_.tracker_clock;
+    std::printf("bench tracker clock: offset %.9f s, drift %.3f ppm, step %.9f s at %.6f s, %llu frames stamped after the "
+                "step\n",
+                c.offset_s, c.drift_ppm, c.step_s, std::isinf(c.step_at_s) ? -1.0 : c.step_at_s,
+                static_cast<unsigned long long>(stamps_after_step_));
   }
   std::printf("bench stalls %llu, %.3f s in total (forgiven to the watchdogs)\n",
               static_cast<unsigned long long>(stalls_), static_cast<double>(stalled_ns_) * 1e-9);

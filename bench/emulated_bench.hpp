@@ -3,7 +3,8 @@
 // computer sending position datagrams over UDP (drivers/udp/), with the faults of Options injected.
 //
 // Time: t = CLOCK_MONOTONIC - the bench's epoch; datagram timestamps are absolute CLOCK_MONOTONIC, which
-// the controller on the same host turns into its own loop time (docs/position-datagram.md).
+// the controller on the same host turns into its own loop time (docs/position-datagram.md), or with
+// --tracker-clock a tracking computer's own clock (bench/tracker_clock.hpp, docs/clock-sync.md).
 #pragma once
 
 #include "bench/bench_config.hpp"
@@ -90,6 +91,7 @@ class EmulatedBench {
   std::uint64_t bus_off_dropped_ = 0;  ///< frames neither sent nor received while the bus was off
   std::int64_t next_tick_ = 0, next_frame_ = 0, last_tick_ = 0;
   std::uint64_t stalls_ = 0;
+  std::uint64_t stamps_after_step_ = 0;  ///< frames stamped after --tracker-clock's step
   std::int64_t stalled_ns_ = 0;
   std::vector<drivers::can::Frame> incoming_, outgoing_, arrived_;
 };

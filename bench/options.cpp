@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <vector>
 
 namespace ema::bench {
 
@@ -23,7 +24,8 @@ void print_usage(std::FILE* out) {
       "                         publish the tracker as OpenIGTLink TRANSFORM (device \"Tracker\", mm, header\n"
       "                         timestamp on CLOCK_MONOTONIC) instead of datagrams, listening or connecting\n"
       "  --duration S           run time; 0 = until SIGINT/SIGTERM (default [sim] duration_s)\n"
-      "  --truth FILE.csv       log the truth every tick: t_mono_ns, t_s, y, v, flow per axis, coil currents\n"
+      "  --truth FILE.csv       log the truth every tick: t_mono_ns, t_s, y, v, flow per axis, coil currents,\n"
+      "                         the tracker clock's reading t_tracker_ns\n"
       "  --bench-truth FILE     the bench as it really is: crossed, inverted or dead channels, missing or\n"
       "                         duplicated nodes, true actuation matrix, bandwidths, heating, still phantom\n"
       "  --seed N               seed of the frame faults (the sensor noise uses [sim.sensor] seed)\n"
@@ -52,6 +54,11 @@ void print_usage(std::FILE* out) {
       "  --position-stop T      tracker stops sending from T (stale stream)\n"
       "  --position-offset T:DX from T every datagram's position on axis 0 is shifted by DX metres\n"
       "  --position-nan T       from T every datagram carries NaN positions (CRC and sequence still valid)\n"
+      "  --tracker-clock OFFSET_S:DRIFT_PPM[:STEP_AT_S:STEP_S]\n"
+      "                         stamp the datagrams on a tracking computer's own clock: OFFSET_S seconds off\n"
+      "                         CLOCK_MONOTONIC at the bench's start (-1e6..1e6), DRIFT_PPM faster (-100..100),\n"
+      "                         set by STEP_S seconds (non-zero, -10..10) at bench time STEP_AT_S; the\n"
+      "                         controller then needs [can] position_clock = \"estimated\"\n"
       "  --igtl-restart T:D     the OpenIGTLink tracker stops at T (its sockets closed) and starts again D later\n"
       "  --schedule FILE        many faults, each in its span: lines 'T D KIND [ARG]', KIND rx-corrupt,\n"
       "                         tx-corrupt, heartbeat-stop NODE, over-temperature NODE, pre-operational NODE,\n"
@@ -117,6 +124,50 @@ void parse_pair(const std::string& opt, const std::string& v, const char* form, 
 
 }  // namespace
 
+std::optional<TrackerClock> parse_tracker_clock(const std::string& value, std::string& error) {
+  constexpr const char* kForm = "expected OFFSET_S:DRIFT_PPM[:STEP_AT_S:STEP_S]";
+  std::vector<std::string> parts;
+  for (std::size_t from = 0;;) {
+    const auto colon = value.find(':', from);
+    parts.push_back(value.substr(from, colon == std::string::npos ? std::string::npos : colon - from));
+    if (colon == std::string::npos) break;
+    from = colon + 1;
+  }
+  if (parts.size() != 2 && parts.size() != 4) {
+    error = std::string(kForm) + " (2 or 4 fields, " + std::to_string(parts.size()) + " given)";
+    return std::nullopt;
+  }
+  struct Field {
+    const char* name;
+    Allowed allowed;
+    const char* range;
+  };
+  const Field fields[] = {
+      {"OFFSET_S", Allowed{-1e6, 1e6}, "seconds in [-1e+06, 1e+06]"},
+      {"DRIFT_PPM", Allowed{-TrackerClock::kMaxDriftPpm, TrackerClock::kMaxDriftPpm},
+       "ppm in [-100, 100], what the controller's clock estimate fits"},
+      {"STEP_AT_S", kTime, "seconds after the bench started, in [0, 1e+06]"},
+      {"STEP_S", Allowed{-10, 10, true}, "seconds in [-10, 10], non-zero"},
+  };
+  double x[4] = {0, 0, 0, 0};
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const auto v = to_number(parts[i], fields[i].allowed);
+    if (!v) {
+      error = std::string(kForm) + ": " + fields[i].name + " '" + parts[i] + "' is not " + fields[i].range;
+      return std::nullopt;
+    }
+    x[i] = *v;
+  }
+  TrackerClock c;
+  c.offset_s = x[0];
+  c.drift_ppm = x[1];
+  if (parts.size() == 4) {
+    c.step_at_s = x[2];
+    c.step_s = x[3];
+  }
+  return c;
+}
+
 Options parse_options(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
@@ -172,6 +223,13 @@ Options parse_options(int argc, char** argv) {
       parse_pair(a, value(), "T:DX (T seconds >= 0, DX metres, non-zero, -10 <= DX <= 10)", kTime, o.offset_at_s,
                  kShift, o.offset_m);
     else if (a == "--position-nan") o.nan_at_s = parse_time(a, value());
+    else if (a == "--tracker-clock") {
+      const std::string v = value();
+      std::string error;
+      const auto c = parse_tracker_clock(v, error);
+      if (!c) usage_error(a + " " + v + ": " + error);
+      o.tracker_clock = *c;
+    }
     else if (a == "--igtl") {
       const std::string v = value();
       if (v.rfind("server:", 0) != 0 && v.rfind("client:", 0) != 0)

@@ -3,6 +3,7 @@
 
 #include "bench/fault_schedule.hpp"
 #include "bench/frame_faults.hpp"
+#include "bench/tracker_clock.hpp"
 
 #include <cstdint>
 #include <cstdio>
@@ -39,6 +40,9 @@ struct Options {
   std::optional<double> freeze_at_s, stop_at_s;
   double offset_at_s = kNever, offset_m = 0.0;
   double nan_at_s = kNever;
+  /// --tracker-clock OFFSET_S:DRIFT_PPM[:STEP_AT_S:STEP_S]: the datagrams' stamps on another computer's
+  /// clock (bench/tracker_clock.hpp); default the bench's CLOCK_MONOTONIC.
+  TrackerClock tracker_clock;
   /// --igtl: publish the tracker as OpenIGTLink TRANSFORM instead of datagrams: "server:PORT" (the
   /// controller connects, [igtl] role = "client") or "client:HOST:PORT" (it connects to the controller).
   std::optional<std::string> igtl;
@@ -51,6 +55,10 @@ struct Options {
 
 /// The usage text (also printed with a usage error).
 void print_usage(std::FILE* out);
+
+/// Parses the value of --tracker-clock (OFFSET_S:DRIFT_PPM[:STEP_AT_S:STEP_S]); nullopt and a message naming
+/// the field, its value and its range in error when a part is missing, not a number or out of range.
+std::optional<TrackerClock> parse_tracker_clock(const std::string& value, std::string& error);
 
 /// Parses the command line. A bad option prints what was wrong and the usage to stderr and exits with 2;
 /// --help prints the usage and exits with 0.

@@ -33,6 +33,12 @@ expect --heartbeat-stop 1.5:2 "NODE:T"         # a node ID is a whole number
 expect --bus-off x:0.5 "T:D"
 expect --babble 3.0 "T:D"
 expect --babble 3.0:0 "T:D"                  # an empty babble injects nothing
+# The tracker's clock: each field refused by name with its range.
+expect --tracker-clock 0.5 "OFFSET_S:DRIFT_PPM[:STEP_AT_S:STEP_S] (2 or 4 fields, 1 given)"
+expect --tracker-clock x:100 "OFFSET_S 'x' is not seconds in [-1e+06, 1e+06]"
+expect --tracker-clock 0.5:150 "DRIFT_PPM '150' is not ppm in [-100, 100]"
+expect --tracker-clock 0.5:100:-2:0.02 "STEP_AT_S '-2' is not seconds after the bench started"
+expect --tracker-clock 0.5:100:4:0 "STEP_S '0' is not seconds in [-10, 10], non-zero"
 # A schedule file (bench/fault_schedule.hpp): each bad line refused with the file, its line and the field.
 sched=$(mktemp -d)
 trap 'rm -rf -- "$sched"' EXIT
