@@ -19,12 +19,34 @@ std::int64_t monotonic_now_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
+std::int64_t realtime_now_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// [ns] The kernel's receive time of a datagram (SO_TIMESTAMPNS, CLOCK_REALTIME) in msg's control data;
+// -1 when it carries none.
+std::int64_t kernel_receive_realtime_ns(msghdr& msg) {
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
+    timespec ts{};
+    std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+    return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+  }
+  return -1;
+}
+
 // The loop's measurement of an accepted datagram: its timestamp on the loop's clock, its axes.
+// arrival_ns: when it reached this host, on CLOCK_MONOTONIC.
 control::PositionMeasurement to_measurement(const PositionDatagram& dg, int axes, clock_sync::TimestampMapper& mapper,
-                                            std::int64_t epoch_ns, bool non_finite) {
+                                            std::int64_t epoch_ns, std::int64_t arrival_ns, std::int64_t min_delay_ns,
+                                            bool non_finite) {
   control::PositionMeasurement m;
-  const std::int64_t arrival_ns = monotonic_now_ns();
   m.timestamp_ns = mapper.map(dg.timestamp_ns, arrival_ns);
+  // The estimate maps a stamp to its image's instant plus the smallest image-to-arrival delay, which
+  // stamps sent one way cannot tell from the offset; the part of it that is known is taken off here.
+  if (mapper.mode() == clock_sync::ClockMode::kEstimated) m.timestamp_ns -= min_delay_ns;
   m.arrival_ns = arrival_ns - epoch_ns;
   for (int k = 0; k < axes; ++k) m.position_m[k] = dg.position_m[static_cast<std::size_t>(k)];
   m.sequence = dg.sequence;
@@ -62,6 +84,14 @@ UdpPositionSource::CreateResult UdpPositionSource::create(const UdpSourceOptions
                          ", at least 1"};
   const int s = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (s < 0) return {nullptr, "position source " + where + ": socket: " + std::strerror(errno)};
+  // The kernel stamps each datagram's arrival (SO_TIMESTAMPNS): the pairs the clock estimate fits then
+  // hold the network's delay, not also the wait for the loop's next poll (up to a period).
+  const int on = 1;
+  if (::setsockopt(s, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) {
+    const int e = errno;
+    ::close(s);
+    return {nullptr, "position source " + where + ": SO_TIMESTAMPNS: " + std::strerror(e)};
+  }
   if (::bind(s, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
     const int e = errno;
     ::close(s);
@@ -78,7 +108,7 @@ UdpPositionSource::CreateResult UdpPositionSource::create(const UdpSourceOptions
 UdpPositionSource::UdpPositionSource(int sock, std::uint16_t port, const UdpSourceOptions& o)
     : sock_(sock), port_(port), axes_(o.axes), offset_ns_(o.tracker_to_loop_offset_ns),
       mapper_(o.clock, o.tracker_to_loop_offset_ns, o.realtime_minus_monotonic_ns), key_(o.key),
-      max_age_ns_(o.max_age_ns), max_per_poll_(o.max_datagrams_per_poll) {}
+      max_age_ns_(o.max_age_ns), max_per_poll_(o.max_datagrams_per_poll), min_delay_ns_(o.min_delay_ns) {}
 
 UdpPositionSource::~UdpPositionSource() { ::close(sock_); }
 
@@ -161,12 +191,24 @@ std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
   bool newest_non_finite = false;
   // One byte more than a datagram, and MSG_TRUNC reporting the true size, so long datagrams are seen.
   std::array<std::uint8_t, kDatagramMacLen + 1> buf{};
+  // Room for the receive timestamp (SO_TIMESTAMPNS), on the stack.
+  alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec))> control{};
+  // CLOCK_REALTIME - CLOCK_MONOTONIC, read at the first datagram of this poll: puts the kernel's
+  // receive times on CLOCK_MONOTONIC (read each poll, so a step of the wall clock costs one poll).
+  std::int64_t realtime_minus_monotonic_ns = 0;
+  bool have_difference = false;
   int taken = 0;
   for (; taken < max_per_poll_; ++taken) {  // bounded: a flood waits for the next cycle
     sockaddr_in from{};
-    socklen_t from_len = sizeof from;
-    const ssize_t n = ::recvfrom(sock_, buf.data(), buf.size(), MSG_TRUNC | MSG_DONTWAIT,
-                                 reinterpret_cast<sockaddr*>(&from), &from_len);
+    iovec iov{buf.data(), buf.size()};
+    msghdr msg{};
+    msg.msg_name = &from;
+    msg.msg_namelen = sizeof from;
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control.data();
+    msg.msg_controllen = control.size();
+    const ssize_t n = ::recvmsg(sock_, &msg, MSG_TRUNC | MSG_DONTWAIT);
     if (n < 0) {
       if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) ++counters_.socket_errors;
       break;
@@ -190,7 +232,19 @@ std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
       continue;
     }
     if (newest && !newest_non_finite) ++counters_.superseded;
-    newest = to_measurement(d.datagram, axes_, mapper_, offset_ns_, non_finite);
+    const std::int64_t received_rt = kernel_receive_realtime_ns(msg);
+    std::int64_t arrival_ns = 0;
+    if (received_rt < 0) {
+      arrival_ns = monotonic_now_ns();
+    } else {
+      if (!have_difference) {
+        const std::int64_t mono = monotonic_now_ns();
+        realtime_minus_monotonic_ns = realtime_now_ns() - mono;
+        have_difference = true;
+      }
+      arrival_ns = received_rt - realtime_minus_monotonic_ns;
+    }
+    newest = to_measurement(d.datagram, axes_, mapper_, offset_ns_, arrival_ns, min_delay_ns_, non_finite);
     newest_non_finite = non_finite;
   }
   if (taken == max_per_poll_) ++counters_.capped_polls;

@@ -38,6 +38,11 @@ struct UdpSourceOptions {
   /// [ns] a datagram stamped more than this before the newest accepted one is too old ([can]
   /// position_max_age_s): with the sequence rule, what keeps a recorded datagram from being replayed.
   std::int64_t max_age_ns = 1'000'000'000;
+  /// [ns] With clock = estimated: the part of the smallest image-to-arrival delay that is known (the
+  /// tracker's processing time; [can] position_min_delay_s). The estimate maps a stamp to the image's
+  /// instant plus that smallest delay, which one-way stamps cannot tell from the clock offset; this much of
+  /// it is taken off every mapped stamp (docs/clock-sync.md).
+  std::int64_t min_delay_ns = 0;
   /// Datagrams read per poll() at most: what a flood costs the loop per cycle (the rest waits in the
   /// socket for the next cycle, counted in UdpSourceCounters::capped_polls).
   int max_datagrams_per_poll = 64;
@@ -98,6 +103,10 @@ class UdpPositionSource final : public hal::PositionSource {
   hal::PositionSourceStats stats() const override { return stats_; }
   const UdpSourceCounters& counters() const { return counters_; }
   bool authenticated() const { return key_ != nullptr; }  ///< a key is configured: version 2 only
+  /// How the stamps are put on the loop's clock, and with "estimated" the estimate of the tracker's clock.
+  const clock_sync::TimestampMapper& clock() const { return mapper_; }
+  /// [ns] The newest accepted datagram's stamp, on the tracker's clock (0 before the first).
+  std::int64_t newest_stamp_ns() const { return newest_stamp_ns_; }
   std::uint16_t port() const { return port_; }  ///< the bound port (the kernel's pick when 0 was asked)
   int native_handle() const { return sock_; }
   /// True when a datagram is waiting (does not consume it). Does not block.
@@ -125,6 +134,7 @@ class UdpPositionSource final : public hal::PositionSource {
   std::size_t allow_count_ = 0;
   std::int64_t max_age_ns_;
   int max_per_poll_;
+  std::int64_t min_delay_ns_;
   bool has_last_ = false;
   std::uint32_t last_sequence_ = 0;
   std::int64_t newest_stamp_ns_ = 0;  ///< [ns] tracker clock: the newest accepted datagram's stamp

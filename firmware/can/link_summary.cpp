@@ -56,6 +56,21 @@ void print_link_summary(const drivers::can::CanCoilBus& bus, const hal::DriverRe
                 static_cast<unsigned long long>(pc.bad_mac), static_cast<unsigned long long>(pc.unauthenticated),
                 static_cast<unsigned long long>(pc.not_allowed), static_cast<unsigned long long>(pc.too_old),
                 static_cast<unsigned long long>(pc.capped_polls));
+    // The rule that put the stamps on the loop's clock ([can] position_clock); with "estimated", the
+    // estimate of the tracker's clock at the newest stamp (docs/clock-sync.md), so that a test that knows
+    // the tracker's true clock can judge it.
+    const drivers::clock_sync::TimestampMapper& clock = pos->clock();
+    if (clock.mode() == drivers::clock_sync::ClockMode::kEstimated && clock.estimator().valid()) {
+      const drivers::clock_sync::ClockOffsetEstimator& e = clock.estimator();
+      std::printf("position clock          estimated, local - remote %lld ns at remote %lld ns, drift %.3f ppm, "
+                  "%llu steps, %llu held out, %zu pairs\n",
+                  static_cast<long long>(e.offset_ns(pos->newest_stamp_ns())),
+                  static_cast<long long>(pos->newest_stamp_ns()), e.drift() * 1e6,
+                  static_cast<unsigned long long>(e.steps()), static_cast<unsigned long long>(e.suspects()),
+                  e.size());
+    } else {
+      std::printf("position clock          %s\n", drivers::clock_sync::to_string(clock.mode()));
+    }
   }
   if (const drivers::input::EvdevJoystick* evdev = view.device()) {
     // Counters of the device in use at exit (after a reopen, of the newest one).

@@ -70,6 +70,7 @@ PositionWiring open_position_source(const ControllerConfig& cfg, std::int64_t ep
   uo.key = cfg.can.position_key;
   uo.allow = cfg.can.position_allow;
   uo.max_age_ns = static_cast<std::int64_t>(std::llround(cfg.can.position_max_age_s * 1e9));
+  uo.min_delay_ns = static_cast<std::int64_t>(std::llround(cfg.can.position_min_delay_s * 1e9));
   auto r = drivers::udp::UdpPositionSource::create(uo);
   if (!r.source) throw std::runtime_error(r.error);
   w.udp = std::move(r.source);

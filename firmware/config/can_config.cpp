@@ -116,6 +116,10 @@ void read_can(std::optional<Section> s, ControllerConfig& c) {
   k.position_port = static_cast<std::uint16_t>(s->integer(can::position_port));
   k.position_igtl = s->choice(can::position_source) == "openigtlink";
   k.position_clock = s->choice(can::position_clock);
+  k.position_min_delay_s = s->number(can::position_min_delay_s);
+  if (k.position_min_delay_s > 0.0 && k.position_clock != "estimated")
+    s->fail(can::position_min_delay_s, "= " + number_text(k.position_min_delay_s) + ": only with position_clock = "
+            "\"estimated\" (\"" + k.position_clock + "\" takes the stamps as they are)");
   read_position_security(*s, k);
   k.run_duration_s = s->number(can::run_duration_s);
   k.driver_wait_s = s->number(can::driver_wait_s);

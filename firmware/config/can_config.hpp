@@ -27,6 +27,7 @@ struct CanConfig {
   /// The key read from position_key_file at load (null without one): datagrams must be version 2 with its tag.
   std::shared_ptr<const drivers::udp::DatagramKey> position_key;
   std::vector<std::string> position_allow;  ///< [can] position_allow: IPv4 senders accepted; empty = any
+  double position_min_delay_s = 0.0;        ///< [s] [can] position_min_delay_s: known delay the estimate cannot see
   double position_max_age_s = 1.0;          ///< [s] [can] position_max_age_s: the replay window
   double run_duration_s = 0.0;  ///< [s] controller run time; 0 = until SIGINT/SIGTERM
   double driver_wait_s = 1.0;   ///< [s] start-up: every driver's heartbeat must arrive within this

@@ -290,6 +290,10 @@ inline constexpr Setting position_source{.table = "can", .key = "position_source
 inline constexpr Setting position_clock{.table = "can", .key = "position_clock", .kind = SettingKind::kChoice,
     .default_note = "\"same\"", .choices = "same|realtime|estimated",
     .help = "UDP datagram stamps: this host's CLOCK_MONOTONIC, its CLOCK_REALTIME, or another clock estimated online"};
+inline constexpr Setting position_min_delay_s{.table = "can", .key = "position_min_delay_s",
+    .kind = SettingKind::kNumber, .unit = "s", .range = Range::closed(0.0, 1.0), .fallback = 0.0,
+    .help = "position_clock = \"estimated\": the known part of the smallest image-to-arrival delay (the tracker's "
+            "processing time), which the estimate cannot tell from the clock offset; taken off every mapped stamp"};
 inline constexpr Setting position_key_file{.table = "can", .key = "position_key_file", .kind = SettingKind::kText,
     .default_note = "\"\"",
     .help = "file of the 32-byte key that authenticates the datagrams (mode 0600 or 0400, relative to this file); "
@@ -471,6 +475,7 @@ inline constexpr const Setting* kBoardSettings[] = {
     &can::position_port,
     &can::position_source,
     &can::position_clock,
+    &can::position_min_delay_s,
     &can::position_key_file,
     &can::position_allow,
     &can::position_max_age_s,

@@ -245,6 +245,46 @@ TEST_F(drivers_udp_Loopback, NonFiniteButOutOfOrderCorruptedOrWrongAxesIsNotHand
   EXPECT_EQ(source_->stats().rejected_non_finite, 0U);
 }
 
+// [can] position_clock = "estimated" over a real socket: stamps on a remote clock 3 s ahead of this host's
+// CLOCK_MONOTONIC, taken just before sending, so each pair's delay is the loopback's and the poll's. The
+// source exposes the estimate (the controller's exit summary prints it) and counts the window's restart
+// when the remote clock is set ahead by more than the step threshold.
+TEST(drivers_udp_EstimatedClock, TheEstimateOfARemoteClockAndItsStepAreExposed) {
+  UdpSourceOptions o;
+  o.clock = ema::drivers::clock_sync::ClockMode::kEstimated;
+  auto r = UdpPositionSource::create(o);
+  ASSERT_TRUE(r.source) << r.error;
+  auto s = UdpPositionSender::create("127.0.0.1", r.source->port());
+  ASSERT_TRUE(s.sender) << s.error;
+  const auto mono_ns = [] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  };
+  constexpr std::int64_t kAhead = 3'000'000'000;
+  std::int64_t shift = kAhead, last = 0;
+  for (std::uint32_t seq = 1; seq <= 40; ++seq) {
+    if (seq == 31) shift += 100'000'000;  // set ahead by 100 ms, twice the step threshold
+    PositionDatagram d;
+    d.axes = 1;
+    d.sequence = seq;
+    d.timestamp_ns = last = mono_ns() + shift;
+    ASSERT_TRUE(s.sender->send(d));
+    for (int i = 0; i < 200 && !r.source->readable(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ASSERT_TRUE(r.source->poll()) << seq;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  const auto& e = r.source->clock().estimator();
+  EXPECT_EQ(r.source->clock().mode(), ema::drivers::clock_sync::ClockMode::kEstimated);
+  EXPECT_EQ(r.source->newest_stamp_ns(), last);
+  EXPECT_EQ(e.steps(), 1U);
+  EXPECT_EQ(e.size(), 10U);  // the pairs since the step
+  // local - remote is -(3 s + 100 ms) plus the smallest delay of the window: the loopback's and the
+  // poll's, microseconds; 20 ms allows a loaded host's scheduling and cannot hide the step.
+  const std::int64_t offset = e.offset_ns(last);
+  EXPECT_GE(offset, -(kAhead + 100'000'000));
+  EXPECT_LT(offset, -(kAhead + 100'000'000) + 20'000'000);
+}
+
 TEST(drivers_udp_SourceCreate, BadAddressAndBusyPortNameTheProblem) {
   UdpSourceOptions o;
   o.bind_address = "not-an-address";

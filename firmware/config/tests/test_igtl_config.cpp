@@ -90,4 +90,15 @@ TEST(firmware_igtl_Config, TheSectionAndTheSourceGoTogether) {
 
 #endif
 
+// [can] position_min_delay_s: what the datagrams' clock estimate is told of the tracker's delay.
+TEST(firmware_udp_Config, TheKnownMinimumDelayGoesWithTheEstimatedClockOnly) {
+  TempScenario ok("[can]\nposition_clock = \"estimated\"\nposition_min_delay_s = 0.01\n");
+  EXPECT_DOUBLE_EQ(load_scenario(ok.path()).can.position_min_delay_s, 0.01);
+  const std::string same = refusal("[can]\nposition_min_delay_s = 0.01\n");
+  EXPECT_NE(same.find("can.position_min_delay_s = 0.01: only with position_clock = \"estimated\""), std::string::npos)
+      << same;
+  const std::string range = refusal("[can]\nposition_clock = \"estimated\"\nposition_min_delay_s = 2\n");
+  EXPECT_NE(range.find("can.position_min_delay_s = 2"), std::string::npos) << range;
+}
+
 }  // namespace
