@@ -12,6 +12,7 @@ one module per case, on the reader of a run in hilcheck/run.py.
   hil_check.py bad_input WORK
   hil_check.py foreign_sender WORK
   hil_check.py igtl      WORK SIM_CSV RESTART_AT_S STALE_FOR_S RECOVER_FOR_S
+  hil_check.py tracker_clock WORK SIM_CSV OFFSET_S DRIFT_PPM STEP_AT_S STEP_S
   hil_check.py fault_bits                 the fault bits as the checkers load them (ctest hil.fault_bits)
 
 WORK/NAME.* are the run's outputs (hilcheck/run.py). Bounds are derived from the scenario's numbers; each
@@ -24,7 +25,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from hilcheck import (bad_input, bench_faults, dbc, fault_bits, faults, foreign_sender, heartbeat,  # noqa: E402
-                      igtl, kill, supervisor_faults, tracking)
+                      igtl, kill, supervisor_faults, tracker_clock, tracking)
 
 CASES = {
     "tracking": tracking.case_tracking,
@@ -37,6 +38,7 @@ CASES = {
     "bad_input": bad_input.case_bad_input,
     "foreign_sender": foreign_sender.case_foreign_sender,
     "igtl": igtl.case_igtl,
+    "tracker_clock": tracker_clock.case_tracker_clock,
     "fault_bits": fault_bits.case_fault_bits,
 }
 

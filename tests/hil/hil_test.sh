@@ -3,7 +3,7 @@
 #
 #   bash tests/hil/hil_test.sh CASE BUILD_DIR
 #   CASE: tracking | dbc | kill | heartbeat | faults | bench_faults | supervisor_faults | bad_input | states
-#         | restart | foreign_sender | igtl | flood | chaos | chaos-long [SEED]
+#         | restart | foreign_sender | igtl | tracker_clock | flood | chaos | chaos-long [SEED]
 #
 # Re-runs itself through scripts/vcan-run (native vcan, or User-Mode Linux where the kernel has no CAN), so
 # both processes and candump share one vcan0. Outputs are written to a tmpfs while running (hostfs writes
@@ -351,6 +351,28 @@ igtl)
 	run_pair recover --scenario "$(variant recover "$short"$'\n[supervisor]\nposition_timeout_s = 1\n[estimator]\nstarvation_s = 1')" \
 		-- --igtl client:127.0.0.1:18944 --igtl-restart 3.5:0.3
 	"${check[@]}" igtl "$work" "$work/sim.csv" 3.5 1.0 0.3
+	;;
+tracker_clock)
+	# A tracking computer with its own clock (docs/clock-sync.md): the same 10 s closed loop twice, first
+	# with the bench stamping on CLOCK_MONOTONIC and position_clock = "same" (synchronized clocks), then
+	# with the bench's tracker clock 0.5 s ahead of CLOCK_MONOTONIC, 100 ppm fast and set ahead by 20 ms at
+	# bench time 4 s (about 3 s into the closed loop, so that the estimate's window has filled before it
+	# and has turned over by the end: 256 frames, 2.56 s at 100 Hz), with position_clock = "estimated".
+	# The in-process run is the reference the stall windows are cut by (hil.tracking). The accuracy runs'
+	# 40-cycle setpoint watchdog as in hil.igtl.
+	sim=$(variant sim $'[hal]\nkind = "sim"\n[sim]\nduration_s = 10')
+	"$controller" --scenario "$sim" --log "$work/sim.csv" --quiet >"$work/sim.out" 2>&1 || { cat "$work/sim.out"; return 1; }
+	accuracy="$patient"$'\nrun_duration_s = 10\nwatchdog_cycles = 40'
+	# The estimate maps a stamp to its image's instant plus the smallest image-to-arrival delay, which
+	# one-way stamps cannot tell from the offset (docs/clock-sync.md); of it the controller is told the
+	# tracker's processing time, [can] position_min_delay_s: the bench's [sim.sensor] latency_s.
+	offset_s=0.5 drift_ppm=100 step_at_s=4.0 step_s=0.020
+	min_delay_s=$("$py" -c "import sys; sys.path.insert(0, sys.argv[1]); from hilcheck.scenario import scenario
+print(scenario(sys.argv[2])['sim']['sensor']['latency_s'])" "$here" "$scenario") || return 1
+	run_pair same --scenario "$(variant same "$accuracy"$'\nposition_clock = "same"')" --
+	run_pair tracker --scenario "$(variant tracker "$accuracy"$'\nposition_clock = "estimated"\nposition_min_delay_s = '"$min_delay_s")" -- \
+		--tracker-clock "$offset_s:$drift_ppm:$step_at_s:$step_s"
+	"${check[@]}" tracker_clock "$work" "$work/sim.csv" "$offset_s" "$drift_ppm" "$step_at_s" "$step_s"
 	;;
 chaos | chaos-long)
 	# Closed loop under a seeded random schedule of faults (tests/hil/chaos_schedule.py, docs/hil.md
