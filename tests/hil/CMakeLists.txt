@@ -25,7 +25,7 @@ set_tests_properties(hil.fault_bits PROPERTIES ENVIRONMENT "HIL_FAULT_BITS=${EMA
 # states: the operator on the evdev joystick (a FIFO of struct input_event), two runs judged by
 # hil_states_check.py, about 25-40 s.
 # tracker_clock: the tracking computer on its own clock (offset, drift, a step) against synchronized clocks,
-# two 10 s runs judged by hilcheck/tracker_clock.py (docs/clock-sync.md), about 35-45 s.
+# two 10 s runs judged by hilcheck/tracker_clock.py (docs/clock-sync.md), about 35 s.
 # chaos: the short form of the chaos run (every fault kind once, about 40 s of closed loop; the long form,
 # 10 minutes, is `hil_test.sh chaos-long BUILD_DIR`, docs/hil.md).
 set(EMA_HIL_CASES tracking dbc kill heartbeat faults bench_faults supervisor_faults bad_input states foreign_sender
