@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <stdexcept>
 #include <thread>
 
@@ -268,18 +269,17 @@ Result trace_cell(const firmware::Scenario& base, const Cell& cell, Variant v, c
   return r;
 }
 
-std::vector<Result> run_matrix(const firmware::Scenario& base1d, const firmware::Scenario& base2d,
-                               const std::vector<Cell>& cells, int workers) {
-  const std::size_t jobs = cells.size() * kVariantCount;
-  std::vector<Result> results(jobs);
+namespace {
+
+// Runs job(0) .. job(jobs - 1) on `workers` threads (the caller's among them), each index once; an
+// exception of a job is kept and the first one rethrown once all have run.
+void run_jobs(std::size_t jobs, int workers, const std::function<void(std::size_t)>& job) {
   std::vector<std::string> errors(jobs);
   std::atomic<std::size_t> next{0};
   auto work = [&]() {
     for (std::size_t j = next.fetch_add(1); j < jobs; j = next.fetch_add(1)) {
-      const Cell& cell = cells[j / kVariantCount];
-      const Variant v = kVariants[j % kVariantCount];
       try {
-        results[j] = run_cell(cell.axes == 1 ? base1d : base2d, cell, v);
+        job(j);
       } catch (const std::exception& e) {
         errors[j] = e.what();
       }
@@ -291,6 +291,17 @@ std::vector<Result> run_matrix(const firmware::Scenario& base1d, const firmware:
   for (auto& t : pool) t.join();
   for (const auto& e : errors)
     if (!e.empty()) throw std::runtime_error(e);
+}
+
+}  // namespace
+
+std::vector<Result> run_matrix(const firmware::Scenario& base1d, const firmware::Scenario& base2d,
+                               const std::vector<Cell>& cells, int workers) {
+  std::vector<Result> results(cells.size() * kVariantCount);
+  run_jobs(results.size(), workers, [&](std::size_t j) {
+    const Cell& cell = cells[j / kVariantCount];
+    results[j] = run_cell(cell.axes == 1 ? base1d : base2d, cell, kVariants[j % kVariantCount]);
+  });
   return results;
 }
 
@@ -438,29 +449,14 @@ firmware::Scenario configure_heart(const firmware::Scenario& base1d, const Heart
 
 std::vector<HeartResult> run_heart_matrix(const firmware::Scenario& base1d, const std::vector<HeartCell>& cells,
                                           int workers) {
-  const std::size_t jobs = cells.size() * kHeartVariantCount;
-  std::vector<HeartResult> results(jobs);
-  std::vector<std::string> errors(jobs);
-  std::atomic<std::size_t> next{0};
-  auto work = [&]() {
-    for (std::size_t j = next.fetch_add(1); j < jobs; j = next.fetch_add(1)) {
-      HeartResult& r = results[j];
-      r.cell = cells[j / kHeartVariantCount];
-      r.variant = kHeartVariants[j % kHeartVariantCount];
-      try {
-        r.summary = firmware::run_simulation(configure_heart(base1d, r.cell, r.variant));
-        r.faulted = r.summary.fault_flags != 0;
-      } catch (const std::exception& e) {
-        errors[j] = e.what();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < std::max(1, workers); ++w) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (!e.empty()) throw std::runtime_error(e);
+  std::vector<HeartResult> results(cells.size() * kHeartVariantCount);
+  run_jobs(results.size(), workers, [&](std::size_t j) {
+    HeartResult& r = results[j];
+    r.cell = cells[j / kHeartVariantCount];
+    r.variant = kHeartVariants[j % kHeartVariantCount];
+    r.summary = firmware::run_simulation(configure_heart(base1d, r.cell, r.variant));
+    r.faulted = r.summary.fault_flags != 0;
+  });
   return results;
 }
 
