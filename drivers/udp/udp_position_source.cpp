@@ -103,13 +103,12 @@ UdpPositionSource::CreateResult UdpPositionSource::create(const UdpSourceOptions
   const int s = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (s < 0) return {nullptr, "position source " + where + ": socket: " + std::strerror(errno)};
   // The kernel stamps each datagram's arrival (SO_TIMESTAMPNS): the pairs the clock estimate fits then
-  // hold the network's delay, not also the wait for the loop's next poll (up to a period).
+  // hold the network's delay, not also the wait for the loop's next poll (up to a period). Where the
+  // option is not available (a user-mode emulator of the board, qemu-user, refuses it; Linux has it since
+  // 2.6.22) the datagrams carry no stamp and poll() takes each arrival at its read, as it does for any
+  // datagram without one: the clock estimate then sees the poll's wait as more delay.
   const int on = 1;
-  if (::setsockopt(s, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) {
-    const int e = errno;
-    ::close(s);
-    return {nullptr, "position source " + where + ": SO_TIMESTAMPNS: " + std::strerror(e)};
-  }
+  (void)::setsockopt(s, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
   if (::bind(s, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
     const int e = errno;
     ::close(s);
