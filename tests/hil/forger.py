@@ -37,6 +37,9 @@ def main():
             while True:
                 send(bus)
                 time.sleep(0.01)
+        # The case starts the controller once this line is out: inside User-Mode Linux the interpreter and
+        # python-can take seconds to load, longer than the controller's whole 4 s run on a slow moment.
+        print("listening", flush=True)
         deadline = time.monotonic() + 10.0
         since = None
         while time.monotonic() < deadline:

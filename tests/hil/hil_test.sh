@@ -274,6 +274,7 @@ foreign_sender)
 	wait "$forger" 2>/dev/null
 	"$py" "$here/forger.py" vcan0 when-tracking >"$work/after.forger.log" 2>&1 &
 	forger=$!
+	for _ in $(seq 200); do grep -q listening "$work/after.forger.log" 2>/dev/null && break; sleep 0.05; done
 	run_pair after --scenario "$short" --
 	wait "$forger"
 	echo "exit $?" >>"$work/after.forger.log"
