@@ -12,6 +12,10 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset dev >/dev/null
 cmake --build --preset dev -j"$(nproc)"
-ctest --preset dev
+# A test that fails is run once more (and reported failed only if it fails again): the host-in-the-loop
+# cases judge real processes' timing inside User-Mode Linux on a shared 2-core machine, where a stall of
+# the host now and then moves one of their instants past its bound (hil.flood, once in three CI runs of
+# the same commit); the log keeps the failed attempt. A deterministic failure fails both times.
+ctest --preset dev --repeat until-pass:2
 bash scripts/sanitize.sh
 bash scripts/cross-test.sh armhf
