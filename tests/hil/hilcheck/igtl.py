@@ -27,6 +27,17 @@ IGTL_FACTOR = 1.2
 HOLD, SHUTDOWN = "4", "6"  # SupervisorState::kHold, kShutdown in the CSV's state column
 
 
+def in_process_rms(sim_csv, ctrl_out):
+    """The in-process simulation's RMS tracking error, over its tracking cycles from 4 / sigma after it armed
+    (sigma: the slowest closed-loop pole the controller's summary ctrl_out names): the reference both
+    transports are judged against."""
+    sim = read_csv(sim_csv)
+    _, _, sigma, _ = tracking_physics(ctrl_out)
+    sim_arm = first_tracking(sim)
+    return rms([float(r["yd0_m"]) - float(r["y0_m"]) for r in sim
+                if r["state"] == TRACKING and float(r["t_s"]) > sim_arm + 4.0 / sigma])
+
+
 def undisturbed_rms(work, name, e_ref):
     run = Run(work, name)
     v_max, a_f, sigma, period = tracking_physics(run.ctrl_out)
@@ -58,13 +69,8 @@ def bench_epoch_ns(work, name):
 def case_igtl(work, sim_csv, restart_at, stale_for, recover_for):
     restart_at, stale_for, recover_for = float(restart_at), float(stale_for), float(recover_for)
     # Accuracy: both runs against the simulation, then against each other.
-    sim = read_csv(sim_csv)
     run = Run(work, "udp")
-    _, _, sigma, _ = tracking_physics(run.ctrl_out)
-    sim_arm = first_tracking(sim)
-    ref = [float(r["yd0_m"]) - float(r["y0_m"]) for r in sim
-           if r["state"] == TRACKING and float(r["t_s"]) > sim_arm + 4.0 / sigma]
-    e_ref = rms(ref)
+    e_ref = in_process_rms(sim_csv, run.ctrl_out)
     e_udp, n_udp, _ = undisturbed_rms(work, "udp", e_ref)
     e_igtl, n_igtl, _ = undisturbed_rms(work, "igtl", e_ref)
     if e_udp is None or e_igtl is None:

@@ -15,9 +15,9 @@ import os
 import re
 
 from .report import done, fail, inconclusive, ok
-from .igtl import undisturbed_rms
-from .run import BENCH_TICK_S, TRACKING, Run, check_no_fault, read_csv, run_scenario, summary_value
-from .tracking import TRACKING_FACTOR, TRACKING_MIN_CYCLES, first_tracking, rms, tracking_physics
+from .igtl import in_process_rms, undisturbed_rms
+from .run import BENCH_TICK_S, Run, check_no_fault, run_scenario, summary_value
+from .tracking import TRACKING_FACTOR, TRACKING_MIN_CYCLES
 
 # The product's claim for a tracker on its own clock: the estimate costs at most 20 % of the synchronized
 # run's RMS (the brief of the feature; the same bound hil.igtl puts on the OpenIGTLink path).
@@ -143,13 +143,8 @@ def check_estimate(run, sc, clock):
 
 def case_tracker_clock(work, sim_csv, offset_s, drift_ppm, step_at_s, step_s):
     clock = (float(offset_s), float(drift_ppm), float(step_at_s), float(step_s))
-    sim = read_csv(sim_csv)
     same = Run(work, "same")
-    _, _, sigma, _ = tracking_physics(same.ctrl_out)
-    sim_arm = first_tracking(sim)
-    ref = [float(r["yd0_m"]) - float(r["y0_m"]) for r in sim
-           if r["state"] == TRACKING and float(r["t_s"]) > sim_arm + 4.0 / sigma]
-    e_ref = rms(ref)
+    e_ref = in_process_rms(sim_csv, same.ctrl_out)
     e_same, n_same, _ = undisturbed_rms(work, "same", e_ref)
     e_trk, n_trk, trk = undisturbed_rms(work, "tracker", e_ref)
     if e_same is None or e_trk is None:
