@@ -460,16 +460,19 @@ std::vector<HeartResult> run_heart_matrix(const firmware::Scenario& base1d, cons
   return results;
 }
 
+const HeartResult* find(const std::vector<HeartResult>& results, const HeartCell& cell, HeartVariant v) {
+  for (const auto& r : results)
+    if (r.variant == v && r.cell.start_hz == cell.start_hz && r.cell.end_hz == cell.end_hz) return &r;
+  return nullptr;
+}
+
 Verdict heart_rate_verdict(const std::vector<HeartResult>& results) {
   int cells = 0, misses = 0;
   double worst = 0.0;
   std::string missed;
   for (const auto& r : results) {
     if (r.variant != HeartVariant::kTracked) continue;
-    const HeartResult* known = nullptr;
-    for (const auto& q : results)
-      if (q.variant == HeartVariant::kKnown && q.cell.start_hz == r.cell.start_hz && q.cell.end_hz == r.cell.end_hz)
-        known = &q;
+    const HeartResult* known = find(results, r.cell, HeartVariant::kKnown);
     if (!known) continue;
     ++cells;
     const double ratio = known->summary.rms_error_m > 0.0 ? r.summary.rms_error_m / known->summary.rms_error_m : 0.0;

@@ -127,6 +127,9 @@ struct HeartResult {
   bool faulted = false;
 };
 
+/// The result of (cell, variant) in results, or nullptr.
+const HeartResult* find(const std::vector<HeartResult>& results, const HeartCell& cell, HeartVariant v);
+
 /// base1d (feasible_eq29_1d.toml) set up for the heart cell and variant. Throws like configure().
 firmware::Scenario configure_heart(const firmware::Scenario& base1d, const HeartCell& cell, HeartVariant v);
 /// Every heart cell and variant on `workers` threads, cell-major.

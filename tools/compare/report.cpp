@@ -157,17 +157,12 @@ void write_heart_table(std::ostream& md, const std::vector<HeartResult>& heart) 
         "the run's verdict. Columns:\n\n";
   for (HeartVariant v : kHeartVariants) md << "- `" << heart_variant_name(v) << "`: " << heart_variant_description(v) << "\n";
   md << "\n| heart [Hz] | ekf | ekf-known-rate | pid | ekf / ekf-known-rate |\n| --- | --- | --- | --- | --- |\n";
-  const auto find_heart = [&heart](const HeartCell& c, HeartVariant v) -> const HeartResult* {
-    for (const auto& r : heart)
-      if (r.variant == v && r.cell.start_hz == c.start_hz && r.cell.end_hz == c.end_hz) return &r;
-    return nullptr;
-  };
   for (const auto& r : heart) {
     if (r.variant != HeartVariant::kTracked) continue;
     const HeartCell& c = r.cell;
     md << "| " << fixed(c.start_hz, 2) << (c.end_hz != c.start_hz ? " -> " + fixed(c.end_hz, 2) : std::string()) << " |";
     for (HeartVariant v : kHeartVariants) {
-      const HeartResult* q = find_heart(c, v);
+      const HeartResult* q = find(heart, c, v);
       if (!q) {
         md << " - |";
         continue;
@@ -175,7 +170,7 @@ void write_heart_table(std::ostream& md, const std::vector<HeartResult>& heart) 
       md << " " << fixed(1e6 * q->summary.rms_error_m, 1) << " / " << fixed(1e6 * q->summary.max_error_m, 0) << " / "
          << firmware::to_string(q->summary.verdict) << (q->faulted ? " (fault)" : "") << " |";
     }
-    const HeartResult* known = find_heart(c, HeartVariant::kKnown);
+    const HeartResult* known = find(heart, c, HeartVariant::kKnown);
     md << " " << (known && known->summary.rms_error_m > 0.0 ? fixed(r.summary.rms_error_m / known->summary.rms_error_m, 2) : "-")
        << " |\n";
   }
