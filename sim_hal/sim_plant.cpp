@@ -1,5 +1,6 @@
 #include "sim_hal/sim_plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ema::sim {
@@ -49,10 +50,12 @@ void SimPlant::substep(double dt_s, const control::AxisVector& u) {
 }
 
 void SimPlant::advance_to(std::int64_t t_ns) {
-  const auto step_ns = static_cast<std::int64_t>(std::llround(c_.substep_s * control::kNsPerS));
   // Ideal coils follow their setpoints at once: the currents, and so the gradient, are the same over
-  // every substep until the next set_current_setpoints().
+  // every substep until the next set_current_setpoints(). Coils with an L/R hold each substep's current
+  // over it, so their substep is at most a tenth of L/R, whatever substep_s asks (docs/physics.md).
   const bool ideal = !(c_.coil_time_constant_s > 0.0);
+  const double step_s = ideal ? c_.substep_s : std::min(c_.substep_s, 0.1 * c_.coil_time_constant_s);
+  const auto step_ns = std::max<std::int64_t>(1, std::llround(step_s * control::kNsPerS));
   control::AxisVector held_u = control::AxisVector::Zero();
   if (ideal && t_ns_ < t_ns) {
     current_a_ = setpoint_a_;

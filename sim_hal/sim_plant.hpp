@@ -19,7 +19,7 @@ struct SimPlantConfig {
   int flow_axis = 0;                    ///< the vessel axis: flow acts along this axis only
   control::ActuationMatrix actuation;   ///< [T/m/A] the bench's true gradient per ampere
   double coil_time_constant_s = 0.0;    ///< [s] L/R of the coils' current loop; 0 = ideal
-  double substep_s = 1e-4;              ///< [s] RK4 step
+  double substep_s = 1e-3;              ///< [s] RK4 step (at most L/R / 10 with non-ideal coils)
   control::AxisVector initial_position_m = control::AxisVector::Zero();
   /// the drag's physics; kPerAxis (the former model) only to measure what it changes (docs/physics.md)
   control::DragModel drag = control::DragModel::kVector;

@@ -11,6 +11,7 @@ ema_add_gtest(ema_closed_loop_tests
           closed_loop/test_fault_keys.cpp closed_loop/test_loop_events.cpp closed_loop/test_vector_drag_loop.cpp
           closed_loop/test_heart_rate_loop.cpp closed_loop/test_heart_rate_keys.cpp
           closed_loop/test_fault_windows.cpp closed_loop/test_flow_step_loop.cpp
+          closed_loop/test_integration_step.cpp
   LIBS ema_firmware_sim ema_rt)
 target_compile_definitions(ema_closed_loop_tests PRIVATE EMA_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_include_directories(ema_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

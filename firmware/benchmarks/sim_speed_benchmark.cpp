@@ -1,5 +1,5 @@
 // Simulation speed: simulated seconds per wall second of a shipped scenario in virtual time (the whole
-// stack: plant RK4 at 10 kHz, tracker, EKF, shaper, GLC, cap, allocation, loop, summary).
+// stack: plant RK4 at the loop period, tracker, EKF, shaper, GLC, cap, allocation, loop, summary).
 #include "firmware/sim/scenario.hpp"
 #include "firmware/sim/sim_session.hpp"
 

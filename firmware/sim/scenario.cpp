@@ -128,7 +128,9 @@ void read_faults(Section ft, SimulationConfig& m) {
 
 void read_sim(Section s, const ControllerConfig& c, SimulationConfig& m) {
   m.duration_s = s.number(st::sim::duration_s);
-  m.substep_s = s.number(st::sim::substep_s, Range::closed(1e-7, c.period_s()));
+  // RK4 steps of 1 ms, or of the loop period if shorter (docs/physics.md, "Integration step").
+  m.substep_s = s.has(st::sim::substep_s) ? s.number(st::sim::substep_s, Range::closed(1e-7, c.period_s()))
+                                          : std::min(kDefaultSubstepS, c.period_s());
   m.coil_time_constant_s = s.number(st::sim::coil_time_constant_s);
   m.actuation_error = s.number(st::sim::actuation_error);
   const auto axes = static_cast<std::size_t>(c.axes);

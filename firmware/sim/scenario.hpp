@@ -16,10 +16,14 @@
 
 namespace ema::firmware {
 
+/// [s] The plant's RK4 step unless sim.substep_s says otherwise (or the loop period, if shorter): z = a1 h
+/// = 0.154 in the shipped vessel, where one step's error is z^5 / 120 (docs/physics.md, "Integration step").
+inline constexpr double kDefaultSubstepS = 1e-3;
+
 /// Inputs and physics of a simulated run (the [sim] section).
 struct SimulationConfig {
   double duration_s = 20.0;   ///< [s] virtual time the run lasts
-  double substep_s = 1e-4;    ///< [s] the plant's integration step
+  double substep_s = kDefaultSubstepS;  ///< [s] the plant's integration step
   control::FlowProfile flow;
   int flow_axis = 0;
   sim::SimSensorConfig sensor;

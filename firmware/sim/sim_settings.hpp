@@ -16,7 +16,8 @@ inline constexpr Setting duration_s{.table = "sim", .key = "duration_s", .kind =
     .range = Range::above(0.0, 3600.0), .help = "virtual time the run lasts"};
 inline constexpr Setting substep_s{.table = "sim", .key = "substep_s", .kind = SettingKind::kNumber, .unit = "s",
     .range = Range::closed(1e-7, std::numeric_limits<double>::infinity()), .range_note = "[1e-7, the loop period]",
-    .fallback = 1e-4, .help = "integration step of the plant"};
+    .default_note = "1e-3 or the loop period if shorter",
+    .help = "integration step of the plant (RK4); with sim.coil_time_constant_s > 0 at most a tenth of it"};
 inline constexpr Setting initial_position_m{.table = "sim", .key = "initial_position_m",
     .kind = SettingKind::kNumberList, .unit = "m", .range = Range::closed(-1.0, 1.0), .range_note = "one per axis",
     .help = "where the robot starts"};
