@@ -55,6 +55,16 @@ def get(url):
         return e.code, b""
 
 
+def wait_counted(http, n, timeout_s=10.0):
+    """Waits until the monitor's status counts n datagrams (or the timeout: the check after it then fails)."""
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        status, body = get(f"http://127.0.0.1:{http}/status.json")
+        if status == 200 and json.loads(body or b"{}").get("datagrams", 0) >= n:
+            return
+        time.sleep(0.01)
+
+
 def malformed(monitor):
     udp = live_run.free_port(socket.SOCK_DGRAM)
     http = live_run.free_port(socket.SOCK_STREAM)
@@ -88,6 +98,10 @@ def malformed(monitor):
             sent += 1
             if i % 20 == 0:
                 time.sleep(0.005)  # paced, so that the monitor's receive buffer never overflows
+            if i % 100 == 99:
+                # And in step with it: a monitor descheduled on a loaded host for longer than a buffer's
+                # worth of datagrams would find the kernel had dropped some (not the count under test).
+                wait_counted(http, sent)
         tx.sendto(event_datagram(session=77, seq=0), ("127.0.0.1", udp))
         sent += 1
         time.sleep(1.0)
