@@ -1,5 +1,6 @@
 #include "tools/compare/matrix.hpp"
 
+#include "control/chi_square.hpp"
 #include "control/estimation/health_limits.hpp"
 #include "firmware/sim/sim_session.hpp"
 
@@ -163,12 +164,8 @@ firmware::Scenario configure(const firmware::Scenario& base, const Cell& cell, V
 std::pair<double, double> Consistency::band(long n, int dof) {
   if (n <= 0 || dof <= 0) return {0.0, 0.0};
   const double k = static_cast<double>(n) * dof;
-  const auto quantile = [k](double z) {  // Wilson-Hilferty: < 0.1 % off for k > 100, ~1 % at k = 20
-    const double c = 2.0 / (9.0 * k);
-    const double b = 1.0 - c + z * std::sqrt(c);
-    return k * b * b * b;
-  };
-  return {quantile(-1.96) / static_cast<double>(n), quantile(1.96) / static_cast<double>(n)};
+  return {control::chi_square_quantile(k, -1.96) / static_cast<double>(n),
+          control::chi_square_quantile(k, 1.96) / static_cast<double>(n)};
 }
 
 void Consistency::merge(const Consistency& o) {

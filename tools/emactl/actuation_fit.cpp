@@ -1,18 +1,13 @@
 #include "tools/emactl/actuation_fit.hpp"
 
+#include "control/chi_square.hpp"
+
 #include <cmath>
 #include <limits>
 
 namespace ema::tools::emactl {
 
-double chi2_999(int dof) {
-  // Wilson-Hilferty: (chi2 / k)^(1/3) is nearly normal with mean 1 - 2/(9k) and variance 2/(9k);
-  // z(0.999) = 3.0902.
-  const double k = dof;
-  const double v = 2.0 / (9.0 * k);
-  const double c = 1.0 - v + 3.0902 * std::sqrt(v);
-  return k * c * c * c;
-}
+double chi2_999(int dof) { return control::chi_square_quantile(dof, 3.0902); }  // z(0.999) = 3.0902
 
 ActuationFit fit_actuation(const FitInput& in) {
   ActuationFit f;

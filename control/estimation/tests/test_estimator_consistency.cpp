@@ -1,4 +1,5 @@
 // Statistical consistency: on the noise it is tuned for, the filter's covariance describes its errors.
+#include "control/chi_square.hpp"
 #include "control/estimation/ekf_state_estimator.hpp"
 #include "plant_sim.hpp"
 
@@ -11,13 +12,6 @@
 
 namespace ema::control::estimation {
 namespace {
-
-// Quantile of chi-square(k) by the Wilson-Hilferty approximation (accurate to < 0.1 % for k > 100).
-double chi2_quantile(double k, double z) {
-  const double c = 2.0 / (9.0 * k);
-  const double b = 1.0 - c + z * std::sqrt(c);
-  return k * b * b * b;
-}
 
 // Monte Carlo NEES. Truth follows the filter's own model (plant_sim.hpp, stochastic mode: the flow is
 // m + h1 with the configured random walks, white acceleration noise of the configured density) from an
@@ -73,8 +67,8 @@ TEST(EstimatorConsistency, AverageNeesWithinChiSquareBounds) {
   }
   const double n = kRuns * kAxes;
   const double dof = n * kUsed;
-  const double lo = chi2_quantile(dof, -1.96) / n;
-  const double hi = chi2_quantile(dof, 1.96) / n;
+  const double lo = chi_square_quantile(dof, -1.96) / n;
+  const double hi = chi_square_quantile(dof, 1.96) / n;
   const double avg = nees_sum / n;
   std::printf("average NEES %.3f over %d samples (95 %% bounds [%.3f, %.3f], expected %d)\n", avg,
               static_cast<int>(n), lo, hi, kUsed);

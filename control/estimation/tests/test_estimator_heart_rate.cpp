@@ -1,4 +1,5 @@
 // The heart rate is tracked online from a prior: lock time, unknown and drifting rates, harmonics.
+#include "control/chi_square.hpp"
 #include "control/estimation/ekf_state_estimator.hpp"
 #include "plant_sim.hpp"
 
@@ -116,13 +117,6 @@ TEST(HeartRate, LocksFromAWrongPriorWithinTheTimeItsGainSets) {
   }
 }
 
-// Quantile of chi-square(k) by the Wilson-Hilferty approximation (accurate to < 0.1 % for k > 100).
-double chi2_quantile(double k, double z) {
-  const double c = 2.0 / (9.0 * k);
-  const double b = 1.0 - c + z * std::sqrt(c);
-  return k * b * b * b;
-}
-
 // The targets: heart rates across 0.8 .. 2.0 Hz, constant or drifting by 20 % over the run, two
 // harmonics, the prior 1.0 Hz. Each cell runs twice, tracking from the prior and with the rate handed in
 // every cycle (known), and after 6 s (the lock of the test above, 1 s + x tau with
@@ -143,7 +137,7 @@ void check_cells(std::initializer_list<Cell> cells) {
     const HeartRun tracked = run(two_harmonics(), hb, 16.0, 6.0, false);
     const HeartRun known = run(two_harmonics(), hb, 16.0, 6.0, true);
     const auto n = static_cast<double>(tracked.nis_frames);
-    const double lo = chi2_quantile(n, -1.96) / n, hi = chi2_quantile(n, 1.96) / n;
+    const double lo = chi_square_quantile(n, -1.96) / n, hi = chi_square_quantile(n, 1.96) / n;
     std::printf("heart %.2f -> %.2f Hz: flow RMS %.1f um/s (known rate %.1f), velocity %.1f (%.1f), final "
                 "rate %.3f Hz; mean NIS %.3f over %ld frames, 95 %% band [%.3f, %.3f]\n",
                 c.start_hz, c.end_hz, tracked.flow_rms_mps * 1e6, known.flow_rms_mps * 1e6,
