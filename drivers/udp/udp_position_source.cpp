@@ -1,5 +1,7 @@
 #include "drivers/udp/udp_position_source.hpp"
 
+#include "drivers/clock_sync/host_clock.hpp"
+
 #include <arpa/inet.h>
 #include <cerrno>
 #include <ctime>
@@ -13,35 +15,7 @@
 namespace ema::drivers::udp {
 namespace {
 
-std::int64_t monotonic_now_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-std::int64_t realtime_now_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-// [ns] CLOCK_REALTIME - CLOCK_MONOTONIC now: the realtime reading against the mean of two monotonic
-// readings around it, the tightest pair of three tries. Read back to back, a preemption between the two
-// reads would count as part of the difference (seen at up to 4 ms inside User-Mode Linux, where each
-// read is a trapped system call).
-std::int64_t realtime_minus_monotonic_now_ns() {
-  std::int64_t best = 0, best_span = std::numeric_limits<std::int64_t>::max();
-  for (int i = 0; i < 3; ++i) {
-    const std::int64_t m0 = monotonic_now_ns();
-    const std::int64_t rt = realtime_now_ns();
-    const std::int64_t m1 = monotonic_now_ns();
-    if (m1 - m0 < best_span) {
-      best_span = m1 - m0;
-      best = rt - (m0 + (m1 - m0) / 2);
-    }
-  }
-  return best;
-}
+using clock_sync::monotonic_now_ns;
 
 // [ns] The kernel's receive time of a datagram (SO_TIMESTAMPNS, CLOCK_REALTIME) in msg's control data;
 // -1 when it carries none.
@@ -255,7 +229,7 @@ std::optional<control::PositionMeasurement> UdpPositionSource::poll() {
       arrival_ns = monotonic_now_ns();
     } else {
       if (!have_difference) {
-        realtime_minus_monotonic_ns = realtime_minus_monotonic_now_ns();
+        realtime_minus_monotonic_ns = clock_sync::realtime_minus_monotonic_ns();
         have_difference = true;
       }
       arrival_ns = received_rt - realtime_minus_monotonic_ns;

@@ -1,19 +1,15 @@
 #include "firmware/can/position_wiring.hpp"
 
+#include "drivers/clock_sync/host_clock.hpp"
+
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <stdexcept>
 
 namespace ema::firmware::can {
 namespace {
 
-std::int64_t realtime_minus_monotonic_ns() {
-  timespec r{}, m{};
-  ::clock_gettime(CLOCK_REALTIME, &r);
-  ::clock_gettime(CLOCK_MONOTONIC, &m);
-  return (static_cast<std::int64_t>(r.tv_sec) - m.tv_sec) * 1'000'000'000 + (r.tv_nsec - m.tv_nsec);
-}
+using drivers::clock_sync::realtime_minus_monotonic_ns;
 
 #ifdef EMA_HAVE_IGTL
 drivers::igtl::MessageKind message_kind(const std::string& word) {

@@ -4,6 +4,7 @@
 // this build. The expected poses are the examples' own formulas, recomputed here.
 #include "drivers/igtl/igtl_position_source.hpp"
 #include "drivers/igtl/tests/igtl_test_support.hpp"
+#include "drivers/clock_sync/host_clock.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,6 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -74,12 +74,7 @@ std::uint16_t free_port() {
   return ntohs(a.sin_port);
 }
 
-std::int64_t realtime_minus_monotonic_ns() {
-  timespec r{}, m{};
-  ::clock_gettime(CLOCK_REALTIME, &r);
-  ::clock_gettime(CLOCK_MONOTONIC, &m);
-  return (static_cast<std::int64_t>(r.tv_sec) - m.tv_sec) * 1'000'000'000 + (r.tv_nsec - m.tv_nsec);
-}
+using clock_sync::realtime_minus_monotonic_ns;
 
 /// [m] The examples' test position for angle phi (GetRandomTestMatrix): 50 cos, 50 sin, 50 cos [mm], float.
 Eigen::Vector3d example_position_m(float phi) {
