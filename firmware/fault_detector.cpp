@@ -6,6 +6,11 @@
 namespace ema::firmware {
 
 void FaultDetector::on_measurement(std::int64_t now_ns, const control::PositionMeasurement& m) {
+  const bool finite = m.position_m.head(cfg_.axes).allFinite();
+  // Exactly equal doubles on every axis (a NaN never equals itself, and is its own fault).
+  const bool repeat = finite && measured_ && last_finite_ && m.position_m.head(cfg_.axes) == last_position_m_.head(cfg_.axes);
+  repeated_ = repeat ? repeated_ + 1 : 0;
+  measured_ = true;
   last_arrival_ns_ = now_ns;
   last_position_m_ = m.position_m;
   last_finite_ = m.position_m.allFinite();
@@ -66,6 +71,7 @@ std::uint32_t FaultDetector::detect(std::int64_t now_ns, const hal::DriverReport
   }
   if (events.closed_loop) {
     if (now_ns - last_arrival_ns_ > cfg_.position_timeout_ns) bits |= kFaultPositionStale;
+    if (cfg_.position_frozen_frames > 0 && repeated_ >= cfg_.position_frozen_frames) bits |= kFaultPositionFrozen;
     if (events.estimator_unhealthy) bits |= kFaultEstimator;
   }
   return bits;

@@ -22,6 +22,10 @@ struct FaultDetectorConfig {
   control::AxisVector workspace_max_m = control::AxisVector::Constant(0.05);
   double e2e_fault_count = 10.0;                   ///< rejections within e2e_window_ns that make a fault
   std::int64_t e2e_window_ns = 1'000'000'000;       ///< [ns] window of the E2E leaky bucket
+  /// Measurements in a row that repeat the one before exactly, on every axis, that make the stream frozen
+  /// (0: never). A tracker's noise makes two frames' doubles equal with a probability of the order of its
+  /// resolution over its noise per axis: ten in a row do not happen while it images (README.md, Faults).
+  int position_frozen_frames = 10;
 };
 
 /// What else the loop saw this cycle besides the drivers.
@@ -51,6 +55,8 @@ class FaultDetector {
   /// E2E bucket's level after the last detect().
   std::int64_t last_arrival_ns() const { return last_arrival_ns_; }
   const control::AxisVector& last_position_m() const { return last_position_m_; }
+  /// Measurements in a row, up to the newest, that repeated the one before exactly.
+  int repeated_frames() const { return repeated_; }
   double e2e_level() const { return e2e_bucket_; }
   const FaultDetectorConfig& config() const { return cfg_; }
 
@@ -68,6 +74,8 @@ class FaultDetector {
   control::AxisVector last_position_m_ = control::AxisVector::Zero();
   bool last_finite_ = true;
   bool last_inside_ = true;
+  int repeated_ = 0;  ///< measurements in a row equal to the one before on every axis (finite ones only)
+  bool measured_ = false;  ///< a measurement arrived (the first has no one before it)
   std::uint64_t last_e2e_rejected_ = 0;
   std::uint64_t foreign_sender_seen_ = 0;  ///< DriverReport::foreign_sender already reported
   double e2e_bucket_ = 0.0;  ///< leaky bucket of end-to-end rejections

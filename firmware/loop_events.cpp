@@ -74,6 +74,10 @@ hal::EventRecord fault_event(std::uint32_t bit, const SupervisedCycle& c) {
       e.figure[0] = control::to_seconds(c.now_ns - det.last_arrival_ns());
       e.figure[1] = control::to_seconds(det.config().position_timeout_ns);
       break;
+    case kFaultPositionFrozen:
+      e.figure[0] = static_cast<double>(det.repeated_frames());
+      e.figure[1] = static_cast<double>(det.config().position_frozen_frames);
+      break;
     case kFaultPositionNonFinite:
     case kFaultPositionOutside:
       for (int k = 0; k < det.config().axes && k < 3; ++k) e.figure[static_cast<unsigned>(k)] = det.last_position_m()[k];

@@ -35,7 +35,8 @@ const char* describe_faults(std::uint32_t bits, char* buf, unsigned size) {
   static const char* const names[] = {"non-finite-output", "driver-heartbeat", "bus",
                                       "estimator",         "driver-emergency", "position-stale",
                                       "position-non-finite", "position-outside-workspace", "e2e",
-                                      "overrun", "driver-not-operational", "foreign-sender", "flood"};
+                                      "overrun", "driver-not-operational", "foreign-sender", "flood",
+                                      "position-frozen"};
   buf[0] = '\0';
   for (unsigned i = 0; i < sizeof names / sizeof names[0]; ++i) {
     if (!(bits & (1u << i))) continue;

@@ -50,6 +50,7 @@ enum FaultBits : std::uint32_t {
   kFaultDriverNotOperational = 1u << 10,  ///< a live driver left NMT operational (no EMCY: it applies nothing)
   kFaultForeignSender = 1u << 11,    ///< a frame on an identifier only this controller sends: another sender
   kFaultBusLoad = 1u << 12,          ///< "flood": measured bus load at or above [can] bus_load_limit
+  kFaultPositionFrozen = 1u << 13,   ///< the tracker repeated one position exactly, frame after frame
 };
 
 /// Faults that persist until the drivers are restarted, which the operator's reset does (NMT reset node):

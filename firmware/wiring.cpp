@@ -45,6 +45,7 @@ LoopConfig make_loop_config(const ControllerConfig& cfg) {
   f.workspace_max_m = cfg.supervisor.workspace_max_m;
   f.e2e_fault_count = cfg.supervisor.e2e_fault_count;
   f.e2e_window_ns = static_cast<std::int64_t>(std::llround(cfg.supervisor.e2e_window_s * 1e9));
+  f.position_frozen_frames = cfg.supervisor.position_frozen_frames;
   return lc;
 }
 

@@ -200,6 +200,9 @@ inline constexpr Setting e2e_window_s{.table = "supervisor", .key = "e2e_window_
 inline constexpr Setting overrun_fault_count{.table = "supervisor", .key = "overrun_fault_count",
     .kind = SettingKind::kInteger, .range = Range::closed(1, 1000), .fallback = 3,
     .help = "consecutive loop overruns that make a fault"};
+inline constexpr Setting position_frozen_frames{.table = "supervisor", .key = "position_frozen_frames",
+    .kind = SettingKind::kInteger, .range = Range::closed(0, 100000), .range_note = "0 (never) .. 100000", .fallback = 10,
+    .help = "tracker frames in a row repeating the one before exactly on every axis that make a fault while driving"};
 }  // namespace supervisor
 
 namespace runtime {
@@ -445,6 +448,7 @@ inline constexpr const Setting* kBoardSettings[] = {
     &supervisor::e2e_fault_count,
     &supervisor::e2e_window_s,
     &supervisor::overrun_fault_count,
+    &supervisor::position_frozen_frames,
     &runtime::priority,
     &runtime::lock_memory,
     &runtime::cpu,

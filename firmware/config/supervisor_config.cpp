@@ -36,6 +36,7 @@ void read_supervisor(std::optional<Section> s, ControllerConfig& c) {
   v.e2e_fault_count = s->integer(supervisor::e2e_fault_count);
   v.e2e_window_s = s->number(supervisor::e2e_window_s);
   v.overrun_fault_count = s->integer(supervisor::overrun_fault_count);
+  v.position_frozen_frames = s->integer(supervisor::position_frozen_frames);
   s->finish();
 }
 

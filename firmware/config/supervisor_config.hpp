@@ -20,6 +20,7 @@ struct SupervisorConfig {
   int e2e_fault_count = 10;         ///< end-to-end rejections within e2e_window_s that make a fault
   double e2e_window_s = 1.0;        ///< [s]
   int overrun_fault_count = 3;      ///< consecutive loop overruns that make a fault
+  int position_frozen_frames = 10;  ///< frames in a row repeating the one before exactly: fault (0: never)
 };
 
 /// Reads [supervisor] (optional: defaults when absent) into c.supervisor; needs [estimator] read first.

@@ -33,6 +33,7 @@ constexpr FigureNames kFaultFigures[] = {
     {"foreign-sender", "CAN identifier", {"frames [1]", nullptr, nullptr}},
     {"e2e", "rejections in total", {"bucket level [1]", "threshold [1]", nullptr}},
     {"position-stale", nullptr, {"since the last measurement [s]", "timeout [s]", nullptr}},
+    {"position-frozen", nullptr, {"repeated frames [1]", "threshold [1]", nullptr}},
     {"position-non-finite", nullptr, {"x [m]", "y [m]", "z [m]"}},
     {"position-outside-workspace", nullptr, {"x [m]", "y [m]", "z [m]"}},
     {"estimator", "starved 1 | diverged 2", {"measurement age [s]", "position sigma [m]", "NIS [1]"}},

@@ -169,5 +169,54 @@ TEST(firmware_FaultDetector, AFloodedBusIsAFaultInEveryStateWhileTheLoadStaysAtT
   EXPECT_EQ(d.detect(2 * kMs, r, SupervisorState::kIdle, {}), 0U);
 }
 
+// A frozen stream: position_frozen_frames measurements in a row, each equal to the one before on every
+// axis, while the law runs. One frame first, then repeats 1 .. N: the N-th repeat is the fault.
+TEST(firmware_FaultDetector, AStreamRepeatingOnePositionExactlyIsFrozenAtTheConfiguredCountInClosedLoop) {
+  FaultDetectorConfig c = config();
+  c.position_frozen_frames = 10;
+  FaultDetector d(c);
+  CycleEvents closed;
+  closed.closed_loop = true;
+  std::int64_t t = 0;
+  const auto frame = [&](double x, double y) {
+    t += 10 * kMs;
+    d.on_measurement(t, at(x, y));
+    return d.detect(t, one_healthy_node(), SupervisorState::kTracking, closed);
+  };
+  EXPECT_EQ(frame(1e-3, 2e-3), 0u);
+  for (int k = 1; k < 10; ++k) EXPECT_EQ(frame(1e-3, 2e-3), 0u) << "repeat " << k;
+  EXPECT_EQ(d.repeated_frames(), 9);
+  // In open loop the count goes on but nothing is driven: no fault (as for a stale stream).
+  t += 10 * kMs;
+  d.on_measurement(t, at(1e-3, 2e-3));
+  EXPECT_EQ(d.detect(t, one_healthy_node(), SupervisorState::kIdle, {}), 0u);
+  EXPECT_EQ(d.detect(t, one_healthy_node(), SupervisorState::kTracking, closed), static_cast<std::uint32_t>(kFaultPositionFrozen));
+  // One axis moving by the smallest step a double takes starts the count again.
+  EXPECT_EQ(frame(1e-3, std::nextafter(2e-3, 1.0)), 0u);
+  EXPECT_EQ(d.repeated_frames(), 0);
+}
+
+TEST(firmware_FaultDetector, NonFiniteRepeatsAreNotFrozenAndZeroFramesNeverFreezes) {
+  FaultDetectorConfig c = config();
+  c.position_frozen_frames = 2;
+  CycleEvents closed;
+  closed.closed_loop = true;
+  {
+    // A NaN never equals itself: a NaN stream is the non-finite fault alone.
+    FaultDetector d(c);
+    for (int k = 0; k < 5; ++k) d.on_measurement(k * 10 * kMs, at(std::numeric_limits<double>::quiet_NaN(), 0.0));
+    EXPECT_EQ(d.repeated_frames(), 0);
+    EXPECT_EQ(d.detect(40 * kMs, one_healthy_node(), SupervisorState::kTracking, closed),
+              static_cast<std::uint32_t>(kFaultPositionNonFinite));
+  }
+  {
+    c.position_frozen_frames = 0;
+    FaultDetector d(c);
+    for (int k = 0; k < 100; ++k) d.on_measurement(k * 10 * kMs, at(0.0, 0.0));
+    EXPECT_EQ(d.repeated_frames(), 99);
+    EXPECT_EQ(d.detect(990 * kMs, one_healthy_node(), SupervisorState::kTracking, closed), 0u);
+  }
+}
+
 }  // namespace
 }  // namespace ema::firmware

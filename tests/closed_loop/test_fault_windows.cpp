@@ -155,7 +155,11 @@ TEST(FaultWindows, ResetRestartsTheEstimatorAFrozenTrackerMadeDiverge) {
   // The operator drives upstream while the tracker repeats one position for 2 s: the loop chases the
   // moving reference with a position that does not move, and when the stream thaws the estimator gates
   // every frame (diverged). The accepted reset starts it again from the next frame, so the run re-arms.
+  // The frozen stream is only the means to a diverged estimator here: its own fault, which would latch
+  // 0.1 s into the freeze and stop the loop before the estimator could diverge, is off
+  // (Faults.FrozenStreamLatchesAtTheConfiguredRepeatCount tests it).
   firmware::Scenario cfg = one_axis();
+  cfg.supervisor.position_frozen_frames = 0;
   cfg.sim.duration_s = 10.0;
   cfg.sim.sensor.freeze_after_s = 3.0;
   cfg.sim.sensor.freeze_until_s = 5.0;

@@ -32,6 +32,17 @@ const firmware::LogRow* first_with(const SimRun& r, std::uint32_t bit) {
   return nullptr;
 }
 
+/// [ns] The first cycle that reads the tracker frame imaged `frames` frame periods after the first frame at
+/// or after the injection (frames every 1 / rate_hz from t = 0; each arrives one latency after it is
+/// imaged and is read by the first cycle at or after its arrival).
+std::int64_t cycle_reading_frame(const firmware::Scenario& cfg, int frames) {
+  const std::int64_t period_ns = firmware::loop_period_ns(cfg);
+  const std::int64_t frame_ns = std::llround(1e9 / cfg.sim.sensor.rate_hz);
+  const std::int64_t first_frame_ns = (kInjectNs + frame_ns - 1) / frame_ns * frame_ns;
+  const std::int64_t arrival_ns = first_frame_ns + frames * frame_ns + std::llround(cfg.sim.sensor.latency_s * 1e9);
+  return (arrival_ns + period_ns - 1) / period_ns * period_ns;
+}
+
 /// From the first faulted cycle on, every cycle commands zero current in the fault state.
 void expect_safe_from(const SimRun& r, const firmware::LogRow* first) {
   bool after = false;
@@ -157,17 +168,35 @@ TEST(Faults, NonFinitePositionLatchesWhenTheFirstNaNFrameArrives) {
   // The first frame imaged at or after 5 s (frames every 1 / rate_hz from t = 0: 10 ms at 100 Hz, so the
   // one at 5.000 s) arrives one latency later (10 ms) and is polled by the first cycle at or after its
   // arrival (1 ms grid): 5.010 s. The finite frame before it (4.990 s) arrives at 5.000 s.
-  const std::int64_t period_ns = firmware::loop_period_ns(cfg);
-  const std::int64_t frame_ns = std::llround(1e9 / cfg.sim.sensor.rate_hz);
-  const std::int64_t first_nan_frame_ns = (kInjectNs + frame_ns - 1) / frame_ns * frame_ns;
-  const std::int64_t arrival_ns = first_nan_frame_ns + std::llround(cfg.sim.sensor.latency_s * 1e9);
-  const std::int64_t detect_ns = (arrival_ns + period_ns - 1) / period_ns * period_ns;
+  const std::int64_t detect_ns = cycle_reading_frame(cfg, 0);
   const auto* f = first_with(r, firmware::kFaultPositionNonFinite);
   ASSERT_NE(f, nullptr);
   EXPECT_EQ(f->record.t_ns, detect_ns);
   // Detected from the measurement itself, before the estimator starves or the stream goes stale, and as
   // what it is: a NaN coordinate is not also "outside the workspace".
   EXPECT_EQ(f->record.fault_flags, firmware::kFaultPositionNonFinite);
+  for (const auto& s : r.samples) {
+    if (s.record.t_ns >= detect_ns) break;
+    ASSERT_EQ(s.record.fault_flags, 0u) << s.record.t_ns;
+  }
+  expect_safe_from(r, f);
+}
+
+TEST(Faults, FrozenStreamLatchesAtTheConfiguredRepeatCount) {
+  firmware::Scenario cfg = base();
+  cfg.sim.sensor.freeze_after_s = 5.0;
+  const SimRun r = run(cfg);
+  // The first frame imaged at or after 5 s (the one at 5.000 s) is the frozen one, each later frame
+  // repeats it exactly; the position_frozen_frames-th repeat is imaged that many frame periods later,
+  // arrives one latency after, and is read by the first cycle at or after its arrival (1 ms grid).
+  const int n = cfg.supervisor.position_frozen_frames;
+  ASSERT_GT(n, 0) << "the shipped configuration detects a frozen stream";
+  const std::int64_t detect_ns = cycle_reading_frame(cfg, n);
+  const auto* f = first_with(r, firmware::kFaultPositionFrozen);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->record.t_ns, detect_ns);
+  // Nothing else first: until then the frames are finite, inside the box and on time.
+  EXPECT_EQ(f->record.fault_flags, firmware::kFaultPositionFrozen);
   for (const auto& s : r.samples) {
     if (s.record.t_ns >= detect_ns) break;
     ASSERT_EQ(s.record.fault_flags, 0u) << s.record.t_ns;

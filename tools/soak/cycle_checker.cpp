@@ -183,7 +183,7 @@ std::optional<Violation> CycleChecker::check_reaction(const firmware::LogRow& ro
       if (dt_s > o.expect.bound_s + period_s_ && t_s < o.in.reset_s && peak_a != 0.0)
         return at("zero-current", t_s, std::string(kind) + ": " + num(peak_a) + " A delivered " + ms(dt_s) + " after the injection");
     }
-    if (o.detected || o.expect.reaction == Reaction::kNone) continue;
+    if (o.detected) continue;
     const bool reacted = o.expect.reaction == Reaction::kLatch ? (r.fault_flags & o.expect.bits) != 0
                                                                 : state != SupervisorState::kTracking;
     if (!reacted) {

@@ -47,7 +47,6 @@ double e2e_bound_s(const firmware::Scenario& cfg) {
 
 Reaction reaction(FaultKind k) {
   if (k == FaultKind::kJoystickDisconnect) return Reaction::kHold;
-  if (k == FaultKind::kPositionFreeze) return Reaction::kNone;
   return Reaction::kLatch;
 }
 
@@ -78,7 +77,13 @@ Expectation expectation(FaultKind k, const firmware::Scenario& cfg) {
     // README.md: a scripted joystick silent for joystick_timeout_s is a hold (this one says so at once).
     case FaultKind::kJoystickDisconnect:
       return {Reaction::kHold, 0u, cfg.supervisor.joystick_timeout_s + period_s};
-    case FaultKind::kPositionFreeze: return {Reaction::kNone, 0u, 0.0};
+    // The first frame captured at or after the injection (within a frame period) is the frozen one; each
+    // of the next position_frozen_frames repeats it exactly, and the last of them arrives latency later and
+    // is read within a period, in the cycle that latches. A robot moving fast enough makes the estimator
+    // gate the frozen frames as outliers first (5 in a row: diverged), which stops the coils sooner.
+    case FaultKind::kPositionFreeze:
+      return {Reaction::kLatch, kFaultPositionFrozen | kFaultEstimator,
+              (cfg.supervisor.position_frozen_frames + 1) * frame_s + latency_s + period_s};
   }
   return {};
 }

@@ -42,7 +42,6 @@ std::optional<FaultKind> fault_kind(const std::string& name);
 enum class Reaction : std::uint8_t {
   kLatch,  ///< latch one of `bits` (and zero the current) within the bound
   kHold,   ///< leave tracking for hold within the bound (the joystick: not a fault)
-  kNone,   ///< nothing is specified (a frozen stream reads as a robot standing still)
 };
 
 struct Expectation {

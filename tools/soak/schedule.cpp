@@ -52,7 +52,10 @@ SegmentPlan plan_segment(std::mt19937_64& rng, const firmware::Scenario& cfg, co
     }
     in.from_s = armed_s + between(3.0, 8.0);
     // E2E windows stay short: the bucket they fill must drain before the reset is accepted.
-    const double window_s = k == FaultKind::kE2eRejections ? between(0.2, 0.5) : between(0.3, 2.0);
+    // A frozen stream lasts past its detection bound (a slow tracker's repeats take longer to count).
+    const double window_s = k == FaultKind::kE2eRejections    ? between(0.2, 0.5)
+                            : k == FaultKind::kPositionFreeze ? std::max(between(0.3, 2.0), expectation(k, cfg).bound_s + 0.1)
+                                                              : between(0.3, 2.0);
     in.until_s = in.from_s + window_s;
     // A thawed frozen stream disagrees with the estimate the loop kept, and the estimator may call itself
     // diverged some frames later: the operator watches a second before resetting.
@@ -69,8 +72,8 @@ SegmentPlan plan_segment(std::mt19937_64& rng, const firmware::Scenario& cfg, co
     const double mid_s = 0.5 * (armed_s + in.from_s);
     plan.script.push_back(frame(armed_s, true, d));
     plan.script.push_back(frame(mid_s, true, {-d[0], -d[1], -d[2]}));
-    // A frozen stream is not detected (nothing in it is wrong but its age): the operator holds the stick
-    // still, for a loop chasing a moving reference with a frozen position drives the robot away.
+    // Until a frozen stream is detected the loop steers by a position that does not move: the operator
+    // holds the stick still, for chasing a moving reference so would drive the robot away.
     if (k == FaultKind::kPositionFreeze) plan.script.push_back(frame(in.from_s, true));
     plan.script.push_back(frame(in.release_s, false));
     sim::JoystickKeyframe reset = frame(in.reset_s, false);
@@ -79,7 +82,7 @@ SegmentPlan plan_segment(std::mt19937_64& rng, const firmware::Scenario& cfg, co
     plan.script.push_back(frame(in.reset_s + kResetHoldS, false));
     plan.injections.push_back(in);
     armed_s = in.rearm_s;
-    // A hold keeps the robot where it is; a latched fault (or one the frozen stream may end in) does not.
+    // A hold keeps the robot where it is; a latched fault does not.
     drift_m = k == FaultKind::kJoystickDisconnect ? 0.0 : std::abs(cfg.sim.flow.mean_mps) * (in.rearm_s - in.from_s);
   }
   plan.script.push_back(frame(armed_s, true));

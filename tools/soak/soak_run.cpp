@@ -167,14 +167,10 @@ std::string format_report(const SoakReport& r, const SoakOptions& o) {
     const Reaction reacts = reaction(kAllFaultKinds[i]);
     char bits[256];
     firmware::describe_faults(k.latched_bits, bits, sizeof bits);
-    if (reacts == Reaction::kNone)
-      std::snprintf(buf, sizeof buf, "%-24s %10llu %10s %12s %12s %10s  %s\n", to_string(kAllFaultKinds[i]),
-                    static_cast<unsigned long long>(k.injections), "-", "-", "-", "none", bits);
-    else
-      std::snprintf(buf, sizeof buf, "%-24s %10llu %10llu %12.3f %12.3f %10.3f  %s%s\n", to_string(kAllFaultKinds[i]),
-                    static_cast<unsigned long long>(k.injections), static_cast<unsigned long long>(k.detections),
-                    1e3 * k.min_detect_s, 1e3 * k.max_detect_s, 1e3 * k.bound_s, bits,
-                    reacts == Reaction::kHold ? " (hold)" : "");
+    std::snprintf(buf, sizeof buf, "%-24s %10llu %10llu %12.3f %12.3f %10.3f  %s%s\n", to_string(kAllFaultKinds[i]),
+                  static_cast<unsigned long long>(k.injections), static_cast<unsigned long long>(k.detections),
+                  1e3 * k.min_detect_s, 1e3 * k.max_detect_s, 1e3 * k.bound_s, bits,
+                  reacts == Reaction::kHold ? " (hold)" : "");
     s << buf;
   }
   if (r.violation) {
