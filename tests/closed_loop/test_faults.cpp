@@ -55,6 +55,20 @@ void expect_safe_from(const SimRun& r, const firmware::LogRow* first) {
   }
 }
 
+/// `bit` latches first at detect_ns, alone, with no fault in any cycle before, and the safe state holds
+/// from there on.
+void expect_latched_alone_at(const SimRun& r, std::uint32_t bit, std::int64_t detect_ns) {
+  const auto* f = first_with(r, bit);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->record.t_ns, detect_ns);
+  EXPECT_EQ(f->record.fault_flags, bit);
+  for (const auto& s : r.samples) {
+    if (s.record.t_ns >= detect_ns) break;
+    ASSERT_EQ(s.record.fault_flags, 0u) << s.record.t_ns;
+  }
+  expect_safe_from(r, f);
+}
+
 TEST(Faults, TrackingRunsUntilTheInjectionWithoutAnyFault) {
   // The baseline: without injection the run arms and never faults, or the tests below prove nothing.
   const SimRun r = run(base());
@@ -169,17 +183,9 @@ TEST(Faults, NonFinitePositionLatchesWhenTheFirstNaNFrameArrives) {
   // one at 5.000 s) arrives one latency later (10 ms) and is polled by the first cycle at or after its
   // arrival (1 ms grid): 5.010 s. The finite frame before it (4.990 s) arrives at 5.000 s.
   const std::int64_t detect_ns = cycle_reading_frame(cfg, 0);
-  const auto* f = first_with(r, firmware::kFaultPositionNonFinite);
-  ASSERT_NE(f, nullptr);
-  EXPECT_EQ(f->record.t_ns, detect_ns);
   // Detected from the measurement itself, before the estimator starves or the stream goes stale, and as
   // what it is: a NaN coordinate is not also "outside the workspace".
-  EXPECT_EQ(f->record.fault_flags, firmware::kFaultPositionNonFinite);
-  for (const auto& s : r.samples) {
-    if (s.record.t_ns >= detect_ns) break;
-    ASSERT_EQ(s.record.fault_flags, 0u) << s.record.t_ns;
-  }
-  expect_safe_from(r, f);
+  expect_latched_alone_at(r, firmware::kFaultPositionNonFinite, detect_ns);
 }
 
 TEST(Faults, FrozenStreamLatchesAtTheConfiguredRepeatCount) {
@@ -192,16 +198,8 @@ TEST(Faults, FrozenStreamLatchesAtTheConfiguredRepeatCount) {
   const int n = cfg.supervisor.position_frozen_frames;
   ASSERT_GT(n, 0) << "the shipped configuration detects a frozen stream";
   const std::int64_t detect_ns = cycle_reading_frame(cfg, n);
-  const auto* f = first_with(r, firmware::kFaultPositionFrozen);
-  ASSERT_NE(f, nullptr);
-  EXPECT_EQ(f->record.t_ns, detect_ns);
   // Nothing else first: until then the frames are finite, inside the box and on time.
-  EXPECT_EQ(f->record.fault_flags, firmware::kFaultPositionFrozen);
-  for (const auto& s : r.samples) {
-    if (s.record.t_ns >= detect_ns) break;
-    ASSERT_EQ(s.record.fault_flags, 0u) << s.record.t_ns;
-  }
-  expect_safe_from(r, f);
+  expect_latched_alone_at(r, firmware::kFaultPositionFrozen, detect_ns);
 }
 
 TEST(Faults, EndToEndRejectionsBelowTheLeakRateNeverFault) {
