@@ -6,14 +6,14 @@
 namespace ema::firmware {
 
 void FaultDetector::on_measurement(std::int64_t now_ns, const control::PositionMeasurement& m) {
-  const bool finite = m.position_m.head(cfg_.axes).allFinite();
-  // Exactly equal doubles on every axis (a NaN never equals itself, and is its own fault).
+  const bool finite = m.position_m.allFinite();
+  // Exactly equal doubles on every axis (a non-finite one is its own fault and counts no repeat).
   const bool repeat = finite && measured_ && last_finite_ && m.position_m.head(cfg_.axes) == last_position_m_.head(cfg_.axes);
   repeated_ = repeat ? repeated_ + 1 : 0;
   measured_ = true;
   last_arrival_ns_ = now_ns;
   last_position_m_ = m.position_m;
-  last_finite_ = m.position_m.allFinite();
+  last_finite_ = finite;
   last_inside_ = true;
   for (int k = 0; k < cfg_.axes; ++k) {
     const double p = m.position_m[k];
