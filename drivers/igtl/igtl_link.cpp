@@ -1,5 +1,7 @@
 #include "drivers/igtl/igtl_link.hpp"
 
+#include "drivers/clock_sync/host_clock.hpp"
+
 #include <igtlClientSocket.h>
 #include <igtlTrackingDataMessage.h>
 
@@ -8,7 +10,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <ctime>
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -61,11 +62,7 @@ void set_nodelay(int fd) {
 
 }  // namespace
 
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+std::int64_t monotonic_ns() { return clock_sync::monotonic_now_ns(); }
 
 struct IgtlLink::Conn {
   LinkSocket::Pointer socket = LinkSocket::New();
